@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.16)
+# C is needed for the DDS code idlc_generate emits.
+project(rendezvous VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(doctest REQUIRED)
+
+# Debian's split OpenCV packages ship no CMake config: find the three modules.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(module core imgproc imgcodecs)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+endforeach()
+add_library(opencv INTERFACE)
+target_include_directories(opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+target_link_libraries(opencv INTERFACE ${OPENCV_imgcodecs_LIBRARY} ${OPENCV_imgproc_LIBRARY}
+                                       ${OPENCV_core_LIBRARY})
+
+# Value types shared by every module (header-only).
+add_library(rendezvous_common INTERFACE)
+target_include_directories(rendezvous_common INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rendezvous_common INTERFACE Eigen3::Eigen)
+
+# The robot: mapping, frontiers, costmap, planning, exploration. No transport, no GL.
+add_library(rendezvous_agent STATIC
+  agent/costmap.cpp
+  agent/explorer.cpp
+  agent/frontier_detector.cpp
+  agent/occupancy_map.cpp
+  agent/path_planner.cpp)
+target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)
+
+# The world: maps, buildings, lidar, motion, starts, metrics, batch runs.
+add_library(rendezvous_simulator STATIC
+  simulator/batch_run.cpp
+  simulator/building_generator.cpp
+  simulator/coverage_tracker.cpp
+  simulator/lidar.cpp
+  simulator/map_description.cpp
+  simulator/map_io.cpp
+  simulator/robot_motion.cpp
+  simulator/run_config.cpp
+  simulator/start_poses.cpp)
+target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json
+                                           PRIVATE yaml-cpp opencv)
+target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Pictures of runs.
+add_library(rendezvous_visualizer STATIC visualizer/trajectory_sketch.cpp)
+target_link_libraries(rendezvous_visualizer PUBLIC rendezvous_simulator PRIVATE opencv)
+
+add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp)
+target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator CLI11::CLI11)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,54 @@
+// How a robot chooses among candidate goals. A strategy scores candidates;
+// the explorer drives to the best-scoring reachable one. Add a strategy by
+// implementing this interface and registering it in MakeExplorationStrategy.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/geometry.h"
+
+namespace rendezvous {
+
+// A frontier as the strategy sees it.
+struct FrontierCandidate {
+  Point2 goal = Point2::Zero();      // Where the robot would drive: a traversable cell.
+  Point2 centroid = Point2::Zero();  // Mean of the frontier's cells.
+  double length_m = 0.0;
+  double distance_m = 0.0;  // From the robot, by the explorer's distance metric.
+};
+
+class ExplorationStrategy {
+ public:
+  virtual ~ExplorationStrategy() = default;
+  virtual std::string name() const = 0;
+  // Higher is better.
+  virtual double Utility(const FrontierCandidate& candidate) const = 0;
+};
+
+// Frontier-based exploration (Yamauchi 1998) with the paper's utility
+// theta = alpha * length - (1 - alpha) * distance.
+class FrontierUtilityStrategy : public ExplorationStrategy {
+ public:
+  explicit FrontierUtilityStrategy(double alpha) : alpha_(alpha) {}
+  std::string name() const override { return "fbe"; }
+  double Utility(const FrontierCandidate& candidate) const override {
+    return alpha_ * candidate.length_m - (1.0 - alpha_) * candidate.distance_m;
+  }
+
+ private:
+  const double alpha_;
+};
+
+}  // namespace rendezvous
+
+namespace rendezvous {
+
+// The strategy for a config's `method` name; nullptr for an unknown name.
+inline std::unique_ptr<ExplorationStrategy> MakeExplorationStrategy(const std::string& method,
+                                                                    double alpha) {
+  if (method == "fbe") return std::make_unique<FrontierUtilityStrategy>(alpha);
+  return nullptr;
+}
+
+}  // namespace rendezvous

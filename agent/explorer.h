@@ -1,0 +1,127 @@
+// One robot's exploration loop: map every scan, keep the frontiers and the
+// costmap current, choose a frontier with the strategy, plan to it with A*,
+// follow the path, and handle the cases that stop real robots: goals that turn
+// out unreachable or toward which it makes no progress (blacklisted), getting
+// stuck (a recovery manoeuvre), and running out of frontiers (finished).
+// All poses are in the robot's own map frame (its start pose).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "agent/costmap.h"
+#include "agent/exploration_strategy.h"
+#include "agent/frontier_detector.h"
+#include "agent/occupancy_map.h"
+#include "agent/path_planner.h"
+#include "common/timing_stats.h"
+
+namespace rendezvous {
+
+enum class FrontierDistance { kStraightLine, kPath };
+
+struct ExplorerOptions {
+  OccupancyMapOptions mapping;
+  CostmapOptions costmap;
+  PathPlannerOptions planner;
+  double alpha = 0.25;  // Utility weight of frontier length against distance.
+  double min_frontier_length_m = 1.5;
+  // kStraightLine: to the frontier's nearest cell, as in the authors' code.
+  FrontierDistance distance = FrontierDistance::kStraightLine;
+  double goal_snap_radius_m = 1.0;  // How far a centroid may move to a traversable cell.
+  double goal_tolerance_m = 0.3;
+  double reselect_period_s = 2.0;   // How often a driving robot re-ranks frontiers.
+  double switch_margin = 1.0;       // Utility a new goal must gain to replace the current one.
+  double progress_timeout_s = 15.0; // No progress this long: blacklist the goal.
+  double progress_step_m = 0.2;     // Getting this much closer counts as progress.
+  double blacklist_radius_m = 0.5;
+  int max_plans_per_selection = 6;  // Bounds A* calls per selection; the rest wait.
+  double max_speed_mps = 0.3;
+  double max_turn_rate_rps = 1.5;
+  double lookahead_m = 0.4;
+  double stuck_timeout_s = 5.0;     // Moved less than stuck_distance_m in this time: recover.
+  double stuck_distance_m = 0.05;
+  double recovery_duration_s = 2.0;
+};
+
+enum class ExplorerState { kSelecting, kDriving, kRecovering, kFinished };
+
+// Counters a run reports.
+struct ExplorerStats {
+  int goals_selected = 0;
+  int goals_reached = 0;
+  int goals_blacklisted_unreachable = 0;
+  int goals_blacklisted_no_progress = 0;
+  int recoveries = 0;
+  int plans = 0;
+};
+
+class Explorer {
+ public:
+  // `timing` may be null; when set, component times are recorded into it.
+  Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationStrategy> strategy,
+           TimingStats* timing = nullptr);
+  Explorer(const Explorer&) = delete;
+  Explorer& operator=(const Explorer&) = delete;
+
+  // Integrates a scan taken at `pose`; returns the map's class changes.
+  std::vector<CellClassChange> IntegrateScan(const Pose2& pose, const LaserScan& scan);
+
+  // One control step at `time_s` with the robot at `pose`.
+  VelocityCommand Step(double time_s, const Pose2& pose);
+
+  ExplorerState state() const { return state_; }
+  bool finished() const { return state_ == ExplorerState::kFinished; }
+  const std::optional<Point2>& goal() const { return goal_; }
+  const std::vector<Point2>& path() const { return path_; }
+  const std::vector<Point2>& blacklist() const { return blacklist_; }
+  const ExplorerStats& stats() const { return stats_; }
+  const OccupancyMap& map() const { return map_; }
+  const Costmap& costmap() const { return costmap_; }
+  const FrontierDetector& frontiers() const { return frontier_detector_; }
+
+  // Ranked candidates (best first) as the next selection would see them.
+  std::vector<FrontierCandidate> RankedCandidates(const Pose2& pose);
+
+ private:
+  struct Scored {
+    FrontierCandidate candidate;
+    double utility;
+  };
+  std::vector<Scored> ScoreCandidates(const Pose2& pose);
+  bool IsBlacklisted(const Point2& point) const;
+  // Chooses and plans to a new goal; false when none could be planned this step.
+  bool SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close);
+  void StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
+                    double utility);
+  void Blacklist(const Point2& point) { blacklist_.push_back(point); }
+  bool PathStillTraversable() const;
+  VelocityCommand FollowPath(const Pose2& pose);
+
+  const ExplorerOptions options_;
+  const std::unique_ptr<ExplorationStrategy> strategy_;
+  TimingStats* const timing_;
+  OccupancyMap map_;
+  Costmap costmap_;
+  FrontierDetector frontier_detector_;
+  PathPlanner planner_;
+
+  ExplorerState state_ = ExplorerState::kSelecting;
+  bool has_scan_ = false;
+  bool path_needs_check_ = false;
+  std::optional<Point2> goal_;
+  double goal_utility_ = 0.0;
+  std::vector<Point2> path_;
+  size_t path_index_ = 0;
+  std::vector<Point2> blacklist_;
+  double next_reselect_time_s_ = 0.0;
+  double best_goal_distance_m_ = 0.0;
+  double last_progress_time_s_ = 0.0;
+  Point2 stuck_reference_ = Point2::Zero();
+  double stuck_reference_time_s_ = 0.0;
+  double recovery_end_time_s_ = 0.0;
+  ExplorerStats stats_;
+};
+
+}  // namespace rendezvous

@@ -1,0 +1,120 @@
+#include "agent/path_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <queue>
+
+namespace rendezvous {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+struct OpenEntry {
+  float priority;
+  std::int32_t flat;
+  bool operator>(const OpenEntry& other) const {
+    return priority != other.priority ? priority > other.priority : flat > other.flat;
+  }
+};
+
+float Octile(const CellIndex& a, const CellIndex& b) {
+  const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
+  return static_cast<float>(std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+}
+
+}  // namespace
+
+PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
+    : costmap_(costmap), options_(options), visited_generation_(0), cost_(kInfinity), parent_(-1) {}
+
+bool PathPlanner::CanEnter(const CellIndex& cell, const CellIndex& start) const {
+  if (costmap_.IsTraversable(cell)) return true;
+  if (options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell)) return true;
+  if (!costmap_.IsFreeButLethal(cell)) return false;
+  const double escape_cells = options_.escape_radius_m / costmap_.map().resolution();
+  return std::hypot(cell.x - start.x, cell.y - start.y) <= escape_cells;
+}
+
+double PathPlanner::CostFactor(const CellIndex& cell) const {
+  return costmap_.map().IsKnown(cell) ? costmap_.CostFactor(cell) : options_.unknown_cost_factor;
+}
+
+bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal) {
+  const CellBox& box = costmap_.map().box();
+  visited_generation_.Reshape(box);
+  cost_.Reshape(box);
+  parent_.Reshape(box);
+  ++generation_;
+  last_expansion_count_ = 0;
+  if (!box.Contains(start)) return false;
+
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
+  const int start_flat = box.Flat(start);
+  visited_generation_[start_flat] = generation_;
+  cost_[start_flat] = 0.0f;
+  parent_[start_flat] = -1;
+  open.push({goal ? Octile(start, *goal) : 0.0f, start_flat});
+  static constexpr CellIndex kSteps[] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
+                                         {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  const int goal_flat = goal && box.Contains(*goal) ? box.Flat(*goal) : -1;
+  while (!open.empty()) {
+    const OpenEntry entry = open.top();
+    open.pop();
+    const CellIndex cell = box.Unflat(entry.flat);
+    const float cell_cost = cost_[entry.flat];
+    const float heuristic = goal ? Octile(cell, *goal) : 0.0f;
+    if (entry.priority > cell_cost + heuristic + 1e-4f) continue;  // Stale entry.
+    ++last_expansion_count_;
+    if (entry.flat == goal_flat) return true;
+    for (const CellIndex& step : kSteps) {
+      const CellIndex next{cell.x + step.x, cell.y + step.y};
+      if (!box.Contains(next) || !CanEnter(next, start)) continue;
+      const bool diagonal = step.x != 0 && step.y != 0;
+      if (diagonal && (!CanEnter({cell.x + step.x, cell.y}, start) ||
+                       !CanEnter({cell.x, cell.y + step.y}, start))) {
+        continue;
+      }
+      const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
+      const float next_cost =
+          cell_cost + step_length * static_cast<float>(CostFactor(next));
+      const int next_flat = box.Flat(next);
+      if (visited_generation_[next_flat] == generation_ && cost_[next_flat] <= next_cost) continue;
+      visited_generation_[next_flat] = generation_;
+      cost_[next_flat] = next_cost;
+      parent_[next_flat] = entry.flat;
+      open.push({next_cost + (goal ? Octile(next, *goal) : 0.0f), next_flat});
+    }
+  }
+  return !goal;
+}
+
+std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Point2& goal) {
+  const OccupancyMap& map = costmap_.map();
+  const CellIndex start_cell = map.CellOf(start), goal_cell = map.CellOf(goal);
+  if (!costmap_.IsTraversable(goal_cell) && !CanEnter(goal_cell, start_cell)) return std::nullopt;
+  if (!map.IsKnown(goal_cell)) return std::nullopt;
+  if (!Search(start_cell, goal_cell)) return std::nullopt;
+  const CellBox& box = map.box();
+  PlannedPath path;
+  path.cost = cost_[box.Flat(goal_cell)] * map.resolution();
+  for (int flat = box.Flat(goal_cell); flat >= 0; flat = parent_[flat]) {
+    path.points.push_back(map.CenterOf(box.Unflat(flat)));
+  }
+  std::reverse(path.points.begin(), path.points.end());
+  return path;
+}
+
+void PathPlanner::ComputeCostsFrom(const Point2& start) {
+  Search(costmap_.map().CellOf(start), std::nullopt);
+}
+
+double PathPlanner::CostTo(const CellIndex& cell) const {
+  const CellBox& box = visited_generation_.box();
+  if (!box.Contains(cell) || visited_generation_.at(cell) != generation_) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return cost_.at(cell) * costmap_.map().resolution();
+}
+
+}  // namespace rendezvous

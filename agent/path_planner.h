@@ -1,0 +1,65 @@
+// Grid path planning on the robot's costmap: A* with the octile heuristic for
+// one goal (Hart, Nilsson, Raphael 1968) and Dijkstra for path costs to every
+// reachable cell (used when frontiers are ranked by path distance). 8-connected,
+// no corner cutting. Search scratch is kept between calls and invalidated by a
+// generation stamp, so a search costs only the cells it expands.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "agent/costmap.h"
+
+namespace rendezvous {
+
+struct PathPlannerOptions {
+  // A robot standing in the lethal zone (next to a wall) may drive through
+  // lethal cells this close to its start to get out.
+  double escape_radius_m = 0.35;
+  // Cost factor for driving through unseen gaps (Costmap::IsUnseenGap); 0
+  // forbids it. Far from the robot, beams are further apart than a cell and
+  // leave unseen cells between them; like ROS navfn's allow_unknown, planning
+  // through them keeps frontiers seen through such space reachable, and the
+  // path is re-checked as the robot sees more.
+  double unknown_cost_factor = 2.0;
+};
+
+struct PlannedPath {
+  std::vector<Point2> points;  // Cell centres from start to goal.
+  double cost = 0.0;           // Metres weighted by the costmap's factors.
+};
+
+class PathPlanner {
+ public:
+  PathPlanner(const Costmap& costmap, const PathPlannerOptions& options);
+
+  // Shortest path from `start` to `goal`, or nullopt when the goal is not
+  // traversable or not reachable.
+  std::optional<PlannedPath> PlanPath(const Point2& start, const Point2& goal);
+
+  // Runs Dijkstra from `start` over everything reachable; afterwards CostTo
+  // answers for any cell until the next search.
+  void ComputeCostsFrom(const Point2& start);
+  double CostTo(const CellIndex& cell) const;
+
+  // Cells expanded by the last search, for benchmarks.
+  int last_expansion_count() const { return last_expansion_count_; }
+
+ private:
+  // One search; with `goal` it stops there (A*), without it explores all (Dijkstra).
+  bool Search(const CellIndex& start, const std::optional<CellIndex>& goal);
+  bool CanEnter(const CellIndex& cell, const CellIndex& start) const;
+  double CostFactor(const CellIndex& cell) const;
+
+  const Costmap& costmap_;
+  const PathPlannerOptions options_;
+  std::uint32_t generation_ = 0;
+  GrowableGrid<std::uint32_t> visited_generation_;
+  GrowableGrid<float> cost_;
+  GrowableGrid<std::int32_t> parent_;
+  int last_expansion_count_ = 0;
+};
+
+}  // namespace rendezvous

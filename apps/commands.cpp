@@ -1,0 +1,160 @@
+#include "apps/commands.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "simulator/batch_run.h"
+#include "simulator/building_generator.h"
+#include "simulator/map_description.h"
+#include "simulator/map_io.h"
+#include "simulator/run_config.h"
+#include "visualizer/trajectory_sketch.h"
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string MapPathFor(const std::string& map) {
+  RunConfig config;
+  config.map = map;
+  return ResolveMapPath(config);
+}
+
+// Creates `directory` if needed; returns whether this call created it.
+bool PrepareOutputDirectory(const std::string& directory) {
+  std::error_code error;
+  if (fs::is_directory(directory, error)) return false;
+  if (fs::exists(directory, error)) throw InputError(directory + ": --out exists and is not a directory");
+  if (!fs::create_directories(directory, error) || error) {
+    throw InputError(directory + ": --out cannot be created (" + error.message() + ")");
+  }
+  return true;
+}
+
+}  // namespace
+
+int RunCommand(const RunCommandOptions& options) {
+  const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
+  const std::string map_path = ResolveMapPath(config);
+  const GroundTruthMap map = LoadRosMap(map_path);
+  const bool created = PrepareOutputDirectory(options.output_directory);
+  const bool interactive = !options.quiet && ::isatty(STDERR_FILENO);
+  const ProgressCallback progress = [&](double time_s, double coverage) {
+    if (options.quiet) return;
+    if (interactive) {
+      std::fprintf(stderr, "\r  simulated %6.0f / %.0f s, coverage %5.1f%%", time_s, config.time_limit_s,
+                   100.0 * coverage);
+    } else if (static_cast<long>(time_s) % 600 == 0) {
+      std::fprintf(stderr, "  simulated %.0f / %.0f s, coverage %.1f%%\n", time_s, config.time_limit_s,
+                   100.0 * coverage);
+    }
+  };
+  RunOutcome outcome;
+  try {
+    outcome = RunBatch(config, map, nullptr, progress, 10.0);
+  } catch (...) {
+    if (created) fs::remove(options.output_directory);
+    throw;
+  }
+  if (interactive) std::fprintf(stderr, "\n");
+  const std::string result_path = (fs::path(options.output_directory) / "result.json").string();
+  WriteTextAtomically(result_path, ResultJson(config, map_path, outcome).dump(1) + "\n");
+  std::string png_note;
+  if (config.write_png) {
+    const std::string png_path = (fs::path(options.output_directory) / "trajectories.png").string();
+    WriteTrajectorySketch(map, outcome, png_path);
+    png_note = ", " + png_path;
+  }
+  std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%%, "
+              "%.2f s wall (%.0fx real time) -> %s%s\n",
+              config.method.c_str(), config.map.c_str(), config.robots,
+              static_cast<unsigned long long>(config.seed), outcome.end_reason.c_str(), outcome.sim_time_s,
+              100.0 * outcome.coverage, outcome.wall_time_s, outcome.sim_time_s / outcome.wall_time_s,
+              result_path.c_str(), png_note.c_str());
+  return 0;
+}
+
+int GenerateMapCommand(const GenerateMapOptions& options) {
+  const std::optional<BuildingKind> kind = BuildingKindFromName(options.kind);
+  if (!kind) {
+    throw InputError("--kind: value '" + options.kind + "' must be one of: ring, office, campus-1, campus-2");
+  }
+  BuildingOptions building_options;
+  building_options.seed = options.seed;
+  building_options.resolution_m = options.resolution_m;
+  const GeneratedBuilding building = GenerateBuilding(*kind, building_options);
+  SaveRosMap(building.map, options.output_yaml);
+  const MapDescription description = DescribeMap(building.map);
+  std::printf("%s (seed %llu): %.1f x %.1f m, free %.0f m^2, %d rooms -> %s\n", options.kind.c_str(),
+              options.seed, description.width_m, description.height_m, description.free_area_m2,
+              building.room_count, options.output_yaml.c_str());
+  return 0;
+}
+
+int DescribeMapCommand(const std::string& map, bool as_json) {
+  const std::string path = MapPathFor(map);
+  const MapDescription description = DescribeMap(LoadRosMap(path));
+  if (as_json) {
+    nlohmann::json json = ToJson(description);
+    json["map_path"] = path;
+    std::cout << json.dump(1) << "\n";
+    return 0;
+  }
+  std::printf("%s\n  size        %d x %d cells at %.3f m = %.1f x %.1f m\n"
+              "  free        %.1f m^2\n  occupied    %.1f m^2\n  unknown     %.1f m^2\n"
+              "  free components %d (largest %.1f m^2)\n  regions (rooms and corridor pieces) %d\n",
+              path.c_str(), description.width_cells, description.height_cells, description.resolution_m,
+              description.width_m, description.height_m, description.free_area_m2, description.occupied_area_m2,
+              description.unknown_area_m2, description.free_components, description.largest_component_area_m2,
+              description.regions);
+  return 0;
+}
+
+int BenchCommand(const BenchOptions& options) {
+  std::vector<std::string> overrides = options.overrides;
+  const RunConfig config = options.config_path.empty()
+                               ? ParseRunConfig({{"map", "ring"}, {"robots", 1}}, "built-in bench", overrides)
+                               : LoadRunConfig(options.config_path, overrides);
+  if (options.repeats < 1) throw InputError("--repeats: value " + std::to_string(options.repeats) + " must be >= 1");
+  const GroundTruthMap map = LoadRosMap(ResolveMapPath(config));
+  TimingStats timing;
+  std::vector<double> factors;
+  RunOutcome outcome;
+  for (int repeat = 0; repeat < options.repeats; ++repeat) {
+    outcome = RunBatch(config, map, &timing);
+    factors.push_back(outcome.sim_time_s / outcome.wall_time_s);
+    std::fprintf(stderr, "  run %d/%d: %.0f s simulated in %.2f s wall, coverage %.1f%%\n", repeat + 1,
+                 options.repeats, outcome.sim_time_s, outcome.wall_time_s, 100.0 * outcome.coverage);
+  }
+  nlohmann::json figures = {{"map", config.map},
+                            {"robots", config.robots},
+                            {"seed", config.seed},
+                            {"repeats", options.repeats},
+                            {"sim_time_s", outcome.sim_time_s},
+                            {"coverage", outcome.coverage},
+                            {"median_sim_seconds_per_wall_second", TimingStats::Median(factors)}};
+  std::printf("%s, %d robot(s), seed %llu, %d repeat(s): median %.0f sim-seconds per wall-second\n",
+              config.map.c_str(), config.robots, static_cast<unsigned long long>(config.seed), options.repeats,
+              TimingStats::Median(factors));
+  std::printf("  %-20s %10s %12s %12s\n", "component", "calls", "median_us", "total_s/run");
+  for (const auto& [component, samples] : timing.samples()) {
+    double total = 0.0;
+    for (const double sample : samples) total += sample;
+    const double median_us = 1e6 * TimingStats::Median(samples);
+    std::printf("  %-20s %10zu %12.1f %12.3f\n", component.c_str(), samples.size() / options.repeats, median_us,
+                total / options.repeats);
+    figures["components"][component] = {{"calls_per_run", samples.size() / options.repeats},
+                                        {"median_us", median_us},
+                                        {"total_s_per_run", total / options.repeats}};
+  }
+  if (!options.json_path.empty()) WriteTextAtomically(options.json_path, figures.dump(1) + "\n");
+  return 0;
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,37 @@
+// The `rendezvous` subcommands. Each returns the process exit code and throws
+// InputError for bad input (the caller prints it and exits with 2).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rendezvous {
+
+struct RunCommandOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string output_directory;
+  bool quiet = false;
+};
+int RunCommand(const RunCommandOptions& options);
+
+struct GenerateMapOptions {
+  std::string kind;
+  unsigned long long seed = 1;
+  double resolution_m = 0.05;
+  std::string output_yaml;
+};
+int GenerateMapCommand(const GenerateMapOptions& options);
+
+// `map` is a shipped map name or a YAML path.
+int DescribeMapCommand(const std::string& map, bool as_json);
+
+struct BenchOptions {
+  std::string config_path;  // Empty: the built-in one-robot Ring run.
+  std::vector<std::string> overrides;
+  int repeats = 3;
+  std::string json_path;  // Optional machine-readable copy of the figures.
+};
+int BenchCommand(const BenchOptions& options);
+
+}  // namespace rendezvous

@@ -1,0 +1,64 @@
+// rendezvous: multi-robot exploration and rendezvous in unknown buildings.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/commands.h"
+#include "common/input_error.h"
+
+int main(int argc, char** argv) {
+  using namespace rendezvous;
+  CLI::App app{"rendezvous: multi-robot frontier-based exploration and rendezvous (FBE, FBR)"};
+  app.require_subcommand(1);
+
+  RunCommandOptions run;
+  CLI::App* run_command = app.add_subcommand("run", "Run one experiment in simulated time (batch mode)");
+  run_command->add_option("--config", run.config_path, "JSON config (see config/)")->required();
+  run_command->add_option("--set", run.overrides, "Override a config key: key=value, e.g. lidar.range_m=8");
+  run_command->add_option("--out", run.output_directory, "Directory for result.json and trajectories.png")
+      ->required();
+  run_command->add_flag("--quiet", run.quiet, "No progress output");
+
+  CLI::App* map_command = app.add_subcommand("map", "Generate or describe building maps");
+  map_command->require_subcommand(1);
+  GenerateMapOptions generate;
+  CLI::App* generate_command = map_command->add_subcommand("generate", "Generate a synthetic building");
+  generate_command->add_option("--kind", generate.kind, "ring, office, campus-1 or campus-2")->required();
+  generate_command->add_option("--seed", generate.seed, "Layout seed");
+  generate_command->add_option("--resolution", generate.resolution_m, "Metres per cell");
+  generate_command->add_option("--out", generate.output_yaml, "Output ROS map YAML (PGM beside it)")->required();
+  std::string describe_map;
+  bool describe_json = false;
+  CLI::App* describe_command = map_command->add_subcommand("describe", "Size, free area, components, rooms");
+  describe_command->add_option("map", describe_map, "Shipped map name or ROS map YAML")->required();
+  describe_command->add_flag("--json", describe_json, "Print JSON");
+
+  BenchOptions bench;
+  CLI::App* bench_command =
+      app.add_subcommand("bench", "Simulation speed and per-component medians (default: one robot on Ring)");
+  bench_command->add_option("--config", bench.config_path, "JSON config instead of the built-in run");
+  bench_command->add_option("--set", bench.overrides, "Override a config key: key=value");
+  bench_command->add_option("--repeats", bench.repeats, "Runs to take medians over");
+  bench_command->add_option("--json", bench.json_path, "Also write the figures as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*run_command) return RunCommand(run);
+    if (*generate_command) return GenerateMapCommand(generate);
+    if (*describe_command) return DescribeMapCommand(describe_map, describe_json);
+    if (*bench_command) return BenchCommand(bench);
+  } catch (const InputError& error) {
+    std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rendezvous: internal error: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

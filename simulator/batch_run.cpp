@@ -1,0 +1,165 @@
+#include "simulator/batch_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "simulator/coverage_tracker.h"
+#include "simulator/lidar.h"
+#include "simulator/robot_motion.h"
+#include "simulator/start_poses.h"
+
+namespace rendezvous {
+namespace {
+
+struct SimulatedRobot {
+  Pose2 world_pose;
+  Pose2 map_frame;  // The robot's map frame (its start) in the world.
+  std::unique_ptr<Explorer> explorer;
+  RobotOutcome outcome;
+};
+
+// Steps between events of a given period, at least one.
+long StepsPer(double period_s, double step_s) {
+  return std::max(1L, std::lround(period_s / step_s));
+}
+
+}  // namespace
+
+RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing,
+                    const ProgressCallback& progress, double progress_period_s) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  // Independent streams: placing robots must not shift the noise sequence.
+  std::mt19937_64 start_rng(config.seed);
+  std::mt19937_64 noise_rng(config.seed ^ 0x9e3779b97f4a7c15ULL);
+
+  const std::vector<Pose2> starts = ChooseStartPoses(map, config.robots, config.starts,
+                                                     config.robot.radius_m, start_rng, "config");
+  const RobotMotion motion(map, config.robot);
+  CoverageTracker coverage(map);
+  std::vector<SimulatedRobot> robots(config.robots);
+  for (int id = 0; id < config.robots; ++id) {
+    SimulatedRobot& robot = robots[id];
+    robot.world_pose = starts[id];
+    robot.map_frame = starts[id];
+    robot.explorer = std::make_unique<Explorer>(
+        config.exploration, MakeExplorationStrategy(config.method, config.exploration.alpha), timing);
+    robot.outcome.id = id;
+    robot.outcome.start = starts[id];
+  }
+
+  const double step_s = config.simulation.step_s;
+  const long scan_every = StepsPer(1.0 / config.simulation.scan_rate_hz, step_s);
+  const long coverage_every = StepsPer(config.simulation.coverage_period_s, step_s);
+  const long trajectory_every = StepsPer(config.simulation.trajectory_period_s, step_s);
+  const long progress_every = StepsPer(progress_period_s, step_s);
+  const long last_step = std::lround(config.time_limit_s / step_s);
+
+  RunOutcome outcome;
+  outcome.end_reason = "time_limit";
+  long step = 0;
+  for (;; ++step) {
+    const double time_s = step * step_s;
+    bool all_finished = true;
+    for (SimulatedRobot& robot : robots) {
+      const Pose2 local_pose = robot.map_frame.inverse() * robot.world_pose;
+      if (step % scan_every == 0) {
+        LaserScan scan;
+        {
+          ScopedTimer timer(timing, "scan");
+          scan = SimulateScan(map, robot.world_pose, config.lidar, noise_rng);
+        }
+        const std::vector<CellClassChange> changes = robot.explorer->IntegrateScan(local_pose, scan);
+        ScopedTimer timer(timing, "coverage");
+        coverage.Update(robot.explorer->map(), robot.map_frame, changes);
+      }
+      if (step % trajectory_every == 0) robot.outcome.trajectory.push_back({time_s, robot.world_pose});
+      const VelocityCommand command = robot.explorer->Step(time_s, local_pose);
+      if (robot.explorer->finished()) {
+        if (!robot.outcome.finished_exploring) {
+          robot.outcome.finished_exploring = true;
+          robot.outcome.finish_time_s = time_s;
+        }
+        continue;
+      }
+      all_finished = false;
+      const Point2 before = robot.world_pose.position();
+      motion.Step(command, step_s, noise_rng, &robot.world_pose);
+      robot.outcome.distance_m += (robot.world_pose.position() - before).norm();
+    }
+    if (step % coverage_every == 0) outcome.coverage_series.emplace_back(time_s, coverage.coverage());
+    if (progress && step % progress_every == 0) progress(time_s, coverage.coverage());
+    if (all_finished) {
+      outcome.end_reason = "exploration_complete";
+      break;
+    }
+    if (step >= last_step) break;
+  }
+  outcome.sim_time_s = step * step_s;
+  if (outcome.coverage_series.empty() || outcome.coverage_series.back().first != outcome.sim_time_s) {
+    outcome.coverage_series.emplace_back(outcome.sim_time_s, coverage.coverage());
+  }
+  for (SimulatedRobot& robot : robots) {
+    if (robot.outcome.trajectory.back().time_s != outcome.sim_time_s) {
+      robot.outcome.trajectory.push_back({outcome.sim_time_s, robot.world_pose});
+    }
+    robot.outcome.stats = robot.explorer->stats();
+    outcome.robots.push_back(std::move(robot.outcome));
+  }
+  outcome.coverage = coverage.coverage();
+  outcome.known_free_area_m2 = coverage.known_free_area_m2();
+  outcome.free_area_m2 = coverage.free_area_m2();
+  outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return outcome;
+}
+
+nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
+                          const RunOutcome& outcome) {
+  using nlohmann::json;
+  const auto pose_json = [](const Pose2& pose) { return json::array({pose.x, pose.y, pose.theta}); };
+  json robots = json::array();
+  for (const RobotOutcome& robot : outcome.robots) {
+    json trajectory = json::array();
+    for (const TrajectorySample& sample : robot.trajectory) {
+      trajectory.push_back({sample.time_s, sample.pose.x, sample.pose.y, sample.pose.theta});
+    }
+    robots.push_back({
+        {"id", robot.id},
+        {"start_pose", pose_json(robot.start)},
+        {"distance_m", robot.distance_m},
+        {"finished_exploring", robot.finished_exploring},
+        {"finish_time_s", robot.finished_exploring ? json(robot.finish_time_s) : json(nullptr)},
+        {"goals_selected", robot.stats.goals_selected},
+        {"goals_reached", robot.stats.goals_reached},
+        {"goals_blacklisted_unreachable", robot.stats.goals_blacklisted_unreachable},
+        {"goals_blacklisted_no_progress", robot.stats.goals_blacklisted_no_progress},
+        {"recoveries", robot.stats.recoveries},
+        {"plans", robot.stats.plans},
+        {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},
+        {"trajectory", trajectory},
+    });
+  }
+  json series = json::array();
+  for (const auto& [time_s, value] : outcome.coverage_series) series.push_back({time_s, value});
+  return {
+      {"method", config.method},
+      {"robots", config.robots},
+      {"seed", config.seed},
+      {"map", config.map},
+      {"map_path", map_path},
+      {"end_reason", outcome.end_reason},
+      {"sim_time_s", outcome.sim_time_s},
+      {"wall_time_s", outcome.wall_time_s},
+      {"real_time_factor", outcome.wall_time_s > 0 ? outcome.sim_time_s / outcome.wall_time_s : 0.0},
+      {"coverage", outcome.coverage},
+      {"known_free_area_m2", outcome.known_free_area_m2},
+      {"free_area_m2", outcome.free_area_m2},
+      {"coverage_series_columns", {"time_s", "coverage"}},
+      {"coverage_series", series},
+      {"robot_results", robots},
+      {"config", ToJson(config)},
+  };
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,56 @@
+// A batch run: the simulator and the robots' agents in one process, stepped
+// in simulated time as fast as the CPU allows, deterministic for a seed.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "agent/explorer.h"
+#include "common/timing_stats.h"
+#include "simulator/ground_truth_map.h"
+#include "simulator/run_config.h"
+
+namespace rendezvous {
+
+struct TrajectorySample {
+  double time_s;
+  Pose2 pose;  // World frame.
+};
+
+struct RobotOutcome {
+  int id = 0;
+  Pose2 start;  // World frame; also the origin of the robot's own map frame.
+  double distance_m = 0.0;
+  bool finished_exploring = false;  // Ran out of frontiers.
+  double finish_time_s = -1.0;
+  std::vector<TrajectorySample> trajectory;
+  ExplorerStats stats;
+};
+
+struct RunOutcome {
+  std::string end_reason;  // "exploration_complete" or "time_limit".
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double coverage = 0.0;
+  double known_free_area_m2 = 0.0;
+  double free_area_m2 = 0.0;
+  std::vector<std::pair<double, double>> coverage_series;  // (time_s, coverage).
+  std::vector<RobotOutcome> robots;
+};
+
+// Called every `progress_period_s` of simulated time with the time and coverage.
+using ProgressCallback = std::function<void(double time_s, double coverage)>;
+
+// Runs `config` on `map`. `timing` (nullable) receives component times.
+// Throws InputError when the robots cannot be placed.
+RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing = nullptr,
+                    const ProgressCallback& progress = nullptr, double progress_period_s = 60.0);
+
+// result.json: the outcome with the config, map and seed that produced it.
+nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
+                          const RunOutcome& outcome);
+
+}  // namespace rendezvous

@@ -1,0 +1,303 @@
+#include "simulator/run_config.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
+#include <functional>
+#include <sstream>
+
+#include "common/input_error.h"
+
+namespace rendezvous {
+namespace {
+
+using nlohmann::json;
+
+std::string Show(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+[[noreturn]] void Fail(const std::string& source, const std::string& key, const json& value,
+                       const std::string& problem) {
+  throw InputError(source + ": key '" + key + "': value " + Show(value) + " " + problem);
+}
+
+std::string RangeText(double min, double max, bool min_open) {
+  std::ostringstream text;
+  text << "must be a number in " << (min_open ? "(" : "[") << min << ", " << max << "]";
+  return text.str();
+}
+
+// One settable key: how to read it from JSON and how to write it back.
+struct Option {
+  std::string key;
+  std::function<void(const json&, const std::string& source)> read;
+  std::function<json()> write;
+};
+
+class OptionTable {
+ public:
+  explicit OptionTable(RunConfig& config) { Build(config); }
+
+  const Option* Find(const std::string& key) const {
+    for (const Option& option : options_) {
+      if (option.key == key) return &option;
+    }
+    return nullptr;
+  }
+  bool IsSection(const std::string& key) const {
+    for (const Option& option : options_) {
+      if (option.key.rfind(key + ".", 0) == 0) return true;
+    }
+    return false;
+  }
+  const std::vector<Option>& options() const { return options_; }
+
+ private:
+  void Number(const std::string& key, double& field, double min, double max, bool min_open) {
+    options_.push_back(
+        {key,
+         [&field, key, min, max, min_open](const json& value, const std::string& source) {
+           if (!value.is_number()) Fail(source, key, value, "must be a number");
+           const double number = value.get<double>();
+           if (!std::isfinite(number) || number > max || number < min || (min_open && number == min)) {
+             Fail(source, key, value, RangeText(min, max, min_open));
+           }
+           field = number;
+         },
+         [&field] { return json(field); }});
+  }
+  void Integer(const std::string& key, int& field, int min, int max) {
+    options_.push_back({key,
+                        [&field, key, min, max](const json& value, const std::string& source) {
+                          if (!value.is_number_integer() || value.get<long long>() < min ||
+                              value.get<long long>() > max) {
+                            Fail(source, key, value,
+                                 "must be an integer in [" + std::to_string(min) + ", " +
+                                     std::to_string(max) + "]");
+                          }
+                          field = value.get<int>();
+                        },
+                        [&field] { return json(field); }});
+  }
+  void Boolean(const std::string& key, bool& field) {
+    options_.push_back({key,
+                        [&field, key](const json& value, const std::string& source) {
+                          if (!value.is_boolean()) Fail(source, key, value, "must be true or false");
+                          field = value.get<bool>();
+                        },
+                        [&field] { return json(field); }});
+  }
+  void Text(const std::string& key, std::string& field, std::vector<std::string> allowed) {
+    options_.push_back({key,
+                        [&field, key, allowed](const json& value, const std::string& source) {
+                          if (!value.is_string() || value.get<std::string>().empty()) {
+                            Fail(source, key, value, "must be a non-empty string");
+                          }
+                          const std::string text = value.get<std::string>();
+                          if (!allowed.empty() &&
+                              std::find(allowed.begin(), allowed.end(), text) == allowed.end()) {
+                            std::string list;
+                            for (const std::string& name : allowed) list += (list.empty() ? "" : ", ") + name;
+                            Fail(source, key, value, "must be one of: " + list);
+                          }
+                          field = text;
+                        },
+                        [&field] { return json(field); }});
+  }
+
+  void Build(RunConfig& c) {
+    Text("map", c.map, {});
+    Integer("robots", c.robots, 1, 64);
+    Text("method", c.method, {"fbe"});
+    options_.push_back({"seed",
+                        [&c](const json& value, const std::string& source) {
+                          if (!value.is_number_unsigned()) {
+                            Fail(source, "seed", value, "must be a non-negative integer");
+                          }
+                          c.seed = value.get<std::uint64_t>();
+                        },
+                        [&c] { return json(c.seed); }});
+    Number("time_limit_s", c.time_limit_s, 0.0, 1e7, true);
+    Boolean("write_png", c.write_png);
+
+    SimulationOptions& sim = c.simulation;
+    Number("simulation.step_s", sim.step_s, 0.001, 1.0, false);
+    Number("simulation.scan_rate_hz", sim.scan_rate_hz, 0.0, 100.0, true);
+    Number("simulation.coverage_period_s", sim.coverage_period_s, 0.0, 1e6, true);
+    Number("simulation.trajectory_period_s", sim.trajectory_period_s, 0.0, 1e6, true);
+
+    RobotOptions& robot = c.robot;
+    Number("robot.radius_m", robot.radius_m, 0.0, 2.0, true);
+    Number("robot.max_speed_mps", robot.max_speed_mps, 0.0, 5.0, true);
+    Number("robot.max_turn_rate_rps", robot.max_turn_rate_rps, 0.0, 10.0, true);
+    Number("robot.speed_noise_fraction", robot.speed_noise_fraction, 0.0, 0.5, false);
+    Number("robot.turn_noise_fraction", robot.turn_noise_fraction, 0.0, 0.5, false);
+
+    LidarOptions& lidar = c.lidar;
+    Number("lidar.range_m", lidar.range_m, 0.0, 100.0, true);
+    Integer("lidar.beam_count", lidar.beam_count, 4, 10000);
+    Number("lidar.range_noise_stddev_m", lidar.range_noise_stddev_m, 0.0, 1.0, false);
+
+    StartOptions& starts = c.starts;
+    Number("starts.min_separation_m", starts.min_separation_m, 0.0, 1000.0, false);
+    Number("starts.min_clearance_m", starts.min_clearance_m, 0.0, 5.0, false);
+    Boolean("starts.out_of_sight", starts.out_of_sight);
+    options_.push_back(
+        {"starts.poses",
+         [&starts](const json& value, const std::string& source) {
+           const std::string key = "starts.poses";
+           if (!value.is_array()) Fail(source, key, value, "must be a list of [x, y, theta]");
+           starts.poses.clear();
+           for (size_t i = 0; i < value.size(); ++i) {
+             const json& pose = value[i];
+             const bool valid = pose.is_array() && pose.size() == 3 &&
+                                std::all_of(pose.begin(), pose.end(), [](const json& number) {
+                                  return number.is_number() && std::isfinite(number.get<double>());
+                                });
+             if (!valid) {
+               Fail(source, key + "[" + std::to_string(i) + "]", pose, "must be [x, y, theta] in metres and radians");
+             }
+             starts.poses.push_back({pose[0].get<double>(), pose[1].get<double>(), pose[2].get<double>()});
+           }
+         },
+         [&starts] {
+           json poses = json::array();
+           for (const Pose2& pose : starts.poses) poses.push_back({pose.x, pose.y, pose.theta});
+           return poses;
+         }});
+
+    ExplorerOptions& e = c.exploration;
+    Number("mapping.resolution_m", e.mapping.resolution_m, 0.005, 1.0, false);
+    Number("exploration.alpha", e.alpha, 0.0, 1.0, false);
+    Number("exploration.min_frontier_length_m", e.min_frontier_length_m, 0.0, 100.0, false);
+    options_.push_back({"exploration.distance",
+                        [&e](const json& value, const std::string& source) {
+                          if (value == "straight_line") {
+                            e.distance = FrontierDistance::kStraightLine;
+                          } else if (value == "path") {
+                            e.distance = FrontierDistance::kPath;
+                          } else {
+                            Fail(source, "exploration.distance", value, "must be one of: straight_line, path");
+                          }
+                        },
+                        [&e] {
+                          return json(e.distance == FrontierDistance::kPath ? "path" : "straight_line");
+                        }});
+    Number("exploration.goal_tolerance_m", e.goal_tolerance_m, 0.0, 10.0, true);
+    Number("exploration.reselect_period_s", e.reselect_period_s, 0.0, 1e4, true);
+    Number("exploration.progress_timeout_s", e.progress_timeout_s, 0.0, 1e4, true);
+    Number("exploration.blacklist_radius_m", e.blacklist_radius_m, 0.0, 10.0, false);
+    Number("exploration.safety_margin_m", e.costmap.safety_margin_m, 0.0, 1.0, false);
+    Number("exploration.caution_radius_m", e.costmap.caution_radius_m, 0.0, 5.0, false);
+    Number("exploration.lookahead_m", e.lookahead_m, 0.0, 5.0, true);
+    Number("exploration.stuck_timeout_s", e.stuck_timeout_s, 0.0, 1e4, true);
+  }
+
+  std::vector<Option> options_;
+};
+
+void ApplyValue(const OptionTable& table, const std::string& key, const json& value,
+                const std::string& source) {
+  if (const Option* option = table.Find(key)) {
+    option->read(value, source);
+    return;
+  }
+  if (table.IsSection(key)) {
+    if (!value.is_object()) Fail(source, key, value, "must be an object");
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      ApplyValue(table, key + "." + it.key(), it.value(), source);
+    }
+    return;
+  }
+  throw InputError(source + ": unknown key '" + key + "'");
+}
+
+// Fields derived from others, filled after every value is read.
+void Finish(RunConfig& config) {
+  config.exploration.costmap.robot_radius_m = config.robot.radius_m;
+  config.exploration.max_speed_mps = config.robot.max_speed_mps;
+  config.exploration.max_turn_rate_rps = config.robot.max_turn_rate_rps;
+}
+
+}  // namespace
+
+RunConfig ParseRunConfig(const json& json_config, const std::string& source,
+                         const std::vector<std::string>& overrides) {
+  RunConfig config;
+  OptionTable table(config);
+  if (!json_config.is_object()) throw InputError(source + ": the config must be a JSON object");
+  for (auto it = json_config.begin(); it != json_config.end(); ++it) {
+    ApplyValue(table, it.key(), it.value(), source);
+  }
+  for (const std::string& assignment : overrides) {
+    const std::string where = "--set " + assignment;
+    const size_t equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0) {
+      throw InputError(where + ": expected key=value");
+    }
+    const std::string key = assignment.substr(0, equals), text = assignment.substr(equals + 1);
+    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (value.is_discarded()) value = text;  // Bare words are strings: --set map=office.
+    ApplyValue(table, key, value, where);
+  }
+  if (!config.starts.poses.empty() && static_cast<int>(config.starts.poses.size()) != config.robots) {
+    throw InputError(source + ": key 'starts.poses': " + std::to_string(config.starts.poses.size()) +
+                     " poses given for " + std::to_string(config.robots) + " robots");
+  }
+  Finish(config);
+  return config;
+}
+
+RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream file(path);
+  if (!file) throw InputError(path + ": cannot open config file");
+  const json json_config = json::parse(file, nullptr, /*allow_exceptions=*/false);
+  if (json_config.is_discarded()) throw InputError(path + ": not valid JSON");
+  RunConfig config = ParseRunConfig(json_config, path, overrides);
+  config.base_directory = std::filesystem::path(path).parent_path().string();
+  if (config.base_directory.empty()) config.base_directory = ".";
+  return config;
+}
+
+json ToJson(const RunConfig& config) {
+  RunConfig copy = config;
+  OptionTable table(copy);
+  json result = json::object();
+  for (const Option& option : table.options()) {
+    json* node = &result;
+    std::stringstream parts(option.key);
+    std::string part;
+    std::vector<std::string> path;
+    while (std::getline(parts, part, '.')) path.push_back(part);
+    for (size_t i = 0; i + 1 < path.size(); ++i) node = &(*node)[path[i]];
+    (*node)[path.back()] = option.write();
+  }
+  return result;
+}
+
+std::string ShippedMapsDirectory() {
+  if (const char* directory = std::getenv("RENDEZVOUS_MAPS_DIR")) return directory;
+  return RENDEZVOUS_SOURCE_DIR "/maps";
+}
+
+std::vector<std::string> ShippedMapNames() {
+  return {"ring", "office", "intel", "campus-1", "campus-2"};
+}
+
+std::string ResolveMapPath(const RunConfig& config) {
+  const std::vector<std::string> names = ShippedMapNames();
+  if (std::find(names.begin(), names.end(), config.map) != names.end()) {
+    const std::string directory = ShippedMapsDirectory();
+    return config.map == "intel" ? directory + "/intel/intel.yaml" : directory + "/" + config.map + ".yaml";
+  }
+  std::filesystem::path path(config.map);
+  if (path.is_relative()) path = std::filesystem::path(config.base_directory) / path;
+  return path.string();
+}
+
+}  // namespace rendezvous

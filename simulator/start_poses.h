@@ -1,0 +1,21 @@
+// Where the robots start: random poses in the largest free component of the
+// building, clear of walls, apart and out of each other's sight (so that no
+// pair can talk at t = 0), or explicit poses checked the same way.
+#pragma once
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "simulator/ground_truth_map.h"
+#include "simulator/run_config.h"
+
+namespace rendezvous {
+
+// Throws InputError naming `source` and the key when no valid placement
+// exists (an explicit pose off the free space, too many robots for the map).
+std::vector<Pose2> ChooseStartPoses(const GroundTruthMap& map, int robot_count,
+                                    const StartOptions& options, double robot_radius_m,
+                                    std::mt19937_64& rng, const std::string& source);
+
+}  // namespace rendezvous

@@ -1,0 +1,85 @@
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "agent/frontier_detector.h"
+#include "simulator/lidar.h"
+#include "tests/test_worlds.h"
+
+namespace rendezvous {
+namespace {
+
+// A closed corridor 9 m long with 2 m of free width. The lidar's reach, not
+// the walls, limits what one scan sees: frontiers form where the range ends.
+GroundTruthMap Corridor() {
+  return testing::WorldFromText({"####################",
+                                 "#..................#",
+                                 "#..................#",
+                                 "#..................#",
+                                 "#..................#",
+                                 "####################"},
+                                0.5);
+}
+
+struct MappedWorld {
+  OccupancyMap map{OccupancyMapOptions{}};
+  FrontierDetector detector{map};
+};
+
+void ScanFrom(const GroundTruthMap& world, const Pose2& pose, double range, MappedWorld* mapped) {
+  std::mt19937_64 rng(1);
+  LidarOptions options;
+  options.range_m = range;
+  options.range_noise_stddev_m = 0.0;
+  options.beam_count = 720;
+  mapped->detector.Update(mapped->map.IntegrateScan(pose, SimulateScan(world, pose, options, rng)));
+}
+
+TEST_CASE("frontier detector: a scan down a corridor leaves one frontier across it at the range limit") {
+  const GroundTruthMap world = Corridor();
+  MappedWorld mapped;
+  ScanFrom(world, {1.0, 1.5, 0.0}, 3.0, &mapped);
+  const std::vector<Frontier> frontiers = mapped.detector.ExtractFrontiers(1.0);
+  REQUIRE(frontiers.size() == 1u);
+  // The arc of radius 3 m across the 2 m corridor is 2.04 m long; the cell
+  // count of its jagged edge over-counts it, as in explore_lite.
+  CHECK(frontiers[0].length_m > 2.0);
+  CHECK(frontiers[0].length_m < 5.0);
+  CHECK(frontiers[0].centroid.x() == doctest::Approx(3.8).epsilon(0.05));
+  CHECK(frontiers[0].centroid.y() == doctest::Approx(1.5).epsilon(0.1));
+}
+
+TEST_CASE("frontier detector: frontiers shorter than the minimum length are dropped") {
+  const GroundTruthMap world = Corridor();
+  MappedWorld mapped;
+  ScanFrom(world, {1.0, 1.5, 0.0}, 3.0, &mapped);
+  REQUIRE(mapped.detector.ExtractFrontiers(1.0).size() == 1u);
+  CHECK(mapped.detector.ExtractFrontiers(6.0).empty());
+}
+
+TEST_CASE("frontier detector: seeing the rest of the corridor removes the old frontier") {
+  const GroundTruthMap world = Corridor();
+  MappedWorld mapped;
+  ScanFrom(world, {1.0, 1.5, 0.0}, 3.0, &mapped);
+  ScanFrom(world, {3.5, 1.5, 0.0}, 3.0, &mapped);
+  const std::vector<Frontier> moved = mapped.detector.ExtractFrontiers(1.0);
+  REQUIRE(moved.size() == 1u);
+  CHECK(moved[0].centroid.x() == doctest::Approx(6.3).epsilon(0.05));
+  ScanFrom(world, {8.0, 1.5, 0.0}, 10.0, &mapped);
+  CHECK(mapped.detector.ExtractFrontiers(1.0).empty());
+}
+
+TEST_CASE("frontier detector: incremental cells equal a full rescan of the map") {
+  const GroundTruthMap world = Corridor();
+  MappedWorld mapped;
+  ScanFrom(world, {1.0, 1.5, 0.3}, 2.0, &mapped);
+  ScanFrom(world, {2.5, 1.0, 0.0}, 3.0, &mapped);
+  ScanFrom(world, {4.0, 2.0, 0.0}, 10.0, &mapped);
+  int rescanned = 0;
+  const CellBox& box = mapped.map.box();
+  for (int flat = 0; flat < box.CellCount(); ++flat) rescanned += mapped.detector.IsFrontierCell(box.Unflat(flat));
+  CHECK(rescanned == mapped.detector.frontier_cell_count());
+}
+
+}  // namespace
+}  // namespace rendezvous

@@ -1,0 +1,68 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "agent/occupancy_map.h"
+
+namespace rendezvous {
+namespace {
+
+LaserScan SingleBeam(double angle, float range, double range_max = 10.0) {
+  LaserScan scan;
+  scan.angle_min = angle;
+  scan.angle_increment = 0.01;
+  scan.range_max = range_max;
+  scan.ranges = {range};
+  return scan;
+}
+
+TEST_CASE("occupancy map: a beam marks the cells before its end free and the end occupied") {
+  OccupancyMap map(OccupancyMapOptions{});
+  const std::vector<CellClassChange> changes = map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));
+  // Cells 0..19 along +x are traversed, cell 20 (x in [1.0, 1.05)) holds the hit.
+  for (int x = 0; x < 20; ++x) CHECK(map.ClassOf({x, 0}) == CellClass::kFree);
+  CHECK(map.ClassOf({20, 0}) == CellClass::kOccupied);
+  CHECK(map.ClassOf({21, 0}) == CellClass::kUnknown);
+  CHECK(map.ClassOf({5, 1}) == CellClass::kUnknown);
+  CHECK(changes.size() == 21u);
+  CHECK(map.known_cell_count() == 21);
+}
+
+TEST_CASE("occupancy map: a beam with no return clears up to range_max and marks nothing occupied") {
+  OccupancyMap map(OccupancyMapOptions{});
+  map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(M_PI / 2, 2.0f, 2.0));
+  for (int y = 0; y < 40; ++y) CHECK(map.ClassOf({0, y}) == CellClass::kFree);
+  CHECK(map.ClassOf({0, 40}) == CellClass::kUnknown);
+}
+
+TEST_CASE("occupancy map: repeated misses turn an occupied cell free and report the change once") {
+  OccupancyMap map(OccupancyMapOptions{});
+  map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));
+  REQUIRE(map.ClassOf({20, 0}) == CellClass::kOccupied);
+  // Beams passing through the cell: 0.85 - 3 * 0.4 < 0 after the third miss.
+  int flips = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (const CellClassChange& change : map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 2.0f))) {
+      if (change.cell == CellIndex{20, 0}) {
+        CHECK(change.before == CellClass::kOccupied);
+        CHECK(change.after == CellClass::kFree);
+        ++flips;
+      }
+    }
+  }
+  CHECK(flips == 1);
+  CHECK(map.ClassOf({20, 0}) == CellClass::kFree);
+}
+
+TEST_CASE("occupancy map: grows to negative cell coordinates and keeps what it knew") {
+  OccupancyMap map(OccupancyMapOptions{});
+  map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));
+  map.IntegrateScan({-30.0, -20.0, 0.0}, SingleBeam(M_PI, 1.01f));
+  CHECK(map.ClassOf({20, 0}) == CellClass::kOccupied);
+  CHECK(map.ClassOf(map.CellOf({-31.02, -20.0})) == CellClass::kOccupied);
+  CHECK(map.ClassOf(map.CellOf({-30.5, -20.0})) == CellClass::kFree);
+  CHECK(map.box().Contains(map.CellOf({-40.0, -30.0})));
+}
+
+}  // namespace
+}  // namespace rendezvous

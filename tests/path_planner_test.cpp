@@ -1,0 +1,132 @@
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "agent/costmap.h"
+#include "agent/path_planner.h"
+#include "simulator/lidar.h"
+#include "tests/test_worlds.h"
+
+namespace rendezvous {
+namespace {
+
+// Maps `world` completely by scanning from the given positions.
+struct KnownWorld {
+  OccupancyMap map{OccupancyMapOptions{}};
+  Costmap costmap{map, CostmapOptions{}};
+  PathPlanner planner{costmap, PathPlannerOptions{}};
+
+  KnownWorld(const GroundTruthMap& world, const std::vector<Point2>& viewpoints) {
+    std::mt19937_64 rng(1);
+    LidarOptions options;
+    options.range_noise_stddev_m = 0.0;
+    options.beam_count = 1440;
+    for (const Point2& viewpoint : viewpoints) {
+      costmap.Update(map.IntegrateScan({viewpoint.x(), viewpoint.y(), 0.0},
+                                       SimulateScan(world, {viewpoint.x(), viewpoint.y(), 0.0}, options, rng)));
+    }
+  }
+};
+
+double Length(const std::vector<Point2>& points) {
+  double length = 0.0;
+  for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
+  return length;
+}
+
+TEST_CASE("path planner: open room gives a straight shortest path") {
+  const GroundTruthMap world = testing::WorldFromText({"##########",
+                                                       "#........#",
+                                                       "#........#",
+                                                       "#........#",
+                                                       "##########"},
+                                                      0.5);
+  KnownWorld known(world, {{2.5, 1.25}});
+  const std::optional<PlannedPath> path = known.planner.PlanPath({1.0, 1.25}, {4.0, 1.25});
+  REQUIRE(path);
+  CHECK(Length(path->points) == doctest::Approx(3.0).epsilon(0.03));
+  CHECK((path->points.front() - Point2(1.0, 1.25)).norm() < 0.05);
+  CHECK((path->points.back() - Point2(4.0, 1.25)).norm() < 0.05);
+}
+
+TEST_CASE("path planner: goes around a wall through the door and not through the wall") {
+  // Two 2 m rooms joined by a 1 m door at the bottom of the dividing wall.
+  const GroundTruthMap world = testing::WorldFromText({"##########",
+                                                       "#...#....#",
+                                                       "#...#....#",
+                                                       "#...#....#",
+                                                       "#........#",
+                                                       "#........#",
+                                                       "##########"},
+                                                      0.5);
+  KnownWorld known(world, {{1.0, 1.0}, {3.5, 1.0}, {1.0, 2.5}, {3.5, 2.5}});
+  const std::optional<PlannedPath> path = known.planner.PlanPath({1.0, 2.6}, {3.5, 2.6});
+  REQUIRE(path);
+  double lowest = 10.0;
+  for (const Point2& point : path->points) {
+    lowest = std::min(lowest, point.y());
+    CHECK(world.IsFree(point));
+    CHECK_FALSE((point.x() > 2.0 && point.x() < 2.5 && point.y() > 1.5));  // Never inside the wall.
+  }
+  CHECK(lowest < 1.5);
+  CHECK(Length(path->points) > 3.0);
+}
+
+TEST_CASE("path planner: an unreachable goal gives no path") {
+  const GroundTruthMap world = testing::WorldFromText({"##########",
+                                                       "#...#....#",
+                                                       "#...#....#",
+                                                       "#...#....#",
+                                                       "##########"},
+                                                      0.5);
+  KnownWorld known(world, {{1.0, 1.25}, {3.5, 1.25}});
+  CHECK_FALSE(known.planner.PlanPath({1.0, 1.25}, {3.5, 1.25}));
+  CHECK_FALSE(known.planner.PlanPath({1.0, 1.25}, {20.0, 20.0}));  // Unknown space.
+}
+
+TEST_CASE("path planner: a door narrower than the robot's lethal zone blocks, a wider one passes") {
+  // 0.25 m door: the lethal zone (0.155 m each side) closes it.
+  const GroundTruthMap narrow = testing::WorldFromText({"####################",
+                                                        "#........#.........#",
+                                                        "#........#.........#",
+                                                        "#..................#",
+                                                        "#........#.........#",
+                                                        "####################"},
+                                                       0.25);
+  KnownWorld narrow_known(narrow, {{1.0, 0.75}, {3.5, 0.75}});
+  CHECK_FALSE(narrow_known.planner.PlanPath({1.0, 0.75}, {3.5, 0.75}));
+  // 0.75 m door: passes, and the path keeps to its middle.
+  const GroundTruthMap wide = testing::WorldFromText({"####################",
+                                                      "#........#.........#",
+                                                      "#..................#",
+                                                      "#..................#",
+                                                      "#..................#",
+                                                      "#........#.........#",
+                                                      "#........#.........#",
+                                                      "####################"},
+                                                     0.25);
+  KnownWorld wide_known(wide, {{1.0, 1.0}, {3.5, 1.0}});
+  const std::optional<PlannedPath> path = wide_known.planner.PlanPath({1.0, 1.0}, {3.5, 1.0});
+  REQUIRE(path);
+  for (const Point2& point : path->points) {
+    if (point.x() > 2.25 && point.x() < 2.5) CHECK(std::abs(point.y() - 1.125) < 0.2);
+  }
+}
+
+TEST_CASE("path planner: Dijkstra costs agree with A* path costs") {
+  const GroundTruthMap world = testing::WorldFromText({"##########",
+                                                       "#...#....#",
+                                                       "#...#....#",
+                                                       "#........#",
+                                                       "##########"},
+                                                      0.5);
+  KnownWorld known(world, {{1.0, 1.0}, {3.5, 1.0}, {1.0, 1.5}});
+  const Point2 start{1.0, 1.6}, goal{3.6, 1.6};
+  const std::optional<PlannedPath> path = known.planner.PlanPath(start, goal);
+  REQUIRE(path);
+  known.planner.ComputeCostsFrom(start);
+  CHECK(known.planner.CostTo(known.map.CellOf(goal)) == doctest::Approx(path->cost).epsilon(1e-4));
+}
+
+}  // namespace
+}  // namespace rendezvous

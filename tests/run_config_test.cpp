@@ -1,0 +1,98 @@
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "common/input_error.h"
+#include "simulator/run_config.h"
+
+namespace rendezvous {
+namespace {
+
+using nlohmann::json;
+
+std::string ErrorOf(const json& config, const std::vector<std::string>& overrides = {}) {
+  try {
+    ParseRunConfig(config, "test.json", overrides);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST_CASE("run config: defaults are the paper's parameters") {
+  const RunConfig config = ParseRunConfig(json::object(), "test.json");
+  CHECK(config.method == "fbe");
+  CHECK(config.robots == 1);
+  CHECK(config.time_limit_s == 7200.0);
+  CHECK(config.robot.max_speed_mps == 0.3);
+  CHECK(config.robot.radius_m == 0.105);
+  CHECK(config.lidar.range_m == 10.0);
+  CHECK(config.lidar.beam_count == 360);
+  CHECK(config.exploration.alpha == 0.25);
+  CHECK(config.exploration.min_frontier_length_m == 1.5);
+  CHECK(config.exploration.progress_timeout_s == 15.0);
+  CHECK(config.exploration.mapping.resolution_m == 0.05);
+}
+
+TEST_CASE("run config: nested keys and --set overrides are applied, derived fields follow") {
+  const RunConfig config = ParseRunConfig({{"lidar", {{"range_m", 8.0}}}, {"robot", {{"radius_m", 0.2}}}},
+                                          "test.json", {"seed=42", "map=office", "exploration.distance=path"});
+  CHECK(config.lidar.range_m == 8.0);
+  CHECK(config.seed == 42u);
+  CHECK(config.map == "office");
+  CHECK(config.exploration.distance == FrontierDistance::kPath);
+  CHECK(config.exploration.costmap.robot_radius_m == 0.2);
+}
+
+TEST_CASE("run config: unknown keys, wrong types and out-of-range values name the key and value") {
+  CHECK(ErrorOf({{"robts", 3}}) == "test.json: unknown key 'robts'");
+  CHECK(ErrorOf({{"lidar", {{"range", 3}}}}) == "test.json: unknown key 'lidar.range'");
+  CHECK(ErrorOf({{"robots", 0}}) == "test.json: key 'robots': value 0 must be an integer in [1, 64]");
+  CHECK(ErrorOf({{"robots", 2.5}}) == "test.json: key 'robots': value 2.5 must be an integer in [1, 64]");
+  CHECK(ErrorOf({{"lidar", {{"range_m", -3}}}}) ==
+        "test.json: key 'lidar.range_m': value -3 must be a number in (0, 100]");
+  CHECK(ErrorOf({{"method", "random"}}) == "test.json: key 'method': value \"random\" must be one of: fbe");
+  CHECK(ErrorOf({{"lidar", 5}}) == "test.json: key 'lidar': value 5 must be an object");
+  CHECK(ErrorOf({{"seed", -1}}) == "test.json: key 'seed': value -1 must be a non-negative integer");
+  CHECK(ErrorOf(json::object(), {"lidar.range_m=abc"}) ==
+        "--set lidar.range_m=abc: key 'lidar.range_m': value \"abc\" must be a number");
+  CHECK(ErrorOf(json::object(), {"nonsense"}) == "--set nonsense: expected key=value");
+  CHECK(ErrorOf({{"robots", 2}, {"starts", {{"poses", {{1, 2, 0}}}}}}) ==
+        "test.json: key 'starts.poses': 1 poses given for 2 robots");
+  CHECK(ErrorOf({{"starts", {{"poses", {{1, "x", 0}}}}}}) ==
+        "test.json: key 'starts.poses[0]': value [1,\"x\",0] must be [x, y, theta] in metres and radians");
+}
+
+TEST_CASE("run config: ToJson lists every key and parses back to the same config") {
+  RunConfig config = ParseRunConfig({{"robots", 3}, {"lidar", {{"beam_count", 180}}}}, "test.json");
+  const json written = ToJson(config);
+  CHECK(written["robots"] == 3);
+  CHECK(written["lidar"]["beam_count"] == 180);
+  CHECK(written["exploration"]["distance"] == "straight_line");
+  CHECK(ToJson(ParseRunConfig(written, "round-trip")) == written);
+}
+
+TEST_CASE("run config: every shipped config file loads and names a shipped map that exists") {
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(RENDEZVOUS_SOURCE_DIR "/config")) {
+    if (entry.path().extension() != ".json") continue;
+    const RunConfig config = LoadRunConfig(entry.path().string());
+    CHECK_MESSAGE(std::filesystem::exists(ResolveMapPath(config)), entry.path());
+    ++loaded;
+  }
+  CHECK(loaded >= 5);
+}
+
+TEST_CASE("run config: a missing or garbled file is a one-line error naming it") {
+  CHECK_THROWS_WITH_AS(LoadRunConfig("/nonexistent/x.json"), "/nonexistent/x.json: cannot open config file",
+                       InputError);
+  const std::string path = std::filesystem::temp_directory_path() / "rendezvous_garbled_config.json";
+  { std::ofstream(path) << "{\"robots\": 3,"; }
+  CHECK_THROWS_WITH_AS(LoadRunConfig(path), (path + ": not valid JSON").c_str(), InputError);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace rendezvous

@@ -1,0 +1,36 @@
+// Small inline worlds for tests, drawn as text: '#' wall, '.' free, ' ' or
+// '?' unknown. Each character is a square of `metres_per_char`; the first
+// row is the top (highest y), as in a map image.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "simulator/ground_truth_map.h"
+
+namespace rendezvous::testing {
+
+inline GroundTruthMap WorldFromText(const std::vector<std::string>& rows, double metres_per_char,
+                                    double resolution = 0.05) {
+  const int per_char = static_cast<int>(metres_per_char / resolution + 0.5);
+  GridLimits limits;
+  limits.resolution = resolution;
+  limits.width = static_cast<int>(rows.front().size()) * per_char;
+  limits.height = static_cast<int>(rows.size()) * per_char;
+  GroundTruthMap map{Grid<TerrainCell>(limits, TerrainCell::kUnknown), "inline"};
+  for (int row = 0; row < static_cast<int>(rows.size()); ++row) {
+    for (int column = 0; column < static_cast<int>(rows[row].size()); ++column) {
+      const char symbol = rows[row][column];
+      const TerrainCell cell = symbol == '#'   ? TerrainCell::kOccupied
+                               : symbol == '.' ? TerrainCell::kFree
+                                               : TerrainCell::kUnknown;
+      const int y0 = (static_cast<int>(rows.size()) - 1 - row) * per_char;
+      for (int y = y0; y < y0 + per_char; ++y) {
+        for (int x = column * per_char; x < (column + 1) * per_char; ++x) map.cells.at(x, y) = cell;
+      }
+    }
+  }
+  return map;
+}
+
+}  // namespace rendezvous::testing
