@@ -46,6 +46,7 @@ add_library(rendezvous_simulator STATIC
   simulator/batch_run.cpp
   simulator/building_generator.cpp
   simulator/coverage_tracker.cpp
+  simulator/explorable_area.cpp
   simulator/lidar.cpp
   simulator/map_description.cpp
   simulator/map_io.cpp

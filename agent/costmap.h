@@ -1,12 +1,14 @@
-// Where the robot may drive on its own map: known free cells farther than its
-// radius (plus a margin) from any occupied cell. Cells near walls carry an
-// extra cost so paths keep to the middle of doors and corridors. Kept up to
-// date incrementally from the occupancy map's class changes, so its cost
-// follows the newly seen area rather than the map size.
+// Where and at what cost the robot may drive on its own map, in the manner
+// of ROS costmap_2d's inflation: a known free cell closer to an occupied cell
+// than the robot's radius (inscribed) is forbidden; within the radius plus a
+// safety margin it is allowed at a high cost (the robot may squeeze through a
+// tight door or back away from a wall, but prefers not to); within the
+// caution radius it costs a little extra, so paths keep to the middle of
+// doors and corridors. Kept up to date incrementally from the occupancy map's
+// class changes, so its cost follows the newly seen area, not the map size.
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include "agent/growable_grid.h"
@@ -16,9 +18,11 @@ namespace rendezvous {
 
 struct CostmapOptions {
   double robot_radius_m = 0.105;
-  double safety_margin_m = 0.05;  // Added to the radius for the lethal zone.
-  double caution_radius_m = 0.35; // Cells this close to a wall cost extra.
-  double caution_cost = 3.0;      // Extra cost per metre in the caution zone.
+  double inscribed_padding_m = 0.02;  // Added to the radius for the forbidden zone.
+  double safety_margin_m = 0.1;       // Added to the radius for the costly zone.
+  double margin_cost_factor = 20.0;   // Cost multiplier inside the margin.
+  double caution_radius_m = 0.35;     // Cells this close to a wall cost extra...
+  double caution_cost_factor = 4.0;   // ...this multiplier.
 };
 
 class Costmap {
@@ -28,44 +32,40 @@ class Costmap {
   // Applies the changes returned by OccupancyMap::IntegrateScan.
   void Update(const std::vector<CellClassChange>& changes);
 
-  // Free and clear of the lethal zone.
+  // Free and outside the inscribed zone: the robot fits here.
   bool IsTraversable(const CellIndex& cell) const {
-    return map_.IsFree(cell) && lethal_count_.Get(cell) == 0;
+    return map_.IsFree(cell) && inscribed_count_.Get(cell) == 0;
   }
-  // Not yet seen, clear of the lethal zone of what has been seen, and next
+  // Traversable and outside the safety margin too: a good place for a goal.
+  bool IsComfortable(const CellIndex& cell) const {
+    return IsTraversable(cell) && margin_count_.Get(cell) == 0;
+  }
+  // Not yet seen, outside the inscribed zone of what has been seen, and next
   // to a seen free cell: the gaps that beams leave between them, not the
   // wide unknown beyond the frontier.
   bool IsUnseenGap(const CellIndex& cell) const;
-  // Free but inside the lethal zone: the robot may only drive out of it.
-  bool IsFreeButLethal(const CellIndex& cell) const {
-    return map_.IsFree(cell) && lethal_count_.Get(cell) > 0;
-  }
   // Cost multiplier (>= 1) for moving through a traversable cell.
   double CostFactor(const CellIndex& cell) const {
-    return caution_count_.Get(cell) > 0 ? 1.0 + options_.caution_cost : 1.0;
+    if (margin_count_.Get(cell) > 0) return options_.margin_cost_factor;
+    return caution_count_.Get(cell) > 0 ? options_.caution_cost_factor : 1.0;
   }
 
   const OccupancyMap& map() const { return map_; }
   const CostmapOptions& options() const { return options_; }
 
  private:
+  struct Zone {
+    std::vector<CellIndex> disc;      // Offsets within the zone's radius.
+    GrowableGrid<std::uint16_t> count{0};  // Occupied cells within that radius.
+  };
   void Stamp(const CellIndex& center, int delta);
 
   const OccupancyMap& map_;
   const CostmapOptions options_;
-  std::vector<CellIndex> lethal_disc_;   // Offsets within the lethal radius.
-  std::vector<CellIndex> caution_disc_;  // Offsets within the caution radius.
-  GrowableGrid<std::uint16_t> lethal_count_;   // Occupied cells within the lethal radius.
-  GrowableGrid<std::uint16_t> caution_count_;  // Occupied cells within the caution radius.
+  Zone inscribed_, margin_, caution_;
+  const GrowableGrid<std::uint16_t>& inscribed_count_ = inscribed_.count;
+  const GrowableGrid<std::uint16_t>& margin_count_ = margin_.count;
+  const GrowableGrid<std::uint16_t>& caution_count_ = caution_.count;
 };
-
-}  // namespace rendezvous
-
-namespace rendezvous {
-
-// The traversable cell nearest to `cell` within `radius_cells` (Euclidean,
-// ties broken by scan order), if any.
-std::optional<CellIndex> NearestTraversable(const Costmap& costmap, const CellIndex& cell,
-                                            int radius_cells);
 
 }  // namespace rendezvous

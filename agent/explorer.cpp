@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 #include "agent/explorer.h"
 
 #include <algorithm>
@@ -34,45 +32,74 @@ std::vector<CellClassChange> Explorer::IntegrateScan(const Pose2& pose, const La
   return changes;
 }
 
-bool Explorer::IsBlacklisted(const Point2& point) const {
-  return std::any_of(blacklist_.begin(), blacklist_.end(), [&](const Point2& bad) {
-    return (bad - point).norm() < options_.blacklist_radius_m;
+bool Explorer::IsBlacklisted(const Point2& point, double time_s, bool retry_all) const {
+  return std::any_of(blacklist_.begin(), blacklist_.end(), [&](const BlacklistEntry& entry) {
+    const bool active = entry.strikes >= options_.blacklist_strikes || (!retry_all && time_s < entry.retry_time_s);
+    return active && (entry.point - point).norm() < options_.blacklist_radius_m;
   });
 }
 
-std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose) {
-  ScopedTimer timer(timing_, "frontier_extraction");
-  const std::vector<Frontier> frontiers =
-      frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m);
-  if (options_.distance == FrontierDistance::kPath) planner_.ComputeCostsFrom(pose.position());
+void Explorer::Blacklist(const Point2& point, double time_s, bool for_good) {
+  for (BlacklistEntry& entry : blacklist_) {
+    if ((entry.point - point).norm() >= options_.blacklist_radius_m) continue;
+    // A retry before the wait is over (nothing else was left) is no new evidence.
+    if (!for_good && time_s < entry.retry_time_s) return;
+    entry.strikes = for_good ? options_.blacklist_strikes : entry.strikes + 1;
+    entry.retry_time_s = time_s + options_.blacklist_retry_s;
+    return;
+  }
+  blacklist_.push_back({point, for_good ? options_.blacklist_strikes : 1, time_s + options_.blacklist_retry_s});
+}
+
+template <typename Accept>
+std::optional<CellIndex> Explorer::SnapGoal(const Point2& centroid, const std::vector<CellIndex>& cells,
+                                            const Accept& accept) const {
+  const CellIndex centroid_cell = map_.CellOf(centroid);
   const int snap_cells = static_cast<int>(options_.goal_snap_radius_m / map_.resolution());
-  std::vector<Scored> scored;
-  for (const Frontier& frontier : frontiers) {
-    // Snap the centroid to the nearest traversable cell of the frontier itself,
-    // or failing that to any traversable cell near the centroid.
-    const CellIndex centroid_cell = map_.CellOf(frontier.centroid);
-    std::optional<CellIndex> goal_cell;
-    int best_squared = std::numeric_limits<int>::max();
-    for (const CellIndex& cell : frontier.cells) {
-      const int squared = (cell.x - centroid_cell.x) * (cell.x - centroid_cell.x) +
-                          (cell.y - centroid_cell.y) * (cell.y - centroid_cell.y);
-      if (squared < best_squared && costmap_.IsTraversable(cell)) {
-        best_squared = squared;
-        goal_cell = cell;
+  std::optional<CellIndex> best;
+  long best_squared = std::numeric_limits<long>::max();
+  for (const CellIndex& cell : cells) {
+    const long dx = cell.x - centroid_cell.x, dy = cell.y - centroid_cell.y;
+    if (dx * dx + dy * dy < best_squared && accept(cell)) {
+      best_squared = dx * dx + dy * dy;
+      best = cell;
+    }
+  }
+  if (best && best_squared <= static_cast<long>(snap_cells) * snap_cells) return best;
+  for (int dy = -snap_cells; dy <= snap_cells; ++dy) {
+    for (int dx = -snap_cells; dx <= snap_cells; ++dx) {
+      const CellIndex cell{centroid_cell.x + dx, centroid_cell.y + dy};
+      if (dx * dx + dy * dy < best_squared && map_.IsFree(cell) && accept(cell)) {
+        best_squared = dx * dx + dy * dy;
+        best = cell;
       }
     }
-    if (!goal_cell || best_squared > snap_cells * snap_cells) {
-      goal_cell = NearestTraversable(costmap_, centroid_cell, snap_cells);
-    }
+  }
+  return best;
+}
+
+std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, double time_s, bool retry_all) {
+  ScopedTimer timer(timing_, "frontier_extraction");
+  std::vector<Frontier> frontiers = frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m);
+  const bool by_path = options_.distance == FrontierDistance::kPath;
+  if (by_path) planner_.ComputeCostsFrom(pose.position());
+  std::vector<Scored> scored;
+  for (Frontier& frontier : frontiers) {
+    // By path, the goal must be reachable; otherwise traversable is enough
+    // here and reachability is settled when planning.
+    const std::optional<CellIndex> goal_cell = SnapGoal(frontier.centroid, frontier.cells, [&](const CellIndex& cell) {
+      return costmap_.IsComfortable(cell) && (!by_path || std::isfinite(planner_.CostTo(cell)));
+    });
     if (!goal_cell) continue;
     FrontierCandidate candidate;
     candidate.goal = map_.CenterOf(*goal_cell);
     candidate.centroid = frontier.centroid;
     candidate.length_m = frontier.length_m;
-    if (IsBlacklisted(candidate.goal) || IsBlacklisted(candidate.centroid)) continue;
-    if (options_.distance == FrontierDistance::kPath) {
+    if (IsBlacklisted(candidate.goal, time_s, retry_all) || IsBlacklisted(candidate.centroid, time_s, retry_all)) {
+      continue;
+    }
+    if (by_path) {
       candidate.distance_m = planner_.CostTo(*goal_cell);
-      if (!std::isfinite(candidate.distance_m)) continue;  // Unreachable.
     } else {
       double nearest = std::numeric_limits<double>::infinity();
       for (const CellIndex& cell : frontier.cells) {
@@ -80,7 +107,7 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose) {
       }
       candidate.distance_m = std::sqrt(nearest);
     }
-    scored.push_back({candidate, strategy_->Utility(candidate)});
+    scored.push_back({candidate, strategy_->Utility(candidate), std::move(frontier.cells)});
   }
   // Stable: equal utilities keep the detector's deterministic order.
   std::stable_sort(scored.begin(), scored.end(),
@@ -88,14 +115,15 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose) {
   return scored;
 }
 
-std::vector<FrontierCandidate> Explorer::RankedCandidates(const Pose2& pose) {
+std::vector<FrontierCandidate> Explorer::RankedCandidates(const Pose2& pose, double time_s) {
   std::vector<FrontierCandidate> ranked;
-  for (const Scored& scored : ScoreCandidates(pose)) ranked.push_back(scored.candidate);
+  for (const Scored& scored : ScoreCandidates(pose, time_s, false)) ranked.push_back(scored.candidate);
   return ranked;
 }
 
 void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
                             double utility) {
+  selection_failed_ = false;
   if (!goal_ || (*goal_ - goal).norm() > options_.goal_tolerance_m) {
     ++stats_.goals_selected;
     best_goal_distance_m_ = (goal - pose.position()).norm();
@@ -110,9 +138,10 @@ void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal
 }
 
 bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close) {
-  const std::vector<Scored> scored = ScoreCandidates(pose);
+  std::vector<Scored> scored = ScoreCandidates(pose, time_s, false);
   next_reselect_time_s_ = time_s + options_.reselect_period_s;
-  if (getenv("DBG")) fprintf(stderr, "t=%.1f select keep=%d frontiers=%zu candidates=%zu blacklist=%zu pose=%.2f,%.2f\n", time_s, keep_current_if_close, frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m).size(), scored.size(), blacklist_.size(), pose.x, pose.y);
+  // Nothing new to try: retry what failed before, until it fails for good.
+  if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, true);
   if (scored.empty()) {
     if (!keep_current_if_close) {
       state_ = ExplorerState::kFinished;
@@ -130,18 +159,40 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
     }
   }
   ScopedTimer timer(timing_, "planning");
-  int plans = 0;
-  for (const Scored& entry : scored) {
-    if (plans++ == options_.max_plans_per_selection) break;
-    ++stats_.plans;
-    std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), entry.candidate.goal);
-    if (getenv("DBG")) fprintf(stderr, "  plan %d expansions %d dist %.1f box %dx%d\n", (bool)path, planner_.last_expansion_count(), entry.candidate.distance_m, map_.box().width, map_.box().height);
-    if (path) {
-      StartDriving(time_s, pose, entry.candidate.goal, std::move(*path), entry.utility);
+  // With path distances, ScoreCandidates already searched from this pose.
+  bool exhausted = options_.distance == FrontierDistance::kPath;
+  for (size_t rank = 0; rank < scored.size(); ++rank) {
+    if (!exhausted) {
+      if (static_cast<int>(rank) == options_.max_plans_per_selection) break;
+      ++stats_.plans;
+      std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), scored[rank].candidate.goal);
+      if (path) {
+        StartDriving(time_s, pose, scored[rank].candidate.goal, std::move(*path), scored[rank].utility);
+        return true;
+      }
+      exhausted = planner_.last_search_exhausted();
+      if (exhausted && !planner_.last_search_left_start()) {
+        StartRecovery(time_s, pose);
+        return false;
+      }
+      if (!exhausted) {  // The goal itself was not enterable; the next plan may exhaust.
+        Blacklist(scored[rank].candidate.goal, time_s, false);
+        ++stats_.goals_blacklisted_unreachable;
+        continue;
+      }
+    }
+    // The failed (or Dijkstra) search reached everything reachable: move the
+    // goal to a reachable cell of the same frontier, or give the frontier up.
+    const std::optional<CellIndex> reachable =
+        SnapGoal(scored[rank].candidate.centroid, scored[rank].cells, [&](const CellIndex& cell) {
+          return costmap_.IsComfortable(cell) && std::isfinite(planner_.CostTo(cell));
+        });
+    if (reachable && !IsBlacklisted(map_.CenterOf(*reachable), time_s, false)) {
+      StartDriving(time_s, pose, map_.CenterOf(*reachable), *planner_.PathFromLastSearch(*reachable),
+                   scored[rank].utility);
       return true;
     }
-    Blacklist(entry.candidate.goal);
-    if (getenv("DBG")) fprintf(stderr, "  unreachable goal %.2f,%.2f expansions %d start traversable %d lethal %d\n", entry.candidate.goal.x(), entry.candidate.goal.y(), planner_.last_expansion_count(), costmap_.IsTraversable(map_.CellOf(pose.position())), costmap_.IsFreeButLethal(map_.CellOf(pose.position())));
+    Blacklist(scored[rank].candidate.goal, time_s, false);
     ++stats_.goals_blacklisted_unreachable;
   }
   return false;
@@ -150,7 +201,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
 bool Explorer::PathStillTraversable() const {
   for (size_t i = path_index_; i < path_.size(); ++i) {
     const CellIndex cell = map_.CellOf(path_[i]);
-    if (!costmap_.IsTraversable(cell) && !costmap_.IsFreeButLethal(cell) &&
+    if (!costmap_.IsTraversable(cell) &&
         !(options_.planner.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell))) {
       return false;
     }
@@ -176,21 +227,13 @@ VelocityCommand Explorer::FollowPath(const Pose2& pose) {
   while (target + 1 < path_.size() && (path_[target] - position).norm() < options_.lookahead_m) {
     ++target;
   }
-  const Point2 delta = path_[target] - position;
-  const double heading_error = NormalizeAngle(std::atan2(delta.y(), delta.x()) - pose.theta);
-  constexpr double kTurnInPlace = 0.8;  // Radians; beyond this the robot turns on the spot.
-  VelocityCommand command;
-  command.angular_rps =
-      std::clamp(2.0 * heading_error, -options_.max_turn_rate_rps, options_.max_turn_rate_rps);
-  command.linear_mps =
-      options_.max_speed_mps * std::max(0.0, 1.0 - std::abs(heading_error) / kTurnInPlace);
-  return command;
+  return DriveToward(pose, path_[target]);
 }
 
 VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   if (state_ == ExplorerState::kFinished || !has_scan_) return {};
   if (state_ == ExplorerState::kRecovering) {
-    if (time_s < recovery_end_time_s_) return {-0.5 * options_.max_speed_mps, 0.8 * options_.max_turn_rate_rps};
+    if (time_s < recovery_end_time_s_) return DriveToward(pose, recovery_target_);
     state_ = ExplorerState::kSelecting;
     stuck_reference_ = pose.position();
     stuck_reference_time_s_ = time_s;
@@ -201,7 +244,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
     if (goal_distance < options_.goal_tolerance_m) {
       // Reached: whatever frontier is left here cannot be seen from here.
       ++stats_.goals_reached;
-      Blacklist(*goal_);
+      Blacklist(*goal_, time_s, /*for_good=*/true);
       state_ = ExplorerState::kSelecting;
     } else {
       if (goal_distance < best_goal_distance_m_ - options_.progress_step_m) {
@@ -210,7 +253,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
       }
       if (time_s - last_progress_time_s_ > options_.progress_timeout_s) {
         ++stats_.goals_blacklisted_no_progress;
-        Blacklist(*goal_);
+        Blacklist(*goal_, time_s, false);
         state_ = ExplorerState::kSelecting;
       } else if (time_s >= next_reselect_time_s_) {
         SelectGoal(time_s, pose, /*keep_current_if_close=*/true);
@@ -222,7 +265,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
           StartDriving(time_s, pose, *goal_, std::move(*path), goal_utility_);
         } else {
           ++stats_.goals_blacklisted_unreachable;
-          Blacklist(*goal_);
+          Blacklist(*goal_, time_s, false);
           state_ = ExplorerState::kSelecting;
         }
       }
@@ -230,20 +273,86 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
     }
   }
 
-  if (state_ == ExplorerState::kSelecting && !SelectGoal(time_s, pose, false)) return {};
+  // After a selection that found nothing to drive to, wait before the next.
+  if (state_ == ExplorerState::kSelecting && selection_failed_ && time_s < next_reselect_time_s_) return {};
+  if (state_ == ExplorerState::kSelecting && !SelectGoal(time_s, pose, false)) {
+    selection_failed_ = true;
+    return state_ == ExplorerState::kRecovering ? DriveToward(pose, recovery_target_) : VelocityCommand{};
+  }
   if (state_ != ExplorerState::kDriving) return {};
 
   if ((pose.position() - stuck_reference_).norm() > options_.stuck_distance_m) {
     stuck_reference_ = pose.position();
     stuck_reference_time_s_ = time_s;
   } else if (time_s - stuck_reference_time_s_ > options_.stuck_timeout_s) {
-    ++stats_.recoveries;
-    state_ = ExplorerState::kRecovering;
-    recovery_end_time_s_ = time_s + options_.recovery_duration_s;
-    stuck_reference_time_s_ = time_s;
-    return {-0.5 * options_.max_speed_mps, 0.8 * options_.max_turn_rate_rps};
+    StartRecovery(time_s, pose);
+    return DriveToward(pose, recovery_target_);
   }
   return FollowPath(pose);
+}
+
+void Explorer::StartRecovery(double time_s, const Pose2& pose) {
+  ++stats_.recoveries;
+  state_ = ExplorerState::kRecovering;
+  recovery_end_time_s_ = time_s + options_.recovery_duration_s;
+  recovery_target_ = MostOpenPoint(pose);
+  stuck_reference_time_s_ = time_s;
+}
+
+Point2 Explorer::MostOpenPoint(const Pose2& pose) const {
+  // Away from the walls the robot is pressed against (the mean of occupied
+  // cells within 0.4 m), if free that way; else the heading, of 16, with the
+  // longest run of free cells up to 1 m.
+  constexpr double kNear = 0.4, kReach = 1.0;
+  const CellIndex center = map_.CellOf(pose.position());
+  const int near_cells = static_cast<int>(std::ceil(kNear / map_.resolution()));
+  Point2 push = Point2::Zero();
+  for (int dy = -near_cells; dy <= near_cells; ++dy) {
+    for (int dx = -near_cells; dx <= near_cells; ++dx) {
+      if (map_.ClassOf({center.x + dx, center.y + dy}) != CellClass::kOccupied) continue;
+      const Point2 away(-dx, -dy);
+      const double distance = away.norm();
+      if (distance > 0 && distance * map_.resolution() <= kNear) push += away / (distance * distance);
+    }
+  }
+  const auto free_run = [&](const Point2& direction) {
+    double run = 0.0;
+    while (run < kReach && map_.IsFree(map_.CellOf(pose.position() + (run + map_.resolution()) * direction))) {
+      run += map_.resolution();
+    }
+    return run;
+  };
+  if (push.norm() > 0) {
+    const Point2 away = push.normalized();
+    const double run = free_run(away);
+    if (run >= 0.2) return pose.position() + std::min(run, 0.5) * away;
+  }
+  constexpr int kHeadings = 16;
+  double best_run = -1.0;
+  Point2 best = pose.position();
+  for (int heading = 0; heading < kHeadings; ++heading) {
+    const double angle = pose.theta + heading * 2.0 * M_PI / kHeadings;
+    const Point2 direction(std::cos(angle), std::sin(angle));
+    const double run = free_run(direction);
+    if (run > best_run + 1e-9) {
+      best_run = run;
+      best = pose.position() + run * direction;
+    }
+  }
+  return best;
+}
+
+VelocityCommand Explorer::DriveToward(const Pose2& pose, const Point2& target) const {
+  const Point2 delta = target - pose.position();
+  if (delta.norm() < 0.05) return {};
+  const double heading_error = NormalizeAngle(std::atan2(delta.y(), delta.x()) - pose.theta);
+  constexpr double kTurnInPlace = 0.8;  // Radians; beyond this the robot turns on the spot.
+  VelocityCommand command;
+  command.angular_rps =
+      std::clamp(2.0 * heading_error, -options_.max_turn_rate_rps, options_.max_turn_rate_rps);
+  command.linear_mps =
+      options_.max_speed_mps * std::max(0.0, 1.0 - std::abs(heading_error) / kTurnInPlace);
+  return command;
 }
 
 }  // namespace rendezvous

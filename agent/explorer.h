@@ -36,13 +36,18 @@ struct ExplorerOptions {
   double progress_timeout_s = 15.0; // No progress this long: blacklist the goal.
   double progress_step_m = 0.2;     // Getting this much closer counts as progress.
   double blacklist_radius_m = 0.5;
+  // A goal that failed (unreachable, no progress) is retried after this long,
+  // and given up for good after blacklist_strikes failures near the same
+  // place: what is unreachable from far away often is not once seen closer.
+  double blacklist_retry_s = 60.0;
+  int blacklist_strikes = 3;
   int max_plans_per_selection = 6;  // Bounds A* calls per selection; the rest wait.
   double max_speed_mps = 0.3;
   double max_turn_rate_rps = 1.5;
-  double lookahead_m = 0.4;
+  double lookahead_m = 0.25;  // Short: pure pursuit cuts corners by about this much.
   double stuck_timeout_s = 5.0;     // Moved less than stuck_distance_m in this time: recover.
   double stuck_distance_m = 0.05;
-  double recovery_duration_s = 2.0;
+  double recovery_duration_s = 4.0;  // Driving toward the most open direction.
 };
 
 enum class ExplorerState { kSelecting, kDriving, kRecovering, kFinished };
@@ -75,29 +80,49 @@ class Explorer {
   bool finished() const { return state_ == ExplorerState::kFinished; }
   const std::optional<Point2>& goal() const { return goal_; }
   const std::vector<Point2>& path() const { return path_; }
-  const std::vector<Point2>& blacklist() const { return blacklist_; }
+  // A place the robot gave up on, for now (strikes < blacklist_strikes) or for good.
+  struct BlacklistEntry {
+    Point2 point;
+    int strikes = 0;
+    double retry_time_s = 0.0;
+  };
+  const std::vector<BlacklistEntry>& blacklist() const { return blacklist_; }
   const ExplorerStats& stats() const { return stats_; }
   const OccupancyMap& map() const { return map_; }
   const Costmap& costmap() const { return costmap_; }
   const FrontierDetector& frontiers() const { return frontier_detector_; }
 
   // Ranked candidates (best first) as the next selection would see them.
-  std::vector<FrontierCandidate> RankedCandidates(const Pose2& pose);
+  std::vector<FrontierCandidate> RankedCandidates(const Pose2& pose, double time_s);
 
  private:
   struct Scored {
     FrontierCandidate candidate;
     double utility;
+    std::vector<CellIndex> cells;  // The frontier's cells.
   };
-  std::vector<Scored> ScoreCandidates(const Pose2& pose);
-  bool IsBlacklisted(const Point2& point) const;
+  // `retry_all` ignores temporary blacklisting (used when nothing else is left).
+  std::vector<Scored> ScoreCandidates(const Pose2& pose, double time_s, bool retry_all);
+  // The cell nearest the centroid, among the frontier's own cells or else
+  // within the snap radius, that `accept` approves.
+  template <typename Accept>
+  std::optional<CellIndex> SnapGoal(const Point2& centroid, const std::vector<CellIndex>& cells,
+                                    const Accept& accept) const;
+  bool IsBlacklisted(const Point2& point, double time_s, bool retry_all) const;
   // Chooses and plans to a new goal; false when none could be planned this step.
   bool SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close);
   void StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
                     double utility);
-  void Blacklist(const Point2& point) { blacklist_.push_back(point); }
+  // Adds a strike at `point`; `for_good` gives it up at once.
+  void Blacklist(const Point2& point, double time_s, bool for_good);
   bool PathStillTraversable() const;
   VelocityCommand FollowPath(const Pose2& pose);
+  // Turns toward `target` and drives once roughly facing it.
+  VelocityCommand DriveToward(const Pose2& pose, const Point2& target) const;
+  // Drives toward the most open direction for recovery_duration_s.
+  void StartRecovery(double time_s, const Pose2& pose);
+  // A point up to 1 m away in the most open direction (for recovery).
+  Point2 MostOpenPoint(const Pose2& pose) const;
 
   const ExplorerOptions options_;
   const std::unique_ptr<ExplorationStrategy> strategy_;
@@ -110,17 +135,19 @@ class Explorer {
   ExplorerState state_ = ExplorerState::kSelecting;
   bool has_scan_ = false;
   bool path_needs_check_ = false;
+  bool selection_failed_ = false;  // The last selection found no goal to drive to.
   std::optional<Point2> goal_;
   double goal_utility_ = 0.0;
   std::vector<Point2> path_;
   size_t path_index_ = 0;
-  std::vector<Point2> blacklist_;
+  std::vector<BlacklistEntry> blacklist_;
   double next_reselect_time_s_ = 0.0;
   double best_goal_distance_m_ = 0.0;
   double last_progress_time_s_ = 0.0;
   Point2 stuck_reference_ = Point2::Zero();
   double stuck_reference_time_s_ = 0.0;
   double recovery_end_time_s_ = 0.0;
+  Point2 recovery_target_ = Point2::Zero();
   ExplorerStats stats_;
 };
 

@@ -20,14 +20,25 @@ bool FrontierDetector::IsFrontierCell(const CellIndex& cell) const {
 }
 
 void FrontierDetector::Refresh(const CellIndex& cell) {
-  if (IsFrontierCell(cell)) {
-    frontier_cells_.insert(Key(cell));
+  if (!flags_.Contains(cell)) return;  // Outside the map: unknown, never a frontier.
+  std::uint8_t& flags = flags_.at(cell);
+  const bool is_frontier = IsFrontierCell(cell);
+  if (is_frontier == ((flags & kFrontier) != 0)) return;
+  if (is_frontier) {
+    flags |= kFrontier;
+    ++frontier_cell_count_;
+    if (!(flags & kListed)) {
+      flags |= kListed;
+      listed_.push_back(cell);
+    }
   } else {
-    frontier_cells_.erase(Key(cell));
+    flags &= ~kFrontier;
+    --frontier_cell_count_;
   }
 }
 
 void FrontierDetector::Update(const std::vector<CellClassChange>& changes) {
+  flags_.Reshape(map_.box());
   // A cell's status depends on its own class and its 4-neighbours' classes.
   for (const CellClassChange& change : changes) {
     Refresh(change.cell);
@@ -37,19 +48,28 @@ void FrontierDetector::Update(const std::vector<CellClassChange>& changes) {
   }
 }
 
-std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) const {
-  // Sorted seeds make the grouping (and so the whole run) independent of the
-  // hash set's iteration order.
-  std::vector<std::int64_t> seeds(frontier_cells_.begin(), frontier_cells_.end());
-  std::sort(seeds.begin(), seeds.end());
-  std::unordered_set<std::int64_t> visited;
-  visited.reserve(seeds.size());
+std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) {
+  // Drop cells that stopped being frontier cells; sorting makes the grouping
+  // (and so the whole run) independent of the order cells were listed in.
+  listed_.erase(std::remove_if(listed_.begin(), listed_.end(),
+                               [&](const CellIndex& cell) {
+                                 if (flags_.at(cell) & kFrontier) return false;
+                                 flags_.at(cell) &= ~kListed;
+                                 return true;
+                               }),
+                listed_.end());
+  std::sort(listed_.begin(), listed_.end(), [](const CellIndex& a, const CellIndex& b) {
+    return a.y != b.y ? a.y < b.y : a.x < b.x;
+  });
+  // Grouping marks a cell visited by clearing its kListed bit; all are set
+  // again at the end.
   std::vector<Frontier> frontiers;
   std::vector<CellIndex> stack;
-  for (const std::int64_t seed : seeds) {
-    if (!visited.insert(seed).second) continue;
+  for (const CellIndex& seed : listed_) {
+    if (!(flags_.at(seed) & kListed)) continue;
     Frontier frontier;
-    stack.assign(1, FromKey(seed));
+    flags_.at(seed) &= ~kListed;
+    stack.assign(1, seed);
     while (!stack.empty()) {
       const CellIndex cell = stack.back();
       stack.pop_back();
@@ -57,8 +77,9 @@ std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) co
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const CellIndex next{cell.x + dx, cell.y + dy};
-          const std::int64_t key = Key(next);
-          if (frontier_cells_.count(key) && visited.insert(key).second) stack.push_back(next);
+          if (flags_.Get(next) != (kFrontier | kListed)) continue;
+          flags_.at(next) &= ~kListed;
+          stack.push_back(next);
         }
       }
     }
@@ -69,6 +90,7 @@ std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) co
     frontier.centroid = sum / static_cast<double>(frontier.cells.size());
     frontiers.push_back(std::move(frontier));
   }
+  for (const CellIndex& cell : listed_) flags_.at(cell) |= kListed;
   return frontiers;
 }
 

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_set>
 #include <vector>
 
 #include "agent/growable_grid.h"
@@ -31,22 +30,23 @@ class FrontierDetector {
   void Update(const std::vector<CellClassChange>& changes);
 
   // All frontiers at least `min_length_m` long, in a deterministic order.
-  std::vector<Frontier> ExtractFrontiers(double min_length_m) const;
+  // Not const: it compacts the cell list.
+  std::vector<Frontier> ExtractFrontiers(double min_length_m);
 
+  // Whether `cell` is a frontier cell by definition (from the map, not the cache).
   bool IsFrontierCell(const CellIndex& cell) const;
-  int frontier_cell_count() const { return static_cast<int>(frontier_cells_.size()); }
+  int frontier_cell_count() const { return frontier_cell_count_; }
 
  private:
-  static std::int64_t Key(const CellIndex& cell) {
-    return (static_cast<std::int64_t>(cell.y) << 32) ^ static_cast<std::uint32_t>(cell.x);
-  }
-  static CellIndex FromKey(std::int64_t key) {
-    return {static_cast<int>(static_cast<std::uint32_t>(key)), static_cast<int>(key >> 32)};
-  }
   void Refresh(const CellIndex& cell);
 
   const OccupancyMap& map_;
-  std::unordered_set<std::int64_t> frontier_cells_;
+  // Per cell: kFrontier when it is a frontier cell, kListed when it is in
+  // listed_, a superset of the frontier cells compacted on extraction.
+  static constexpr std::uint8_t kFrontier = 1, kListed = 2;
+  GrowableGrid<std::uint8_t> flags_;
+  std::vector<CellIndex> listed_;
+  int frontier_cell_count_ = 0;
 };
 
 }  // namespace rendezvous

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include "common/ray_traversal.h"
+
 namespace rendezvous {
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options)
@@ -47,41 +49,22 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   const int reach = static_cast<int>(std::ceil(scan.range_max / options_.resolution_m)) + 1;
   EnsureContains({{origin.x - reach, origin.y - reach}, 2 * reach + 1, 2 * reach + 1});
 
+  GridLimits frame;  // Cell (0, 0) has its corner at this map's origin.
+  frame.resolution = options_.resolution_m;
   std::vector<CellClassChange> changes;
   for (int beam = 0; beam < static_cast<int>(scan.ranges.size()); ++beam) {
     const double range = std::min<double>(scan.ranges[beam], scan.range_max);
     const double angle = sensor_pose.theta + scan.AngleOf(beam);
     const Point2 end = sensor_pose.position() + range * Point2(std::cos(angle), std::sin(angle));
     const CellIndex end_cell = CellOf(end);
-    // Exact traversal of the cells the beam crosses (Amanatides & Woo 1987),
-    // the end cell excluded. Consecutive cells share an edge, so even far
-    // from the robot, where beams are further apart than a cell, each beam
-    // leaves a 4-connected free line the planner can follow.
-    const Point2 start_cells = sensor_pose.position() / options_.resolution_m;
-    const double direction_x = std::cos(angle), direction_y = std::sin(angle);
-    const int step_x = direction_x > 0 ? 1 : -1, step_y = direction_y > 0 ? 1 : -1;
-    constexpr double kInfinity = std::numeric_limits<double>::infinity();
-    const double delta_x = direction_x != 0 ? std::abs(1.0 / direction_x) : kInfinity;
-    const double delta_y = direction_y != 0 ? std::abs(1.0 / direction_y) : kInfinity;
-    double next_x = direction_x > 0   ? (origin.x + 1 - start_cells.x()) * delta_x
-                    : direction_x < 0 ? (start_cells.x() - origin.x) * delta_x
-                                      : kInfinity;
-    double next_y = direction_y > 0   ? (origin.y + 1 - start_cells.y()) * delta_y
-                    : direction_y < 0 ? (start_cells.y() - origin.y) * delta_y
-                                      : kInfinity;
-    int x = origin.x, y = origin.y;
-    // The cell count bounds the loop against rounding at the end cell.
-    for (int remaining = std::abs(end_cell.x - x) + std::abs(end_cell.y - y);
-         remaining > 0 && (x != end_cell.x || y != end_cell.y); --remaining) {
-      Update({x, y}, options_.log_odds_miss, &changes);
-      if (next_x < next_y) {
-        next_x += delta_x;
-        x += step_x;
-      } else {
-        next_y += delta_y;
-        y += step_y;
-      }
-    }
+    // Every cell the beam crosses before its end cell gets a miss. Crossed
+    // cells share edges, so even far out, where beams are further apart than
+    // a cell, each beam leaves a 4-connected free line the planner can follow.
+    TraverseRay(frame, sensor_pose.position(), angle, range, [&](const CellIndex& cell) {
+      if (cell == end_cell) return false;
+      Update(cell, options_.log_odds_miss, &changes);
+      return true;
+    });
     if (scan.IsReturn(beam)) Update(end_cell, options_.log_odds_hit, &changes);
   }
   // A cell flipped twice in one scan appears twice; keep its first `before`

@@ -18,7 +18,8 @@ enum class CellClass : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 struct OccupancyMapOptions {
   double resolution_m = 0.05;
   float log_odds_hit = 0.85f;
-  float log_odds_miss = -0.4f;
+  // Misses weigh less than hits: a beam grazing a wall cell must not clear it.
+  float log_odds_miss = -0.2f;
   float log_odds_min = -2.0f;
   float log_odds_max = 3.5f;
 };

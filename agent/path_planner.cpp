@@ -28,12 +28,8 @@ float Octile(const CellIndex& a, const CellIndex& b) {
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
     : costmap_(costmap), options_(options), visited_generation_(0), cost_(kInfinity), parent_(-1) {}
 
-bool PathPlanner::CanEnter(const CellIndex& cell, const CellIndex& start) const {
-  if (costmap_.IsTraversable(cell)) return true;
-  if (options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell)) return true;
-  if (!costmap_.IsFreeButLethal(cell)) return false;
-  const double escape_cells = options_.escape_radius_m / costmap_.map().resolution();
-  return std::hypot(cell.x - start.x, cell.y - start.y) <= escape_cells;
+bool PathPlanner::CanEnter(const CellIndex& cell) const {
+  return costmap_.IsTraversable(cell) || (options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell));
 }
 
 double PathPlanner::CostFactor(const CellIndex& cell) const {
@@ -47,6 +43,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   parent_.Reshape(box);
   ++generation_;
   last_expansion_count_ = 0;
+  last_search_exhausted_ = false;
+  last_search_left_start_ = false;
   if (!box.Contains(start)) return false;
 
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
@@ -54,7 +52,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   visited_generation_[start_flat] = generation_;
   cost_[start_flat] = 0.0f;
   parent_[start_flat] = -1;
-  open.push({goal ? Octile(start, *goal) : 0.0f, start_flat});
+  const float weight = static_cast<float>(options_.heuristic_weight);
+  open.push({goal ? weight * Octile(start, *goal) : 0.0f, start_flat});
   static constexpr CellIndex kSteps[] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
                                          {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
   const int goal_flat = goal && box.Contains(*goal) ? box.Flat(*goal) : -1;
@@ -63,16 +62,16 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     open.pop();
     const CellIndex cell = box.Unflat(entry.flat);
     const float cell_cost = cost_[entry.flat];
-    const float heuristic = goal ? Octile(cell, *goal) : 0.0f;
+    const float heuristic = goal ? weight * Octile(cell, *goal) : 0.0f;
     if (entry.priority > cell_cost + heuristic + 1e-4f) continue;  // Stale entry.
     ++last_expansion_count_;
+    if (entry.flat != start_flat) last_search_left_start_ = true;
     if (entry.flat == goal_flat) return true;
     for (const CellIndex& step : kSteps) {
       const CellIndex next{cell.x + step.x, cell.y + step.y};
-      if (!box.Contains(next) || !CanEnter(next, start)) continue;
+      if (!box.Contains(next) || !CanEnter(next)) continue;
       const bool diagonal = step.x != 0 && step.y != 0;
-      if (diagonal && (!CanEnter({cell.x + step.x, cell.y}, start) ||
-                       !CanEnter({cell.x, cell.y + step.y}, start))) {
+      if (diagonal && (!CanEnter({cell.x + step.x, cell.y}) || !CanEnter({cell.x, cell.y + step.y}))) {
         continue;
       }
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
@@ -83,26 +82,36 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       visited_generation_[next_flat] = generation_;
       cost_[next_flat] = next_cost;
       parent_[next_flat] = entry.flat;
-      open.push({next_cost + (goal ? Octile(next, *goal) : 0.0f), next_flat});
+      open.push({next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat});
     }
   }
+  last_search_exhausted_ = true;
   return !goal;
 }
 
 std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Point2& goal) {
   const OccupancyMap& map = costmap_.map();
   const CellIndex start_cell = map.CellOf(start), goal_cell = map.CellOf(goal);
-  if (!costmap_.IsTraversable(goal_cell) && !CanEnter(goal_cell, start_cell)) return std::nullopt;
-  if (!map.IsKnown(goal_cell)) return std::nullopt;
+  if (!costmap_.IsTraversable(goal_cell)) return std::nullopt;
   if (!Search(start_cell, goal_cell)) return std::nullopt;
-  const CellBox& box = map.box();
+  return TracePath(goal_cell);
+}
+
+PlannedPath PathPlanner::TracePath(const CellIndex& goal) const {
+  const OccupancyMap& map = costmap_.map();
+  const CellBox& box = visited_generation_.box();
   PlannedPath path;
-  path.cost = cost_[box.Flat(goal_cell)] * map.resolution();
-  for (int flat = box.Flat(goal_cell); flat >= 0; flat = parent_[flat]) {
+  path.cost = cost_.at(goal) * map.resolution();
+  for (int flat = box.Flat(goal); flat >= 0; flat = parent_[flat]) {
     path.points.push_back(map.CenterOf(box.Unflat(flat)));
   }
   std::reverse(path.points.begin(), path.points.end());
   return path;
+}
+
+std::optional<PlannedPath> PathPlanner::PathFromLastSearch(const CellIndex& cell) const {
+  if (!last_search_exhausted_ || !std::isfinite(CostTo(cell))) return std::nullopt;
+  return TracePath(cell);
 }
 
 void PathPlanner::ComputeCostsFrom(const Point2& start) {

@@ -15,15 +15,15 @@
 namespace rendezvous {
 
 struct PathPlannerOptions {
-  // A robot standing in the lethal zone (next to a wall) may drive through
-  // lethal cells this close to its start to get out.
-  double escape_radius_m = 0.35;
   // Cost factor for driving through unseen gaps (Costmap::IsUnseenGap); 0
   // forbids it. Far from the robot, beams are further apart than a cell and
   // leave unseen cells between them; like ROS navfn's allow_unknown, planning
   // through them keeps frontiers seen through such space reachable, and the
   // path is re-checked as the robot sees more.
   double unknown_cost_factor = 2.0;
+  // Weighted A* (Pohl 1970): paths cost at most this factor more than the
+  // shortest, for far fewer expansions. 1 gives exact shortest paths.
+  double heuristic_weight = 1.0;
 };
 
 struct PlannedPath {
@@ -40,9 +40,21 @@ class PathPlanner {
   std::optional<PlannedPath> PlanPath(const Point2& start, const Point2& goal);
 
   // Runs Dijkstra from `start` over everything reachable; afterwards CostTo
-  // answers for any cell until the next search.
+  // and PathFromLastSearch answer for any cell until the next search.
   void ComputeCostsFrom(const Point2& start);
   double CostTo(const CellIndex& cell) const;
+
+  // Whether the last search visited every cell reachable from its start: a
+  // Dijkstra search, or an A* search that failed. A* with a consistent
+  // heuristic expands each cell at its optimal cost, so an exhausted search
+  // holds the shortest path to every reachable cell.
+  bool last_search_exhausted() const { return last_search_exhausted_; }
+  // Whether the last search reached any cell but its start. When not, the
+  // robot is boxed in (its own map puts walls too close around it): no goal
+  // is reachable, and that says nothing about the goals.
+  bool last_search_left_start() const { return last_search_left_start_; }
+  // The shortest path to `cell` from an exhausted last search, if reached.
+  std::optional<PlannedPath> PathFromLastSearch(const CellIndex& cell) const;
 
   // Cells expanded by the last search, for benchmarks.
   int last_expansion_count() const { return last_expansion_count_; }
@@ -50,8 +62,10 @@ class PathPlanner {
  private:
   // One search; with `goal` it stops there (A*), without it explores all (Dijkstra).
   bool Search(const CellIndex& start, const std::optional<CellIndex>& goal);
-  bool CanEnter(const CellIndex& cell, const CellIndex& start) const;
+  bool CanEnter(const CellIndex& cell) const;
   double CostFactor(const CellIndex& cell) const;
+  // Follows parents from `goal` (visited by the last search) to the start.
+  PlannedPath TracePath(const CellIndex& goal) const;
 
   const Costmap& costmap_;
   const PathPlannerOptions options_;
@@ -60,6 +74,8 @@ class PathPlanner {
   GrowableGrid<float> cost_;
   GrowableGrid<std::int32_t> parent_;
   int last_expansion_count_ = 0;
+  bool last_search_exhausted_ = false;
+  bool last_search_left_start_ = false;
 };
 
 }  // namespace rendezvous

@@ -71,11 +71,11 @@ int RunCommand(const RunCommandOptions& options) {
     WriteTrajectorySketch(map, outcome, png_path);
     png_note = ", " + png_path;
   }
-  std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%%, "
-              "%.2f s wall (%.0fx real time) -> %s%s\n",
+  std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%% "
+              "(%.1f%% of explorable), %.2f s wall (%.0fx real time) -> %s%s\n",
               config.method.c_str(), config.map.c_str(), config.robots,
               static_cast<unsigned long long>(config.seed), outcome.end_reason.c_str(), outcome.sim_time_s,
-              100.0 * outcome.coverage, outcome.wall_time_s, outcome.sim_time_s / outcome.wall_time_s,
+              100.0 * outcome.coverage, 100.0 * outcome.explorable_coverage, outcome.wall_time_s, outcome.sim_time_s / outcome.wall_time_s,
               result_path.c_str(), png_note.c_str());
   return 0;
 }

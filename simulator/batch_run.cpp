@@ -6,6 +6,7 @@
 #include <random>
 
 #include "simulator/coverage_tracker.h"
+#include "simulator/explorable_area.h"
 #include "simulator/lidar.h"
 #include "simulator/robot_motion.h"
 #include "simulator/start_poses.h"
@@ -37,7 +38,15 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   const std::vector<Pose2> starts = ChooseStartPoses(map, config.robots, config.starts,
                                                      config.robot.radius_m, start_rng, "config");
   const RobotMotion motion(map, config.robot);
-  CoverageTracker coverage(map);
+  ExplorableAreaOptions explorable_options;
+  explorable_options.robot_radius_m = config.robot.radius_m;
+  explorable_options.lidar = config.lidar;
+  std::vector<std::uint8_t> explorable;
+  {
+    ScopedTimer timer(timing, "explorable_area");
+    explorable = ExplorableCells(map, starts.front().position(), explorable_options);
+  }
+  CoverageTracker coverage(map, std::move(explorable));
   std::vector<SimulatedRobot> robots(config.robots);
   for (int id = 0; id < config.robots; ++id) {
     SimulatedRobot& robot = robots[id];
@@ -110,6 +119,8 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   outcome.coverage = coverage.coverage();
   outcome.known_free_area_m2 = coverage.known_free_area_m2();
   outcome.free_area_m2 = coverage.free_area_m2();
+  outcome.explorable_coverage = coverage.explorable_coverage();
+  outcome.explorable_area_m2 = coverage.explorable_area_m2();
   outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return outcome;
 }
@@ -143,6 +154,7 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
   json series = json::array();
   for (const auto& [time_s, value] : outcome.coverage_series) series.push_back({time_s, value});
   return {
+      {"description", config.description},
       {"method", config.method},
       {"robots", config.robots},
       {"seed", config.seed},
@@ -155,6 +167,8 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
       {"coverage", outcome.coverage},
       {"known_free_area_m2", outcome.known_free_area_m2},
       {"free_area_m2", outcome.free_area_m2},
+      {"explorable_coverage", outcome.explorable_coverage},
+      {"explorable_area_m2", outcome.explorable_area_m2},
       {"coverage_series_columns", {"time_s", "coverage"}},
       {"coverage_series", series},
       {"robot_results", robots},

@@ -37,6 +37,9 @@ struct RunOutcome {
   double coverage = 0.0;
   double known_free_area_m2 = 0.0;
   double free_area_m2 = 0.0;
+  // The same against the free area a robot could sense (ExplorableCells).
+  double explorable_coverage = 0.0;
+  double explorable_area_m2 = 0.0;
   std::vector<std::pair<double, double>> coverage_series;  // (time_s, coverage).
   std::vector<RobotOutcome> robots;
 };

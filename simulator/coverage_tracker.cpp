@@ -2,9 +2,15 @@
 
 namespace rendezvous {
 
-CoverageTracker::CoverageTracker(const GroundTruthMap& map)
-    : map_(map), known_(map.limits().CellCount(), 0) {
-  for (const TerrainCell cell : map.cells.cells()) free_cells_ += cell == TerrainCell::kFree;
+CoverageTracker::CoverageTracker(const GroundTruthMap& map, std::vector<std::uint8_t> explorable)
+    : map_(map), known_(map.limits().CellCount(), 0), explorable_(std::move(explorable)) {
+  const std::vector<TerrainCell>& cells = map.cells.cells();
+  if (explorable_.empty()) explorable_.assign(cells.size(), 1);
+  for (size_t flat = 0; flat < cells.size(); ++flat) {
+    if (cells[flat] != TerrainCell::kFree) continue;
+    ++free_cells_;
+    explorable_cells_ += explorable_[flat];
+  }
 }
 
 void CoverageTracker::Update(const OccupancyMap& robot_map, const Pose2& map_frame_in_world,
@@ -25,6 +31,7 @@ void CoverageTracker::Update(const OccupancyMap& robot_map, const Pose2& map_fra
         if (!robot_map.IsKnown(robot_map.CellOf(world_to_map * limits.CenterOf(cell)))) continue;
         known_[flat] = 1;
         ++known_free_cells_;
+        known_explorable_cells_ += explorable_[flat];
       }
     }
   }

@@ -14,7 +14,9 @@ namespace rendezvous {
 
 class CoverageTracker {
  public:
-  explicit CoverageTracker(const GroundTruthMap& map);
+  // `explorable` (per cell, see ExplorableCells) may be empty: then the
+  // explorable figures equal the plain ones.
+  CoverageTracker(const GroundTruthMap& map, std::vector<std::uint8_t> explorable);
 
   // Records what `robot_map` (whose frame is `map_frame_in_world`) newly knows,
   // given the class changes its last update returned.
@@ -24,12 +26,19 @@ class CoverageTracker {
   double coverage() const { return static_cast<double>(known_free_cells_) / free_cells_; }
   double known_free_area_m2() const { return known_free_cells_ * map_.limits().CellArea(); }
   double free_area_m2() const { return free_cells_ * map_.limits().CellArea(); }
+  double explorable_coverage() const {
+    return static_cast<double>(known_explorable_cells_) / explorable_cells_;
+  }
+  double explorable_area_m2() const { return explorable_cells_ * map_.limits().CellArea(); }
 
  private:
   const GroundTruthMap& map_;
   std::vector<std::uint8_t> known_;  // Per world cell.
+  std::vector<std::uint8_t> explorable_;
   long free_cells_ = 0;
   long known_free_cells_ = 0;
+  long explorable_cells_ = 0;
+  long known_explorable_cells_ = 0;
 };
 
 }  // namespace rendezvous

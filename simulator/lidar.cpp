@@ -3,36 +3,13 @@
 #include <cmath>
 #include <limits>
 
+#include "common/ray_traversal.h"
+
 namespace rendezvous {
 
 double CastRay(const GroundTruthMap& map, const Point2& origin, double angle, double max_range) {
-  const GridLimits& limits = map.limits();
-  const double direction_x = std::cos(angle), direction_y = std::sin(angle);
-  const Point2 start = (origin - limits.origin) / limits.resolution;  // In cell units.
-  int x = static_cast<int>(std::floor(start.x())), y = static_cast<int>(std::floor(start.y()));
-  const int step_x = direction_x > 0 ? 1 : -1, step_y = direction_y > 0 ? 1 : -1;
-  constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  const double delta_x = direction_x != 0 ? std::abs(1.0 / direction_x) : kInfinity;
-  const double delta_y = direction_y != 0 ? std::abs(1.0 / direction_y) : kInfinity;
-  double next_x = direction_x > 0 ? (x + 1 - start.x()) * delta_x
-                                  : direction_x < 0 ? (start.x() - x) * delta_x : kInfinity;
-  double next_y = direction_y > 0 ? (y + 1 - start.y()) * delta_y
-                                  : direction_y < 0 ? (start.y() - y) * delta_y : kInfinity;
-  const double max_cells = max_range / limits.resolution;
-  double travelled = 0.0;
-  while (travelled < max_cells) {
-    if (!map.IsFree(CellIndex{x, y})) return std::min(travelled * limits.resolution, max_range);
-    if (next_x < next_y) {
-      travelled = next_x;
-      next_x += delta_x;
-      x += step_x;
-    } else {
-      travelled = next_y;
-      next_y += delta_y;
-      y += step_y;
-    }
-  }
-  return max_range;
+  return TraverseRay(map.limits(), origin, angle, max_range,
+                     [&map](const CellIndex& cell) { return map.IsFree(cell); });
 }
 
 bool HasLineOfSight(const GroundTruthMap& map, const Point2& from, const Point2& to) {

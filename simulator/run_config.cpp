@@ -92,11 +92,12 @@ class OptionTable {
                         },
                         [&field] { return json(field); }});
   }
-  void Text(const std::string& key, std::string& field, std::vector<std::string> allowed) {
+  void Text(const std::string& key, std::string& field, std::vector<std::string> allowed,
+            bool may_be_empty = false) {
     options_.push_back({key,
-                        [&field, key, allowed](const json& value, const std::string& source) {
-                          if (!value.is_string() || value.get<std::string>().empty()) {
-                            Fail(source, key, value, "must be a non-empty string");
+                        [&field, key, allowed, may_be_empty](const json& value, const std::string& source) {
+                          if (!value.is_string() || (!may_be_empty && value.get<std::string>().empty())) {
+                            Fail(source, key, value, may_be_empty ? "must be a string" : "must be a non-empty string");
                           }
                           const std::string text = value.get<std::string>();
                           if (!allowed.empty() &&
@@ -111,6 +112,7 @@ class OptionTable {
   }
 
   void Build(RunConfig& c) {
+    Text("description", c.description, {}, /*may_be_empty=*/true);
     Text("map", c.map, {});
     Integer("robots", c.robots, 1, 64);
     Text("method", c.method, {"fbe"});

@@ -32,6 +32,7 @@ struct StartOptions {
 };
 
 struct RunConfig {
+  std::string description;   // Free text, copied into result.json.
   std::string map = "ring";  // A shipped map's name or a path to a ROS map YAML.
   int robots = 1;
   std::string method = "fbe";

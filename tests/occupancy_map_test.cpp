@@ -39,9 +39,9 @@ TEST_CASE("occupancy map: repeated misses turn an occupied cell free and report 
   OccupancyMap map(OccupancyMapOptions{});
   map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));
   REQUIRE(map.ClassOf({20, 0}) == CellClass::kOccupied);
-  // Beams passing through the cell: 0.85 - 3 * 0.4 < 0 after the third miss.
+  // Beams passing through the cell: 0.85 - 5 * 0.2 < 0 after the fifth miss.
   int flips = 0;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 5; ++i) {
     for (const CellClassChange& change : map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 2.0f))) {
       if (change.cell == CellIndex{20, 0}) {
         CHECK(change.before == CellClass::kOccupied);

@@ -84,17 +84,20 @@ TEST_CASE("path planner: an unreachable goal gives no path") {
   CHECK_FALSE(known.planner.PlanPath({1.0, 1.25}, {20.0, 20.0}));  // Unknown space.
 }
 
-TEST_CASE("path planner: a door narrower than the robot's lethal zone blocks, a wider one passes") {
-  // 0.25 m door: the lethal zone (0.155 m each side) closes it.
-  const GroundTruthMap narrow = testing::WorldFromText({"####################",
-                                                        "#........#.........#",
-                                                        "#........#.........#",
-                                                        "#..................#",
-                                                        "#........#.........#",
-                                                        "####################"},
-                                                       0.25);
-  KnownWorld narrow_known(narrow, {{1.0, 0.75}, {3.5, 0.75}});
-  CHECK_FALSE(narrow_known.planner.PlanPath({1.0, 0.75}, {3.5, 0.75}));
+TEST_CASE("path planner: a door narrower than the robot blocks, a wider one passes through its middle") {
+  // A 0.2 m door (the robot is 0.21 m across): the inscribed zone closes it.
+  const GroundTruthMap narrow = testing::WorldFromText({"##############################",
+                                                        "#.............#..............#",
+                                                        "#.............#..............#",
+                                                        "#.............#..............#",
+                                                        "#............................#",
+                                                        "#............................#",
+                                                        "#.............#..............#",
+                                                        "#.............#..............#",
+                                                        "##############################"},
+                                                       0.1);
+  KnownWorld narrow_known(narrow, {{0.7, 0.45}, {2.2, 0.45}});
+  CHECK_FALSE(narrow_known.planner.PlanPath({0.7, 0.45}, {2.2, 0.45}));
   // 0.75 m door: passes, and the path keeps to its middle.
   const GroundTruthMap wide = testing::WorldFromText({"####################",
                                                       "#........#.........#",

@@ -1,0 +1,55 @@
+#include "simulator/explorable_area.h"
+
+#include <cmath>
+#include <deque>
+
+#include "common/ray_traversal.h"
+#include "simulator/robot_motion.h"
+
+namespace rendezvous {
+
+std::vector<std::uint8_t> ExplorableCells(const GroundTruthMap& map, const Point2& start,
+                                          const ExplorableAreaOptions& options) {
+  const GridLimits& limits = map.limits();
+  const DiscFootprint robot(map, options.robot_radius_m);
+  std::vector<std::uint8_t> reachable(limits.CellCount(), 0);
+  std::vector<std::uint8_t> explorable(limits.CellCount(), 0);
+  const CellIndex start_cell = limits.CellOf(start);
+  if (!limits.Contains(start_cell)) return explorable;
+
+  // Cells the robot's centre can reach, 8-connected.
+  std::deque<CellIndex> queue{start_cell};
+  reachable[limits.Flat(start_cell)] = 1;
+  std::vector<CellIndex> samples{start_cell};
+  const int spacing = std::max(1, static_cast<int>(std::lround(options.sample_spacing_m / limits.resolution)));
+  while (!queue.empty()) {
+    const CellIndex cell = queue.front();
+    queue.pop_front();
+    if (cell.x % spacing == 0 && cell.y % spacing == 0) samples.push_back(cell);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex next{cell.x + dx, cell.y + dy};
+        if (!limits.Contains(next) || reachable[limits.Flat(next)]) continue;
+        if (!map.IsFree(next) || !robot.FitsAt(limits.CenterOf(next))) continue;
+        reachable[limits.Flat(next)] = 1;
+        queue.push_back(next);
+      }
+    }
+  }
+
+  // Every free cell a beam from a sample crosses before it is blocked.
+  const double step = 2.0 * M_PI / options.lidar.beam_count;
+  for (const CellIndex& sample : samples) {
+    const Point2 origin = limits.CenterOf(sample);
+    for (int beam = 0; beam < options.lidar.beam_count; ++beam) {
+      TraverseRay(limits, origin, beam * step, options.lidar.range_m, [&](const CellIndex& cell) {
+        if (!map.IsFree(cell)) return false;
+        explorable[limits.Flat(cell)] = 1;
+        return true;
+      });
+    }
+  }
+  return explorable;
+}
+
+}  // namespace rendezvous
