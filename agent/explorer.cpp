@@ -65,7 +65,9 @@ std::optional<CellIndex> Explorer::SnapGoal(const Point2& centroid, const std::v
       best = cell;
     }
   }
-  if (best && best_squared <= static_cast<long>(snap_cells) * snap_cells) return best;
+  // A cell on the frontier itself: driving there reveals what lies beyond
+  // even when the centroid of a long, bent frontier lies far from it.
+  if (best) return best;
   for (int dy = -snap_cells; dy <= snap_cells; ++dy) {
     for (int dx = -snap_cells; dx <= snap_cells; ++dx) {
       const CellIndex cell{centroid_cell.x + dx, centroid_cell.y + dy};

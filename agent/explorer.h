@@ -103,8 +103,8 @@ class Explorer {
   };
   // `retry_all` ignores temporary blacklisting (used when nothing else is left).
   std::vector<Scored> ScoreCandidates(const Pose2& pose, double time_s, bool retry_all);
-  // The cell nearest the centroid, among the frontier's own cells or else
-  // within the snap radius, that `accept` approves.
+  // The cell nearest the centroid that `accept` approves: one of the
+  // frontier's own cells, or else a free cell within the snap radius.
   template <typename Accept>
   std::optional<CellIndex> SnapGoal(const Point2& centroid, const std::vector<CellIndex>& cells,
                                     const Accept& accept) const;

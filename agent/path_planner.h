@@ -23,7 +23,7 @@ struct PathPlannerOptions {
   double unknown_cost_factor = 2.0;
   // Weighted A* (Pohl 1970): paths cost at most this factor more than the
   // shortest, for far fewer expansions. 1 gives exact shortest paths.
-  double heuristic_weight = 1.0;
+  double heuristic_weight = 1.5;
 };
 
 struct PlannedPath {

@@ -15,7 +15,7 @@ namespace rendezvous {
 
 struct ExplorableAreaOptions {
   double robot_radius_m = 0.105;
-  double sample_spacing_m = 0.5;  // Lattice of reachable positions the lidar is cast from.
+  double sample_spacing_m = 1.0;  // Lattice of reachable positions the lidar is cast from.
   LidarOptions lidar;
 };
 

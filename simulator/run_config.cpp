@@ -118,7 +118,7 @@ class OptionTable {
     Text("method", c.method, {"fbe"});
     options_.push_back({"seed",
                         [&c](const json& value, const std::string& source) {
-                          if (!value.is_number_unsigned()) {
+                          if (!value.is_number_integer() || (!value.is_number_unsigned() && value.get<long long>() < 0)) {
                             Fail(source, "seed", value, "must be a non-negative integer");
                           }
                           c.seed = value.get<std::uint64_t>();

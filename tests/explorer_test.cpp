@@ -1,0 +1,125 @@
+#include <doctest/doctest.h>
+
+#include "agent/exploration_strategy.h"
+#include "common/input_error.h"
+#include "simulator/batch_run.h"
+#include "tests/test_worlds.h"
+
+namespace rendezvous {
+namespace {
+
+// Two 4 x 3 m rooms side by side joined by a 1 m door, and a 2 m wide
+// corridor below the left room reached through another door; walls 0.25 m.
+GroundTruthMap SmallBuilding() {
+  return testing::WorldFromText({
+                                 "###################################",
+                                 "#................#................#",
+                                 "#................#................#",
+                                 "#................#................#",
+                                 "#................#................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#................#................#",
+                                 "#................#................#",
+                                 "#................#................#",
+                                 "#................#................#",
+                                 "####....###########################",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "#.................................#",
+                                 "###################################"},
+                                0.25);
+}
+
+RunConfig OneRobot(std::uint64_t seed) {
+  RunConfig config = ParseRunConfig({{"robots", 1}, {"seed", seed}, {"time_limit_s", 1200}}, "test");
+  config.starts.min_separation_m = 0.0;
+  return config;
+}
+
+TEST_CASE("exploration strategy: FBE utility is alpha * length - (1 - alpha) * distance") {
+  const FrontierUtilityStrategy strategy(0.25);
+  FrontierCandidate long_far, short_near;
+  long_far.length_m = 8.0;
+  long_far.distance_m = 4.0;
+  short_near.length_m = 2.0;
+  short_near.distance_m = 1.0;
+  CHECK(strategy.Utility(long_far) == doctest::Approx(0.25 * 8.0 - 0.75 * 4.0));
+  CHECK(strategy.Utility(short_near) == doctest::Approx(0.25 * 2.0 - 0.75 * 1.0));
+  CHECK(strategy.Utility(short_near) > strategy.Utility(long_far));  // Distance dominates at alpha = 1/4.
+  CHECK(MakeExplorationStrategy("fbe", 0.25) != nullptr);
+  CHECK(MakeExplorationStrategy("nonsense", 0.25) == nullptr);
+}
+
+TEST_CASE("explorer: one robot explores a small building to >= 95% coverage and finishes") {
+  const GroundTruthMap world = SmallBuilding();
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    CAPTURE(seed);
+    const RunOutcome outcome = RunBatch(OneRobot(seed), world);
+    CHECK(outcome.end_reason == "exploration_complete");
+    CHECK(outcome.coverage >= 0.95);
+    CHECK(outcome.sim_time_s < 600.0);
+    REQUIRE(outcome.robots.size() == 1u);
+    CHECK(outcome.robots[0].finished_exploring);
+    CHECK(outcome.robots[0].distance_m > 1.0);
+    // Coverage never decreases over time.
+    for (size_t i = 1; i < outcome.coverage_series.size(); ++i) {
+      CHECK(outcome.coverage_series[i].second >= outcome.coverage_series[i - 1].second);
+    }
+  }
+}
+
+TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up and the run still ends") {
+  // The right room is visible through a 0.1 m slit only.
+  const GroundTruthMap world = testing::WorldFromText({"####################################",
+                                                       "#................#.................#",
+                                                       "#................#.................#",
+                                                       "#................#.................#",
+                                                       "#..................................#",
+                                                       "#................#.................#",
+                                                       "#................#.................#",
+                                                       "#................#.................#",
+                                                       "####################################"},
+                                                      0.1);
+  RunConfig config = OneRobot(1);
+  config.starts.poses = {{0.8, 0.45, 0.0}};
+  config.exploration.min_frontier_length_m = 0.5;
+  const RunOutcome outcome = RunBatch(config, world);
+  CHECK(outcome.end_reason == "exploration_complete");
+  const ExplorerStats& stats = outcome.robots[0].stats;
+  CHECK(stats.goals_blacklisted_unreachable + stats.goals_blacklisted_no_progress > 0);
+  for (const TrajectorySample& sample : outcome.robots[0].trajectory) CHECK(sample.pose.x < 1.75);
+}
+
+TEST_CASE("batch run: the same seed gives the identical result, another seed another start") {
+  const GroundTruthMap world = SmallBuilding();
+  const auto without_wall_time = [](nlohmann::json result) {
+    result.erase("wall_time_s");
+    result.erase("real_time_factor");
+    return result;
+  };
+  const RunConfig config = OneRobot(7);
+  const nlohmann::json first = without_wall_time(ResultJson(config, "inline", RunBatch(config, world)));
+  const nlohmann::json second = without_wall_time(ResultJson(config, "inline", RunBatch(config, world)));
+  CHECK(first == second);
+  const nlohmann::json other = without_wall_time(ResultJson(OneRobot(8), "inline", RunBatch(OneRobot(8), world)));
+  CHECK(other["robot_results"][0]["start_pose"] != first["robot_results"][0]["start_pose"]);
+}
+
+TEST_CASE("batch run: robots that cannot be placed are an input error naming the key") {
+  const GroundTruthMap world = SmallBuilding();
+  RunConfig config = OneRobot(1);
+  config.robots = 6;
+  config.starts.min_separation_m = 20.0;
+  CHECK_THROWS_WITH_AS(RunBatch(config, world), doctest::Contains("key 'robots'"), InputError);
+}
+
+}  // namespace
+}  // namespace rendezvous
