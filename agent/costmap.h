@@ -20,9 +20,9 @@ struct CostmapOptions {
   double robot_radius_m = 0.105;
   double inscribed_padding_m = 0.02;  // Added to the radius for the forbidden zone.
   double safety_margin_m = 0.1;       // Added to the radius for the costly zone.
-  double margin_cost_factor = 20.0;   // Cost multiplier inside the margin.
+  double margin_cost_factor = 10.0;   // Cost multiplier inside the margin.
   double caution_radius_m = 0.35;     // Cells this close to a wall cost extra...
-  double caution_cost_factor = 4.0;   // ...this multiplier.
+  double caution_cost_factor = 2.0;   // ...this multiplier.
 };
 
 class Costmap {

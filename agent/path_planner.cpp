@@ -26,7 +26,12 @@ float Octile(const CellIndex& a, const CellIndex& b) {
 }  // namespace
 
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
-    : costmap_(costmap), options_(options), visited_generation_(0), cost_(kInfinity), parent_(-1) {}
+    : costmap_(costmap),
+      options_(options),
+      visited_generation_(0),
+      closed_generation_(0),
+      cost_(kInfinity),
+      parent_(-1) {}
 
 bool PathPlanner::CanEnter(const CellIndex& cell) const {
   return costmap_.IsTraversable(cell) || (options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell));
@@ -39,6 +44,7 @@ double PathPlanner::CostFactor(const CellIndex& cell) const {
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal) {
   const CellBox& box = costmap_.map().box();
   visited_generation_.Reshape(box);
+  closed_generation_.Reshape(box);
   cost_.Reshape(box);
   parent_.Reshape(box);
   ++generation_;
@@ -63,7 +69,10 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     const CellIndex cell = box.Unflat(entry.flat);
     const float cell_cost = cost_[entry.flat];
     const float heuristic = goal ? weight * Octile(cell, *goal) : 0.0f;
-    if (entry.priority > cell_cost + heuristic + 1e-4f) continue;  // Stale entry.
+    // Each cell is expanded once (weighted A* without re-opening, which keeps
+    // the suboptimality bound; with weight 1 the first expansion is optimal).
+    if (closed_generation_[entry.flat] == generation_ || entry.priority > cell_cost + heuristic + 1e-4f) continue;
+    closed_generation_[entry.flat] = generation_;
     ++last_expansion_count_;
     if (entry.flat != start_flat) last_search_left_start_ = true;
     if (entry.flat == goal_flat) return true;
@@ -78,6 +87,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       const float next_cost =
           cell_cost + step_length * static_cast<float>(CostFactor(next));
       const int next_flat = box.Flat(next);
+      if (closed_generation_[next_flat] == generation_) continue;
       if (visited_generation_[next_flat] == generation_ && cost_[next_flat] <= next_cost) continue;
       visited_generation_[next_flat] = generation_;
       cost_[next_flat] = next_cost;

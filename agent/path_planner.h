@@ -45,9 +45,9 @@ class PathPlanner {
   double CostTo(const CellIndex& cell) const;
 
   // Whether the last search visited every cell reachable from its start: a
-  // Dijkstra search, or an A* search that failed. A* with a consistent
-  // heuristic expands each cell at its optimal cost, so an exhausted search
-  // holds the shortest path to every reachable cell.
+  // Dijkstra search, or an A* search that failed. An exhausted search holds a
+  // path to every reachable cell: the shortest with heuristic_weight 1
+  // (consistent heuristic), within that weight of the shortest otherwise.
   bool last_search_exhausted() const { return last_search_exhausted_; }
   // Whether the last search reached any cell but its start. When not, the
   // robot is boxed in (its own map puts walls too close around it): no goal
@@ -70,7 +70,8 @@ class PathPlanner {
   const Costmap& costmap_;
   const PathPlannerOptions options_;
   std::uint32_t generation_ = 0;
-  GrowableGrid<std::uint32_t> visited_generation_;
+  GrowableGrid<std::uint32_t> visited_generation_;  // Has a tentative cost this search.
+  GrowableGrid<std::uint32_t> closed_generation_;   // Expanded this search.
   GrowableGrid<float> cost_;
   GrowableGrid<std::int32_t> parent_;
   int last_expansion_count_ = 0;

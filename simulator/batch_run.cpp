@@ -36,7 +36,7 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   std::mt19937_64 noise_rng(config.seed ^ 0x9e3779b97f4a7c15ULL);
 
   const std::vector<Pose2> starts = ChooseStartPoses(map, config.robots, config.starts,
-                                                     config.robot.radius_m, start_rng, "config");
+                                                     config.robot.radius_m, start_rng, config.source);
   const RobotMotion motion(map, config.robot);
   ExplorableAreaOptions explorable_options;
   explorable_options.robot_radius_m = config.robot.radius_m;

@@ -23,11 +23,11 @@ class CoverageTracker {
   void Update(const OccupancyMap& robot_map, const Pose2& map_frame_in_world,
               const std::vector<CellClassChange>& changes);
 
-  double coverage() const { return static_cast<double>(known_free_cells_) / free_cells_; }
+  double coverage() const { return free_cells_ > 0 ? static_cast<double>(known_free_cells_) / free_cells_ : 0.0; }
   double known_free_area_m2() const { return known_free_cells_ * map_.limits().CellArea(); }
   double free_area_m2() const { return free_cells_ * map_.limits().CellArea(); }
   double explorable_coverage() const {
-    return static_cast<double>(known_explorable_cells_) / explorable_cells_;
+    return explorable_cells_ > 0 ? static_cast<double>(known_explorable_cells_) / explorable_cells_ : 0.0;
   }
   double explorable_area_m2() const { return explorable_cells_ * map_.limits().CellArea(); }
 

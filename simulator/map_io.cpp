@@ -459,6 +459,15 @@ void CopyPixels(const cv::Mat& mat, int color_channels, std::uint32_t maxval, De
 // BGRA.
 DecodedImage DecodeWithOpenCv(const std::string& file, const std::string& bytes) {
   if (bytes.size() > static_cast<std::size_t>(INT_MAX)) Fail(file, "image file is too large");
+  // libpng reports a truncated file on stderr before OpenCV gives up; a PNG
+  // must end with its IEND chunk, so check that first and keep one line.
+  static const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
+  static const std::string kPngEnd("IEND\xae\x42\x60\x82", 8);
+  if (bytes.compare(0, kPngSignature.size(), kPngSignature) == 0 &&
+      (bytes.size() < kPngSignature.size() + kPngEnd.size() ||
+       bytes.compare(bytes.size() - kPngEnd.size(), kPngEnd.size(), kPngEnd) != 0)) {
+    Fail(file, "truncated PNG (no IEND chunk at the end)");
+  }
   cv::Mat mat;
   try {
     mat = cv::imdecode(cv::_InputArray(reinterpret_cast<const uchar*>(bytes.data()),

@@ -261,6 +261,7 @@ RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>&
   const json json_config = json::parse(file, nullptr, /*allow_exceptions=*/false);
   if (json_config.is_discarded()) throw InputError(path + ": not valid JSON");
   RunConfig config = ParseRunConfig(json_config, path, overrides);
+  config.source = path;
   config.base_directory = std::filesystem::path(path).parent_path().string();
   if (config.base_directory.empty()) config.base_directory = ".";
   return config;

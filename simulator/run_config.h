@@ -45,7 +45,9 @@ struct RunConfig {
   StartOptions starts;
   ExplorerOptions exploration;
 
-  // The directory `map` is resolved against when it is a relative path.
+  // Where the config came from (named in errors found later, e.g. when
+  // placing robots) and the directory `map` is resolved against.
+  std::string source = "config";
   std::string base_directory = ".";
 };
 

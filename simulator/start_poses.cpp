@@ -59,8 +59,9 @@ std::vector<Pose2> ChooseStartPoses(const GroundTruthMap& map, int robot_count,
       std::max_element(component_sizes.begin(), component_sizes.end()) - component_sizes.begin());
   std::vector<int> candidates;
   for (int flat = 0; flat < static_cast<int>(labels.size()); ++flat) {
-    if (labels[flat] == largest) candidates.push_back(flat);
+    if (component_count > 0 && labels[flat] == largest) candidates.push_back(flat);
   }
+  if (candidates.empty()) throw InputError(source + ": map '" + map.name + "' has no free cells to start in");
   const DiscFootprint clearance(map, std::max(options.min_clearance_m, robot_radius_m));
   constexpr int kRestarts = 50, kTriesPerRobot = 2000;
   for (int restart = 0; restart < kRestarts; ++restart) {

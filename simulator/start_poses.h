@@ -1,6 +1,7 @@
 // Where the robots start: random poses in the largest free component of the
 // building, clear of walls, apart and out of each other's sight (so that no
-// pair can talk at t = 0), or explicit poses checked the same way.
+// pair can talk at t = 0), or explicit poses, checked only to be free for the
+// robot and connected (a user may place robots in sight on purpose).
 #pragma once
 
 #include <random>

@@ -521,7 +521,7 @@ TEST_CASE("map io: garbled and truncated images are reported with the image file
   CheckImageFails("", {"empty image file"});
   CheckImageFails("GARBAGE, not an image at all", {"unrecognised image format"});
   CheckImageFails(std::string("\x89PNG\r\n\x1a\n", 8) + "truncated",
-                  {"unrecognised image format or corrupt image data"});
+                  {"truncated PNG (no IEND chunk at the end)"});
   CheckImageFails("P5\n4 4\n255\nabc", {"truncated P5 data (expected 16 bytes, got 3)"});
   CheckImageFails("P5\n4 4\n255", {"truncated P5 data (expected 16 bytes, got 0)"});
   CheckImageFails("P5\n4 4\n65535\n" + std::string(20, '\xff'),

@@ -1,0 +1,514 @@
+// End-to-end tests of the `rendezvous` executable: bad configs, maps and
+// starts exit 2 with one diagnostic line and leave no output behind; help,
+// map commands and a tiny run work; runs are deterministic for a seed.
+#include <doctest/doctest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#ifndef RENDEZVOUS_BINARY
+#error "RENDEZVOUS_BINARY must name the built rendezvous executable"
+#endif
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A fresh directory under /tmp, removed with everything in it at scope exit.
+class TempDir {
+ public:
+  TempDir() {
+    char pattern[] = "/tmp/cli_test.XXXXXX";
+    const char* made = mkdtemp(pattern);
+    REQUIRE(made != nullptr);
+    path_ = made;
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+  std::string Write(const std::string& name, const std::string& contents) const {
+    const std::string path = File(name);
+    std::ofstream(path, std::ios::binary) << contents;
+    return path;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> Entries(const std::string& directory) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(directory)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string ShellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+struct CliResult {
+  int exit_code = -1;  // -1 when the process did not exit normally.
+  std::string out;
+  std::string err;
+};
+
+// Runs the rendezvous binary with `args` through /bin/sh, capturing both streams.
+CliResult RunCli(const std::vector<std::string>& args) {
+  char err_pattern[] = "/tmp/cli_test_stderr.XXXXXX";
+  const int err_fd = mkstemp(err_pattern);
+  REQUIRE(err_fd >= 0);
+  close(err_fd);
+  std::string command = ShellQuote(RENDEZVOUS_BINARY);
+  for (const std::string& arg : args) command += " " + ShellQuote(arg);
+  command += " 2>" + ShellQuote(err_pattern) + " </dev/null";
+  CliResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  size_t count = 0;
+  while ((count = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, count);
+  const int status = pclose(pipe);
+  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  result.err = ReadFile(err_pattern);
+  unlink(err_pattern);
+  return result;
+}
+
+bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Exit code 2 and exactly one stderr line, "rendezvous: error: ...", that
+// contains every one of `parts`.
+void CheckInputError(const CliResult& result, const std::vector<std::string>& parts) {
+  INFO("stderr: " << result.err);
+  INFO("stdout: " << result.out);
+  CHECK(result.exit_code == 2);
+  CHECK(result.err.rfind("rendezvous: error: ", 0) == 0);
+  CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
+  CHECK((!result.err.empty() && result.err.back() == '\n'));
+  for (const std::string& part : parts) {
+    CAPTURE(part);
+    CHECK(Contains(result.err, part));
+  }
+}
+
+// ROS map files for inline worlds: '#' wall, '.' free, anything else
+// unknown; 0.5 m per character at 0.05 m per cell.
+std::string PgmFromText(const std::vector<std::string>& rows) {
+  constexpr int kPerChar = 10;
+  const int width = static_cast<int>(rows.front().size()) * kPerChar;
+  const int height = static_cast<int>(rows.size()) * kPerChar;
+  std::string pgm = "P5\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n";
+  for (const std::string& row : rows) {
+    for (int repeat = 0; repeat < kPerChar; ++repeat) {
+      for (const char symbol : row) {
+        const char shade = symbol == '#' ? 0 : symbol == '.' ? static_cast<char>(254) : static_cast<char>(205);
+        pgm.append(kPerChar, shade);
+      }
+    }
+  }
+  return pgm;
+}
+
+std::string MapYaml(const std::string& image, const std::string& resolution = "0.05") {
+  return "image: " + image + "\nresolution: " + resolution +
+         "\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+}
+
+// Two 3 x 3 m rooms joined by a 1 m door (free area 18.5 m^2); walls 0.5 m.
+const std::vector<std::string> kTwoRooms = {"###############",  //
+                                            "#......#......#",  //
+                                            "#......#......#",  //
+                                            "#.............#",  //
+                                            "#.............#",  //
+                                            "#......#......#",  //
+                                            "#......#......#",  //
+                                            "###############"};
+constexpr double kTwoRoomsFreeArea = 18.5;
+
+// One 3 x 3 m room.
+const std::vector<std::string> kRoom = {"########", "#......#", "#......#", "#......#",
+                                        "#......#", "#......#", "#......#", "########"};
+
+// Writes `rows` as <stem>.pgm and <stem>.yaml into `dir`; returns the YAML path.
+std::string WriteMap(const TempDir& dir, const std::string& stem, const std::vector<std::string>& rows) {
+  dir.Write(stem + ".pgm", PgmFromText(rows));
+  return dir.Write(stem + ".yaml", MapYaml(stem + ".pgm"));
+}
+
+// Runs `rendezvous run` on `config_text` written to dir/config.json, with
+// dir/out as --out; checks that the run fails and leaves no output directory.
+CliResult RunExpectingNoOutput(const TempDir& dir, const std::string& config_text,
+                               const std::vector<std::string>& extra_args = {}) {
+  const std::string config = dir.Write("config.json", config_text);
+  const std::string out = dir.File("out");
+  std::vector<std::string> args = {"run", "--config", config, "--out", out, "--quiet"};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  const CliResult result = RunCli(args);
+  CHECK_FALSE(fs::exists(out));
+  return result;
+}
+
+// --- Config errors ---------------------------------------------------------
+
+TEST_CASE("cli: a config with an unknown key exits 2 with one line naming the file and key") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "ring", "robts": 2})");
+  CheckInputError(result, {dir.File("config.json"), "unknown key 'robts'"});
+}
+
+TEST_CASE("cli: a config with an out-of-range value exits 2 with one line naming the file, key and value") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "ring", "robots": 0})");
+  CheckInputError(result, {dir.File("config.json"), "key 'robots'", "value 0"});
+}
+
+TEST_CASE("cli: a config value of the wrong type exits 2 with one line naming the file, key and value") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "ring", "time_limit_s": "long"})");
+  CheckInputError(result, {dir.File("config.json"), "key 'time_limit_s'", "\"long\"", "must be a number"});
+}
+
+TEST_CASE("cli: a config that is not valid JSON exits 2 with one line naming the file") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, "{\"map\": \"ring\", \"robots\": \n");
+  CheckInputError(result, {dir.File("config.json"), "not valid JSON"});
+}
+
+TEST_CASE("cli: a missing config file exits 2 with one line naming the file") {
+  TempDir dir;
+  const std::string config = dir.File("absent.json");
+  const CliResult result = RunCli({"run", "--config", config, "--out", dir.File("out"), "--quiet"});
+  CheckInputError(result, {config, "cannot open config file"});
+  CHECK_FALSE(fs::exists(dir.File("out")));
+}
+
+TEST_CASE("cli: --set with an out-of-range value exits 2 with one line naming the key and value") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "ring"})", {"--set", "lidar.range_m=-1"});
+  CheckInputError(result, {"--set lidar.range_m=-1", "key 'lidar.range_m'", "value -1"});
+}
+
+TEST_CASE("cli: --set without '=' exits 2 with one line naming the assignment") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "ring"})", {"--set", "lidar.range_m"});
+  CheckInputError(result, {"--set lidar.range_m", "expected key=value"});
+}
+
+// --- Map errors ------------------------------------------------------------
+
+// A config in `dir` whose map is dir/<yaml_name> (relative to the config).
+std::string ConfigWithMap(const std::string& yaml_name) {
+  return R"({"map": ")" + yaml_name + R"(", "robots": 1, "time_limit_s": 60})";
+}
+
+TEST_CASE("cli: a config naming a missing map YAML exits 2 with one line naming the YAML file") {
+  TempDir dir;
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("absent.yaml"));
+  CheckInputError(result, {dir.File("absent.yaml"), "file not found"});
+}
+
+TEST_CASE("cli: a garbled map YAML exits 2 with one line naming the YAML file") {
+  TempDir dir;
+  dir.Write("map.yaml", "image: [unclosed\nresolution: {\n");
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("map.yaml"), "not valid YAML"});
+}
+
+TEST_CASE("cli: a map with zero resolution exits 2 with one line naming the file, key and value") {
+  TempDir dir;
+  dir.Write("room.pgm", PgmFromText(kRoom));
+  dir.Write("map.yaml", MapYaml("room.pgm", "0"));
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("map.yaml"), "key 'resolution'", "value 0 "});
+}
+
+TEST_CASE("cli: a map with negative resolution exits 2 with one line naming the file, key and value") {
+  TempDir dir;
+  dir.Write("room.pgm", PgmFromText(kRoom));
+  dir.Write("map.yaml", MapYaml("room.pgm", "-0.05"));
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("map.yaml"), "key 'resolution'", "value -0.05"});
+}
+
+TEST_CASE("cli: a map whose image file is missing exits 2 with one line naming the YAML, key and image") {
+  TempDir dir;
+  dir.Write("map.yaml", MapYaml("absent.pgm"));
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("map.yaml"), "key 'image'", "absent.pgm", "not found"});
+}
+
+TEST_CASE("cli: a map whose image is not an image exits 2 with one line naming the image file") {
+  TempDir dir;
+  dir.Write("garbage.png", "this is not an image\n");
+  dir.Write("map.yaml", MapYaml("garbage.png"));
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("garbage.png")});
+}
+
+TEST_CASE("cli: a map whose PGM image is truncated exits 2 with one line naming the image file") {
+  TempDir dir;
+  dir.Write("truncated.pgm", PgmFromText(kRoom).substr(0, 200));
+  dir.Write("map.yaml", MapYaml("truncated.pgm"));
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("truncated.pgm"), "truncated"});
+}
+
+TEST_CASE("cli: a map whose PNG image is truncated exits 2 with only the one diagnostic line on stderr") {
+  TempDir dir;
+  const char kTruncatedPng[] = "\x89PNG\r\n\x1a\n\0\0\0\rIHDRgarbage";
+  dir.Write("truncated.png", std::string(kTruncatedPng, sizeof kTruncatedPng - 1));
+  dir.Write("map.yaml", MapYaml("truncated.png"));
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("map.yaml"));
+  CheckInputError(result, {dir.File("truncated.png")});
+}
+
+TEST_CASE("cli: a map without free cells exits 2 with one line naming the YAML file") {
+  TempDir dir;
+  WriteMap(dir, "solid", {"####", "####", "####"});
+  const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("solid.yaml"));
+  CheckInputError(result, {dir.File("solid.yaml"), "no free cells"});
+}
+
+// --- Start errors ----------------------------------------------------------
+
+TEST_CASE("cli: an explicit start inside a wall exits 2 with one line naming the key and pose") {
+  TempDir dir;
+  WriteMap(dir, "room", kRoom);
+  const CliResult result = RunExpectingNoOutput(
+      dir, R"({"map": "room.yaml", "robots": 1, "starts": {"poses": [[0.1, 0.1, 0]]}})");
+  CheckInputError(result, {"key 'starts.poses[0]'", "[0.1, 0.1, 0]", "not free space"});
+}
+
+TEST_CASE("cli: too many robots for a tiny map exits 2 with one line naming 'robots' and the map") {
+  TempDir dir;
+  WriteMap(dir, "room", kRoom);
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "room.yaml", "robots": 10})");
+  CheckInputError(result, {"key 'robots'", "value 10", "cannot place", "'room'"});
+}
+
+TEST_CASE("cli: a failed placement leaves an existing --out directory empty") {
+  TempDir dir;
+  WriteMap(dir, "room", kRoom);
+  const std::string config = dir.Write("config.json", R"({"map": "room.yaml", "robots": 10})");
+  const std::string out = dir.File("out");
+  fs::create_directory(out);
+  const CliResult result = RunCli({"run", "--config", config, "--out", out, "--quiet"});
+  CheckInputError(result, {"cannot place"});
+  REQUIRE(fs::is_directory(out));
+  CHECK(Entries(out).empty());
+}
+
+TEST_CASE("cli: start placement errors name the config file") {
+  TempDir dir;
+  WriteMap(dir, "room", kRoom);
+  const CliResult result = RunExpectingNoOutput(dir, R"({"map": "room.yaml", "robots": 10})");
+  CheckInputError(result, {dir.File("config.json"), "key 'robots'"});
+}
+
+// --- Command line ----------------------------------------------------------
+
+TEST_CASE("cli: an unknown subcommand exits 2") {
+  const CliResult result = RunCli({"frobnicate"});
+  CHECK(result.exit_code == 2);
+  CHECK_FALSE(result.err.empty());
+}
+
+TEST_CASE("cli: no subcommand exits 2") {
+  const CliResult result = RunCli({});
+  CHECK(result.exit_code == 2);
+  CHECK_FALSE(result.err.empty());
+}
+
+TEST_CASE("cli: a missing required option exits 2 naming the option and creates nothing") {
+  TempDir dir;
+  const std::string config = dir.Write("config.json", R"({"map": "ring"})");
+  CliResult result = RunCli({"run", "--config", config});
+  CHECK(result.exit_code == 2);
+  CHECK(Contains(result.err, "--out"));
+  result = RunCli({"run", "--out", dir.File("out")});
+  CHECK(result.exit_code == 2);
+  CHECK(Contains(result.err, "--config"));
+  CHECK_FALSE(fs::exists(dir.File("out")));
+  result = RunCli({"map", "generate", "--kind", "ring"});
+  CHECK(result.exit_code == 2);
+  CHECK(Contains(result.err, "--out"));
+  result = RunCli({"map", "describe"});
+  CHECK(result.exit_code == 2);
+}
+
+TEST_CASE("cli: --help exits 0 and prints the usage of run, map generate, map describe and bench") {
+  struct HelpCase {
+    std::vector<std::string> args;
+    std::vector<std::string> expected;
+  };
+  const std::vector<HelpCase> cases = {
+      {{"--help"}, {"Usage:", "run", "map", "bench"}},
+      {{"run", "--help"}, {"Usage:", "run", "--config", "--set", "--out", "--quiet"}},
+      {{"map", "generate", "--help"}, {"Usage:", "generate", "--kind", "--seed", "--resolution", "--out"}},
+      {{"map", "describe", "--help"}, {"Usage:", "describe", "--json"}},
+      {{"bench", "--help"}, {"Usage:", "bench", "--config", "--set", "--repeats", "--json"}},
+  };
+  for (const HelpCase& help : cases) {
+    CAPTURE(help.args.front());
+    CAPTURE(help.args.size());
+    const CliResult result = RunCli(help.args);
+    INFO("stdout: " << result.out);
+    CHECK(result.exit_code == 0);
+    for (const std::string& part : help.expected) {
+      CAPTURE(part);
+      CHECK(Contains(result.out, part));
+    }
+  }
+}
+
+TEST_CASE("cli: map generate with an unknown --kind exits 2 with one line naming --kind and writes nothing") {
+  TempDir dir;
+  const std::string out = dir.File("nope.yaml");
+  const CliResult result = RunCli({"map", "generate", "--kind", "nope", "--out", out});
+  CheckInputError(result, {"--kind", "'nope'"});
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(dir.File("nope.pgm")));
+}
+
+TEST_CASE("cli: map describe on a shipped map name prints its size and free area") {
+  const CliResult result = RunCli({"map", "describe", "intel"});
+  INFO("stderr: " << result.err);
+  CHECK(result.exit_code == 0);
+  CHECK(Contains(result.out, "intel.yaml"));
+  CHECK(Contains(result.out, "size"));
+  CHECK(Contains(result.out, "0.050 m"));
+  CHECK(Contains(result.out, "free"));
+  CHECK(Contains(result.out, "m^2"));
+  CHECK(Contains(result.out, "free components"));
+}
+
+TEST_CASE("cli: map describe --json prints JSON with free_area_m2, regions and free_components") {
+  const CliResult result = RunCli({"map", "describe", "intel", "--json"});
+  INFO("stderr: " << result.err);
+  CHECK(result.exit_code == 0);
+  const json description = json::parse(result.out, nullptr, /*allow_exceptions=*/false);
+  REQUIRE_FALSE(description.is_discarded());
+  REQUIRE(description.is_object());
+  REQUIRE(description.contains("free_area_m2"));
+  REQUIRE(description.contains("regions"));
+  REQUIRE(description.contains("free_components"));
+  CHECK(description["free_area_m2"].get<double>() > 100.0);
+  CHECK(description["regions"].get<int>() >= 1);
+  CHECK(description["free_components"].get<int>() >= 1);
+  CHECK(description["resolution_m"].get<double>() == doctest::Approx(0.05));
+}
+
+TEST_CASE("cli: map describe on a missing map YAML exits 2 with one line naming it") {
+  TempDir dir;
+  const CliResult result = RunCli({"map", "describe", dir.File("absent.yaml")});
+  CheckInputError(result, {dir.File("absent.yaml"), "file not found"});
+}
+
+// --- Runs ------------------------------------------------------------------
+
+// Writes the two-room map and a one-robot config into `dir`, runs it into
+// dir/<out_name>, and returns the parsed result.json (null on failure).
+json RunTwoRooms(const TempDir& dir, const std::string& out_name, std::uint64_t seed) {
+  WriteMap(dir, "two_rooms", kTwoRooms);
+  const std::string config = dir.Write(
+      "config.json", R"({"map": "two_rooms.yaml", "robots": 1, "time_limit_s": 600, "seed": )" +
+                         std::to_string(seed) + "}");
+  const std::string out = dir.File(out_name);
+  const CliResult result = RunCli({"run", "--config", config, "--out", out, "--quiet"});
+  INFO("stderr: " << result.err);
+  CHECK(result.exit_code == 0);
+  CHECK(result.err.empty());
+  if (result.exit_code != 0) return json();
+  const json parsed = json::parse(ReadFile(out + "/result.json"), nullptr, /*allow_exceptions=*/false);
+  if (parsed.is_discarded()) return json();
+  return parsed;
+}
+
+TEST_CASE("cli: a tiny run explores two rooms and writes result.json and trajectories.png") {
+  TempDir dir;
+  const json result = RunTwoRooms(dir, "out", 3);
+  REQUIRE(result.is_object());
+  for (const char* key : {"method", "robots", "seed", "map", "sim_time_s", "wall_time_s", "coverage",
+                          "explorable_coverage", "coverage_series", "robot_results", "end_reason"}) {
+    CAPTURE(key);
+    CHECK(result.contains(key));
+  }
+  CHECK(result["method"] == "fbe");
+  CHECK(result["robots"] == 1);
+  CHECK(result["seed"] == 3);
+  CHECK(result["map"] == "two_rooms.yaml");
+  CHECK(result["end_reason"] == "exploration_complete");
+  CHECK(result["coverage"].get<double>() >= 0.95);
+  CHECK(result["coverage"].get<double>() <= 1.0);
+  CHECK(result["explorable_coverage"].get<double>() >= 0.95);
+  CHECK(result["free_area_m2"].get<double>() == doctest::Approx(kTwoRoomsFreeArea));
+  CHECK(result["sim_time_s"].get<double>() > 0.0);
+  CHECK(result["sim_time_s"].get<double>() <= 600.0);
+  CHECK(result["wall_time_s"].get<double>() >= 0.0);
+  REQUIRE(result["coverage_series"].is_array());
+  CHECK_FALSE(result["coverage_series"].empty());
+  REQUIRE(result["robot_results"].is_array());
+  REQUIRE(result["robot_results"].size() == 1u);
+  const json& robot = result["robot_results"][0];
+  REQUIRE(robot.contains("start_pose"));
+  REQUIRE(robot.contains("distance_m"));
+  REQUIRE(robot.contains("trajectory"));
+  CHECK(robot["start_pose"].size() == 3u);
+  CHECK(robot["distance_m"].get<double>() > 0.0);
+  REQUIRE(robot["trajectory"].is_array());
+  REQUIRE_FALSE(robot["trajectory"].empty());
+  CHECK(robot["trajectory"][0].size() == 4u);
+  CHECK(robot["trajectory"].back()[0].get<double>() == doctest::Approx(result["sim_time_s"].get<double>()));
+
+  const std::string png = ReadFile(dir.File("out/trajectories.png"));
+  CHECK(png.size() > 8u);
+  CHECK(png.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
+  // Exactly the two outputs, no temporaries left behind.
+  CHECK(Entries(dir.File("out")) == std::vector<std::string>{"result.json", "trajectories.png"});
+}
+
+TEST_CASE("cli: the same seed gives the same result.json, another seed another start pose") {
+  TempDir dir;
+  json first = RunTwoRooms(dir, "first", 11);
+  json second = RunTwoRooms(dir, "second", 11);
+  const json other = RunTwoRooms(dir, "other", 12);
+  REQUIRE(first.is_object());
+  REQUIRE(second.is_object());
+  REQUIRE(other.is_object());
+  for (json* result : {&first, &second}) {
+    result->erase("wall_time_s");
+    result->erase("real_time_factor");
+  }
+  CHECK(first.dump() == second.dump());
+  CHECK(first["robot_results"][0]["start_pose"] != other["robot_results"][0]["start_pose"]);
+}
+
+}  // namespace
+}  // namespace rendezvous
