@@ -3,20 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <queue>
 
 namespace rendezvous {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-struct OpenEntry {
-  float priority;
-  std::int32_t flat;
-  bool operator>(const OpenEntry& other) const {
-    return priority != other.priority ? priority > other.priority : flat > other.flat;
-  }
-};
 
 float Octile(const CellIndex& a, const CellIndex& b) {
   const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
@@ -53,19 +45,26 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   last_search_left_start_ = false;
   if (!box.Contains(start)) return false;
 
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
+  // A binary heap over a member vector, so its storage is reused across searches.
+  std::vector<OpenEntry>& heap = open_storage_;
+  heap.clear();
+  const auto push = [&heap](const OpenEntry& entry) {
+    heap.push_back(entry);
+    std::push_heap(heap.begin(), heap.end(), std::greater<OpenEntry>());
+  };
   const int start_flat = box.Flat(start);
   visited_generation_[start_flat] = generation_;
   cost_[start_flat] = 0.0f;
   parent_[start_flat] = -1;
   const float weight = static_cast<float>(options_.heuristic_weight);
-  open.push({goal ? weight * Octile(start, *goal) : 0.0f, start_flat});
+  push({goal ? weight * Octile(start, *goal) : 0.0f, start_flat});
   static constexpr CellIndex kSteps[] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
                                          {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
   const int goal_flat = goal && box.Contains(*goal) ? box.Flat(*goal) : -1;
-  while (!open.empty()) {
-    const OpenEntry entry = open.top();
-    open.pop();
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<OpenEntry>());
+    const OpenEntry entry = heap.back();
+    heap.pop_back();
     const CellIndex cell = box.Unflat(entry.flat);
     const float cell_cost = cost_[entry.flat];
     const float heuristic = goal ? weight * Octile(cell, *goal) : 0.0f;
@@ -92,7 +91,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       visited_generation_[next_flat] = generation_;
       cost_[next_flat] = next_cost;
       parent_[next_flat] = entry.flat;
-      open.push({next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat});
+      push({next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat});
     }
   }
   last_search_exhausted_ = true;

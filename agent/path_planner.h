@@ -67,8 +67,17 @@ class PathPlanner {
   // Follows parents from `goal` (visited by the last search) to the start.
   PlannedPath TracePath(const CellIndex& goal) const;
 
+  struct OpenEntry {
+    float priority;
+    std::int32_t flat;
+    bool operator>(const OpenEntry& other) const {
+      return priority != other.priority ? priority > other.priority : flat > other.flat;
+    }
+  };
+
   const Costmap& costmap_;
   const PathPlannerOptions options_;
+  std::vector<OpenEntry> open_storage_;
   std::uint32_t generation_ = 0;
   GrowableGrid<std::uint32_t> visited_generation_;  // Has a tentative cost this search.
   GrowableGrid<std::uint32_t> closed_generation_;   // Expanded this search.
