@@ -21,50 +21,19 @@
 #error "RENDEZVOUS_BINARY must name the built rendezvous executable"
 #endif
 
+#include "tests/temp_dir.h"
+
 namespace rendezvous {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// A fresh directory under /tmp, removed with everything in it at scope exit.
-class TempDir {
- public:
-  TempDir() {
-    char pattern[] = "/tmp/cli_test.XXXXXX";
-    const char* made = mkdtemp(pattern);
-    REQUIRE(made != nullptr);
-    path_ = made;
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-
-  std::string Write(const std::string& name, const std::string& contents) const {
-    const std::string path = File(name);
-    std::ofstream(path, std::ios::binary) << contents;
-    return path;
-  }
-
- private:
-  fs::path path_;
-};
+using testing::TempDir;
 
 std::string ReadFile(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-}
-
-std::vector<std::string> Entries(const std::string& directory) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(directory)) names.push_back(entry.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
 }
 
 std::string ShellQuote(const std::string& text) {
@@ -322,7 +291,7 @@ TEST_CASE("cli: a failed placement leaves an existing --out directory empty") {
   const CliResult result = RunCli({"run", "--config", config, "--out", out, "--quiet"});
   CheckInputError(result, {"cannot place"});
   REQUIRE(fs::is_directory(out));
-  CHECK(Entries(out).empty());
+  CHECK(dir.Entries(out).empty());
 }
 
 TEST_CASE("cli: start placement errors name the config file") {
@@ -491,7 +460,7 @@ TEST_CASE("cli: a tiny run explores two rooms and writes result.json and traject
   CHECK(png.size() > 8u);
   CHECK(png.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
   // Exactly the two outputs, no temporaries left behind.
-  CHECK(Entries(dir.File("out")) == std::vector<std::string>{"result.json", "trajectories.png"});
+  CHECK(dir.Entries(dir.File("out")) == std::vector<std::string>{"result.json", "trajectories.png"});
 }
 
 TEST_CASE("cli: the same seed gives the same result.json, another seed another start pose") {

@@ -16,23 +16,6 @@
 namespace rendezvous {
 namespace {
 
-// A closed 5 x 5 m room (free x, y in [0.5, 5.5]), 0.5 m per character.
-GroundTruthMap Room() {
-  return testing::WorldFromText({"############",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "############"},
-                                0.5);
-}
-
 // Two closed 5 x 5 m rooms side by side: A has x in [0.5, 5.5], B x in
 // [6.0, 11.0], with a solid 0.5 m wall between them.
 GroundTruthMap TwoRooms() {
@@ -74,7 +57,7 @@ void ScanRoom(const GroundTruthMap& world, double x0, const Pose2& map_frame_in_
 }
 
 TEST_CASE("coverage tracker: a robot map in a rotated, shifted frame that scans a closed room covers it all") {
-  const GroundTruthMap world = Room();
+  const GroundTruthMap world = testing::ClosedRoom();
   CoverageTracker tracker(world, {});
   CHECK(tracker.coverage() == 0.0);
   CHECK(tracker.free_area_m2() == doctest::Approx(kRoomArea));

@@ -8,25 +8,8 @@
 namespace rendezvous {
 namespace {
 
-// A 5 m x 5 m room (walls 0.5 m thick) inside a 6 x 6 m map.
-GroundTruthMap Room() {
-  return testing::WorldFromText({"############",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "#..........#",
-                                 "############"},
-                                0.5);
-}
-
 TEST_CASE("lidar: ray to a wall returns the distance to the wall face") {
-  const GroundTruthMap room = Room();
+  const GroundTruthMap room = testing::ClosedRoom();
   // Inner free space spans [0.5, 5.5] in x and y.
   CHECK(CastRay(room, {3.0, 3.0}, 0.0, 10.0) == doctest::Approx(2.5).epsilon(0.01));
   CHECK(CastRay(room, {3.0, 3.0}, M_PI, 10.0) == doctest::Approx(2.5).epsilon(0.01));
@@ -35,7 +18,7 @@ TEST_CASE("lidar: ray to a wall returns the distance to the wall face") {
 }
 
 TEST_CASE("lidar: beams beyond the range report range_max and no return") {
-  const GroundTruthMap room = Room();
+  const GroundTruthMap room = testing::ClosedRoom();
   CHECK(CastRay(room, {3.0, 3.0}, 0.0, 1.0) == 1.0);
   std::mt19937_64 rng(3);
   LidarOptions options;
@@ -47,7 +30,7 @@ TEST_CASE("lidar: beams beyond the range report range_max and no return") {
 }
 
 TEST_CASE("lidar: a scan of a square room from its centre sees all four walls at 2.5 m") {
-  const GroundTruthMap room = Room();
+  const GroundTruthMap room = testing::ClosedRoom();
   std::mt19937_64 rng(7);
   LidarOptions options;
   options.range_noise_stddev_m = 0.01;

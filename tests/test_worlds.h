@@ -33,4 +33,21 @@ inline GroundTruthMap WorldFromText(const std::vector<std::string>& rows, double
   return map;
 }
 
+// A closed 5 x 5 m room: free x, y in [0.5, 5.5] inside 0.5 m walls.
+inline GroundTruthMap ClosedRoom() {
+  return WorldFromText({"############",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "#..........#",
+                        "############"},
+                       0.5);
+}
+
 }  // namespace rendezvous::testing
