@@ -35,6 +35,7 @@ target_link_libraries(rendezvous_common INTERFACE Eigen3::Eigen)
 # The robot: mapping, frontiers, costmap, planning, exploration. No transport, no GL.
 add_library(rendezvous_agent STATIC
   agent/costmap.cpp
+  agent/exploration_trace.cpp
   agent/explorer.cpp
   agent/frontier_detector.cpp
   agent/occupancy_map.cpp

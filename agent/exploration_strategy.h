@@ -16,28 +16,36 @@ struct FrontierCandidate {
   Point2 centroid = Point2::Zero();  // Mean of the frontier's cells.
   double length_m = 0.0;
   double distance_m = 0.0;  // From the robot, by the explorer's distance metric.
+  bool is_virtual = false;  // A virtual frontier of the exploration trace (FBR).
 };
 
 class ExplorationStrategy {
  public:
   virtual ~ExplorationStrategy() = default;
   virtual std::string name() const = 0;
+  // Whether the explorer keeps an exploration trace and offers its virtual
+  // frontiers as candidates too.
+  virtual bool uses_virtual_frontiers() const = 0;
   // Higher is better.
   virtual double Utility(const FrontierCandidate& candidate) const = 0;
 };
 
-// Frontier-based exploration (Yamauchi 1998) with the paper's utility
-// theta = alpha * length - (1 - alpha) * distance.
+// The paper's utility theta = alpha * length - (1 - alpha) * distance, over
+// the real frontiers only (FBE: frontier-based exploration, Yamauchi 1998) or
+// over real and virtual frontiers (FBR: frontier-based rendezvous).
 class FrontierUtilityStrategy : public ExplorationStrategy {
  public:
-  explicit FrontierUtilityStrategy(double alpha) : alpha_(alpha) {}
-  std::string name() const override { return "fbe"; }
+  FrontierUtilityStrategy(double alpha, bool virtual_frontiers)
+      : alpha_(alpha), virtual_frontiers_(virtual_frontiers) {}
+  std::string name() const override { return virtual_frontiers_ ? "fbr" : "fbe"; }
+  bool uses_virtual_frontiers() const override { return virtual_frontiers_; }
   double Utility(const FrontierCandidate& candidate) const override {
     return alpha_ * candidate.length_m - (1.0 - alpha_) * candidate.distance_m;
   }
 
  private:
   const double alpha_;
+  const bool virtual_frontiers_;
 };
 
 }  // namespace rendezvous
@@ -47,7 +55,8 @@ namespace rendezvous {
 // The strategy for a config's `method` name; nullptr for an unknown name.
 inline std::unique_ptr<ExplorationStrategy> MakeExplorationStrategy(const std::string& method,
                                                                     double alpha) {
-  if (method == "fbe") return std::make_unique<FrontierUtilityStrategy>(alpha);
+  if (method == "fbe") return std::make_unique<FrontierUtilityStrategy>(alpha, false);
+  if (method == "fbr") return std::make_unique<FrontierUtilityStrategy>(alpha, true);
   return nullptr;
 }
 

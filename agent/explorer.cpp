@@ -14,7 +14,9 @@ Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationSt
       map_(options.mapping),
       costmap_(map_, options.costmap),
       frontier_detector_(map_),
-      planner_(costmap_, options.planner) {}
+      planner_(costmap_, options.planner) {
+  if (strategy_->uses_virtual_frontiers()) trace_.emplace(options.mapping.resolution_m, options.trace);
+}
 
 std::vector<CellClassChange> Explorer::IntegrateScan(const Pose2& pose, const LaserScan& scan) {
   std::vector<CellClassChange> changes;
@@ -80,36 +82,48 @@ std::optional<CellIndex> Explorer::SnapGoal(const Point2& centroid, const std::v
   return best;
 }
 
+void Explorer::AddCandidate(Frontier frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
+                            std::vector<Scored>* scored) {
+  const bool by_path = options_.distance == FrontierDistance::kPath;
+  // By path, the goal must be reachable; otherwise traversable is enough
+  // here and reachability is settled when planning.
+  const std::optional<CellIndex> goal_cell = SnapGoal(frontier.centroid, frontier.cells, [&](const CellIndex& cell) {
+    return costmap_.IsComfortable(cell) && (!by_path || std::isfinite(planner_.CostTo(cell)));
+  });
+  if (!goal_cell) return;
+  FrontierCandidate candidate;
+  candidate.goal = map_.CenterOf(*goal_cell);
+  candidate.centroid = frontier.centroid;
+  candidate.length_m = frontier.length_m;
+  candidate.is_virtual = is_virtual;
+  if (IsBlacklisted(candidate.goal, time_s, retry_all) || IsBlacklisted(candidate.centroid, time_s, retry_all)) {
+    return;
+  }
+  if (by_path) {
+    candidate.distance_m = planner_.CostTo(*goal_cell);
+  } else {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const CellIndex& cell : frontier.cells) {
+      nearest = std::min(nearest, (map_.CenterOf(cell) - pose.position()).squaredNorm());
+    }
+    candidate.distance_m = std::sqrt(nearest);
+  }
+  scored->push_back({candidate, strategy_->Utility(candidate), std::move(frontier.cells)});
+}
+
 std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, double time_s, bool retry_all) {
   ScopedTimer timer(timing_, "frontier_extraction");
-  std::vector<Frontier> frontiers = frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m);
-  const bool by_path = options_.distance == FrontierDistance::kPath;
-  if (by_path) planner_.ComputeCostsFrom(pose.position());
+  if (options_.distance == FrontierDistance::kPath) planner_.ComputeCostsFrom(pose.position());
   std::vector<Scored> scored;
-  for (Frontier& frontier : frontiers) {
-    // By path, the goal must be reachable; otherwise traversable is enough
-    // here and reachability is settled when planning.
-    const std::optional<CellIndex> goal_cell = SnapGoal(frontier.centroid, frontier.cells, [&](const CellIndex& cell) {
-      return costmap_.IsComfortable(cell) && (!by_path || std::isfinite(planner_.CostTo(cell)));
-    });
-    if (!goal_cell) continue;
-    FrontierCandidate candidate;
-    candidate.goal = map_.CenterOf(*goal_cell);
-    candidate.centroid = frontier.centroid;
-    candidate.length_m = frontier.length_m;
-    if (IsBlacklisted(candidate.goal, time_s, retry_all) || IsBlacklisted(candidate.centroid, time_s, retry_all)) {
-      continue;
+  for (Frontier& frontier : frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m)) {
+    // FBR: a real frontier whose centroid the trace covers was seen recently enough.
+    if (trace_ && trace_->Covers(frontier.centroid)) continue;
+    AddCandidate(std::move(frontier), /*is_virtual=*/false, pose, time_s, retry_all, &scored);
+  }
+  if (trace_) {
+    for (const Frontier& frontier : trace_->virtual_frontiers()) {
+      AddCandidate(frontier, /*is_virtual=*/true, pose, time_s, retry_all, &scored);
     }
-    if (by_path) {
-      candidate.distance_m = planner_.CostTo(*goal_cell);
-    } else {
-      double nearest = std::numeric_limits<double>::infinity();
-      for (const CellIndex& cell : frontier.cells) {
-        nearest = std::min(nearest, (map_.CenterOf(cell) - pose.position()).squaredNorm());
-      }
-      candidate.distance_m = std::sqrt(nearest);
-    }
-    scored.push_back({candidate, strategy_->Utility(candidate), std::move(frontier.cells)});
   }
   // Stable: equal utilities keep the detector's deterministic order.
   std::stable_sort(scored.begin(), scored.end(),
@@ -124,15 +138,17 @@ std::vector<FrontierCandidate> Explorer::RankedCandidates(const Pose2& pose, dou
 }
 
 void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
-                            double utility) {
+                            double utility, bool is_virtual) {
   selection_failed_ = false;
   if (!goal_ || (*goal_ - goal).norm() > options_.goal_tolerance_m) {
     ++stats_.goals_selected;
+    stats_.virtual_goals_selected += is_virtual;
     best_goal_distance_m_ = (goal - pose.position()).norm();
     last_progress_time_s_ = time_s;
   }
   goal_ = goal;
   goal_utility_ = utility;
+  goal_is_virtual_ = is_virtual;
   path_ = std::move(path.points);
   path_index_ = 0;
   state_ = ExplorerState::kDriving;
@@ -169,7 +185,8 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
       ++stats_.plans;
       std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), scored[rank].candidate.goal);
       if (path) {
-        StartDriving(time_s, pose, scored[rank].candidate.goal, std::move(*path), scored[rank].utility);
+        StartDriving(time_s, pose, scored[rank].candidate.goal, std::move(*path), scored[rank].utility,
+                     scored[rank].candidate.is_virtual);
         return true;
       }
       exhausted = planner_.last_search_exhausted();
@@ -191,7 +208,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
         });
     if (reachable && !IsBlacklisted(map_.CenterOf(*reachable), time_s, false)) {
       StartDriving(time_s, pose, map_.CenterOf(*reachable), *planner_.PathFromLastSearch(*reachable),
-                   scored[rank].utility);
+                   scored[rank].utility, scored[rank].candidate.is_virtual);
       return true;
     }
     Blacklist(scored[rank].candidate.goal, time_s, false);
@@ -234,6 +251,10 @@ VelocityCommand Explorer::FollowPath(const Pose2& pose) {
 
 VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   if (state_ == ExplorerState::kFinished || !has_scan_) return {};
+  if (trace_) {
+    ScopedTimer timer(timing_, "exploration_trace");
+    trace_->Update(time_s, pose.position(), map_);
+  }
   if (state_ == ExplorerState::kRecovering) {
     if (time_s < recovery_end_time_s_) return DriveToward(pose, recovery_target_);
     state_ = ExplorerState::kSelecting;
@@ -264,7 +285,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         ++stats_.plans;
         std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), *goal_);
         if (path) {
-          StartDriving(time_s, pose, *goal_, std::move(*path), goal_utility_);
+          StartDriving(time_s, pose, *goal_, std::move(*path), goal_utility_, goal_is_virtual_);
         } else {
           ++stats_.goals_blacklisted_unreachable;
           Blacklist(*goal_, time_s, false);

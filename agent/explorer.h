@@ -12,6 +12,7 @@
 
 #include "agent/costmap.h"
 #include "agent/exploration_strategy.h"
+#include "agent/exploration_trace.h"
 #include "agent/frontier_detector.h"
 #include "agent/occupancy_map.h"
 #include "agent/path_planner.h"
@@ -23,6 +24,7 @@ enum class FrontierDistance { kStraightLine, kPath };
 
 struct ExplorerOptions {
   OccupancyMapOptions mapping;
+  ExplorationTraceOptions trace;  // Used when the strategy uses virtual frontiers.
   CostmapOptions costmap;
   PathPlannerOptions planner;
   double alpha = 0.25;  // Utility weight of frontier length against distance.
@@ -60,6 +62,7 @@ struct ExplorerStats {
   int goals_blacklisted_no_progress = 0;
   int recoveries = 0;
   int plans = 0;
+  int virtual_goals_selected = 0;
 };
 
 class Explorer {
@@ -91,6 +94,8 @@ class Explorer {
   const OccupancyMap& map() const { return map_; }
   const Costmap& costmap() const { return costmap_; }
   const FrontierDetector& frontiers() const { return frontier_detector_; }
+  // The exploration trace, when the strategy uses virtual frontiers.
+  const std::optional<ExplorationTrace>& trace() const { return trace_; }
 
   // Ranked candidates (best first) as the next selection would see them.
   std::vector<FrontierCandidate> RankedCandidates(const Pose2& pose, double time_s);
@@ -101,6 +106,9 @@ class Explorer {
     double utility;
     std::vector<CellIndex> cells;  // The frontier's cells.
   };
+  // Scores `frontier` into `scored` unless it has no acceptable goal or is blacklisted.
+  void AddCandidate(Frontier frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
+                    std::vector<Scored>* scored);
   // `retry_all` ignores temporary blacklisting (used when nothing else is left).
   std::vector<Scored> ScoreCandidates(const Pose2& pose, double time_s, bool retry_all);
   // The cell nearest the centroid that `accept` approves: one of the
@@ -112,7 +120,7 @@ class Explorer {
   // Chooses and plans to a new goal; false when none could be planned this step.
   bool SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close);
   void StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
-                    double utility);
+                    double utility, bool is_virtual);
   // Adds a strike at `point`; `for_good` gives it up at once.
   void Blacklist(const Point2& point, double time_s, bool for_good);
   bool PathStillTraversable() const;
@@ -131,6 +139,7 @@ class Explorer {
   Costmap costmap_;
   FrontierDetector frontier_detector_;
   PathPlanner planner_;
+  std::optional<ExplorationTrace> trace_;
 
   ExplorerState state_ = ExplorerState::kSelecting;
   bool has_scan_ = false;
@@ -138,6 +147,7 @@ class Explorer {
   bool selection_failed_ = false;  // The last selection found no goal to drive to.
   std::optional<Point2> goal_;
   double goal_utility_ = 0.0;
+  bool goal_is_virtual_ = false;
   std::vector<Point2> path_;
   size_t path_index_ = 0;
   std::vector<BlacklistEntry> blacklist_;

@@ -147,6 +147,7 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
         {"goals_blacklisted_no_progress", robot.stats.goals_blacklisted_no_progress},
         {"recoveries", robot.stats.recoveries},
         {"plans", robot.stats.plans},
+        {"virtual_goals_selected", robot.stats.virtual_goals_selected},
         {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},
         {"trajectory", trajectory},
     });

@@ -115,7 +115,7 @@ class OptionTable {
     Text("description", c.description, {}, /*may_be_empty=*/true);
     Text("map", c.map, {});
     Integer("robots", c.robots, 1, 64);
-    Text("method", c.method, {"fbe"});
+    Text("method", c.method, {"fbe", "fbr"});
     options_.push_back({"seed",
                         [&c](const json& value, const std::string& source) {
                           if (!value.is_number_integer() || (!value.is_number_unsigned() && value.get<long long>() < 0)) {
@@ -198,6 +198,13 @@ class OptionTable {
     Number("exploration.caution_radius_m", e.costmap.caution_radius_m, 0.0, 5.0, false);
     Number("exploration.lookahead_m", e.lookahead_m, 0.0, 5.0, true);
     Number("exploration.stuck_timeout_s", e.stuck_timeout_s, 0.0, 1e4, true);
+
+    ExplorationTraceOptions& trace = e.trace;
+    Number("trace.pose_period_s", trace.pose_period_s, 0.0, 1e4, true);
+    Number("trace.footprint_radius_m", trace.footprint_radius_m, 0.0, 50.0, true);
+    Number("trace.decay_time_s", trace.decay_time_s, 0.0, 1e6, true);
+    Integer("trace.poses_per_virtual_frontier", trace.poses_per_virtual_frontier, 1, 100000);
+    Number("trace.min_virtual_frontier_length_m", trace.min_virtual_frontier_length_m, 0.0, 100.0, false);
   }
 
   std::vector<Option> options_;

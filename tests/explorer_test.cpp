@@ -45,7 +45,7 @@ RunConfig OneRobot(std::uint64_t seed) {
 }
 
 TEST_CASE("exploration strategy: FBE utility is alpha * length - (1 - alpha) * distance") {
-  const FrontierUtilityStrategy strategy(0.25);
+  const FrontierUtilityStrategy strategy(0.25, false);
   FrontierCandidate long_far, short_near;
   long_far.length_m = 8.0;
   long_far.distance_m = 4.0;
@@ -54,7 +54,10 @@ TEST_CASE("exploration strategy: FBE utility is alpha * length - (1 - alpha) * d
   CHECK(strategy.Utility(long_far) == doctest::Approx(0.25 * 8.0 - 0.75 * 4.0));
   CHECK(strategy.Utility(short_near) == doctest::Approx(0.25 * 2.0 - 0.75 * 1.0));
   CHECK(strategy.Utility(short_near) > strategy.Utility(long_far));  // Distance dominates at alpha = 1/4.
-  CHECK(MakeExplorationStrategy("fbe", 0.25) != nullptr);
+  REQUIRE(MakeExplorationStrategy("fbe", 0.25) != nullptr);
+  CHECK_FALSE(MakeExplorationStrategy("fbe", 0.25)->uses_virtual_frontiers());
+  REQUIRE(MakeExplorationStrategy("fbr", 0.25) != nullptr);
+  CHECK(MakeExplorationStrategy("fbr", 0.25)->uses_virtual_frontiers());
   CHECK(MakeExplorationStrategy("nonsense", 0.25) == nullptr);
 }
 

@@ -53,7 +53,7 @@ TEST_CASE("run config: unknown keys, wrong types and out-of-range values name th
   CHECK(ErrorOf({{"robots", 2.5}}) == "test.json: key 'robots': value 2.5 must be an integer in [1, 64]");
   CHECK(ErrorOf({{"lidar", {{"range_m", -3}}}}) ==
         "test.json: key 'lidar.range_m': value -3 must be a number in (0, 100]");
-  CHECK(ErrorOf({{"method", "random"}}) == "test.json: key 'method': value \"random\" must be one of: fbe");
+  CHECK(ErrorOf({{"method", "random"}}) == "test.json: key 'method': value \"random\" must be one of: fbe, fbr");
   CHECK(ErrorOf({{"lidar", 5}}) == "test.json: key 'lidar': value 5 must be an object");
   CHECK(ErrorOf({{"seed", -1}}) == "test.json: key 'seed': value -1 must be a non-negative integer");
   CHECK(ErrorOf(json::object(), {"lidar.range_m=abc"}) ==

@@ -1,0 +1,144 @@
+#include "agent/exploration_trace.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rendezvous {
+namespace {
+
+std::int64_t Key(const CellIndex& cell) {
+  return (static_cast<std::int64_t>(cell.y) << 32) ^ static_cast<std::uint32_t>(cell.x);
+}
+
+}  // namespace
+
+ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOptions& options)
+    : resolution_m_(resolution_m), options_(options), coverage_count_(0) {
+  const double radius = options.footprint_radius_m / resolution_m;
+  const int reach = static_cast<int>(std::ceil(radius));
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      if (std::hypot(dx, dy) <= radius) disc_.push_back({dx, dy});
+    }
+  }
+}
+
+CellIndex ExplorationTrace::CellOf(const Point2& point) const {
+  return {static_cast<int>(std::floor(point.x() / resolution_m_)),
+          static_cast<int>(std::floor(point.y() / resolution_m_))};
+}
+
+void ExplorationTrace::Stamp(const Point2& center, int delta) {
+  const CellIndex cell = CellOf(center);
+  const int reach = static_cast<int>(std::ceil(options_.footprint_radius_m / resolution_m_));
+  const CellBox needed{{cell.x - reach, cell.y - reach}, 2 * reach + 1, 2 * reach + 1};
+  if (!coverage_count_.box().Contains(needed)) {
+    coverage_count_.Reshape(GrownToContain(coverage_count_.box(), needed));
+  }
+  for (const CellIndex& offset : disc_) coverage_count_.at({cell.x + offset.x, cell.y + offset.y}) += delta;
+}
+
+void ExplorationTrace::Update(double time_s, const Point2& position, const OccupancyMap& map) {
+  if (time_s - last_pose_time_s_ >= options_.pose_period_s - 1e-9) {
+    remembered_.push_back({time_s, position});
+    Stamp(position, +1);
+    last_pose_time_s_ = time_s;
+  }
+  while (!remembered_.empty() && time_s - remembered_.front().time_s > options_.decay_time_s) {
+    Stamp(remembered_.front().position, -1);
+    forgotten_batch_.push_back(remembered_.front());
+    remembered_.pop_front();
+    if (static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
+      AddVirtualFrontiers(map);
+      forgotten_batch_.clear();
+    }
+  }
+  ClipVirtualFrontiers();
+}
+
+void ExplorationTrace::AddVirtualFrontiers(const OccupancyMap& map) {
+  // The forgotten region: cells of the batch's discs not covered by the
+  // remaining trace. Its contour is every such cell with a 4-neighbour
+  // outside it; only known free cells can be driven to, so only they count.
+  std::vector<std::int64_t> region;
+  for (const TracePose& pose : forgotten_batch_) {
+    const CellIndex center = CellOf(pose.position);
+    for (const CellIndex& offset : disc_) {
+      const CellIndex cell{center.x + offset.x, center.y + offset.y};
+      if (!Covers(cell)) region.push_back(Key(cell));
+    }
+  }
+  std::sort(region.begin(), region.end());
+  region.erase(std::unique(region.begin(), region.end()), region.end());
+  const auto in_region = [&region](const CellIndex& cell) {
+    return std::binary_search(region.begin(), region.end(), Key(cell));
+  };
+  std::vector<CellIndex> contour;
+  for (const std::int64_t key : region) {
+    const CellIndex cell{static_cast<int>(static_cast<std::uint32_t>(key)), static_cast<int>(key >> 32)};
+    if (!map.IsFree(cell)) continue;
+    const bool on_edge = !in_region({cell.x + 1, cell.y}) || !in_region({cell.x - 1, cell.y}) ||
+                         !in_region({cell.x, cell.y + 1}) || !in_region({cell.x, cell.y - 1});
+    if (on_edge) contour.push_back(cell);
+  }
+  for (Frontier& piece : Pieces(contour)) virtual_frontiers_.push_back(std::move(piece));
+}
+
+void ExplorationTrace::ClipVirtualFrontiers() {
+  std::vector<Frontier> clipped;
+  for (const Frontier& frontier : virtual_frontiers_) {
+    std::vector<CellIndex> kept;
+    for (const CellIndex& cell : frontier.cells) {
+      if (!Covers(cell)) kept.push_back(cell);
+    }
+    if (kept.size() == frontier.cells.size()) {
+      clipped.push_back(frontier);
+      continue;
+    }
+    for (Frontier& piece : Pieces(kept)) clipped.push_back(std::move(piece));
+  }
+  virtual_frontiers_.swap(clipped);
+}
+
+std::vector<Frontier> ExplorationTrace::Pieces(const std::vector<CellIndex>& cells) const {
+  std::vector<std::int64_t> unvisited;
+  unvisited.reserve(cells.size());
+  for (const CellIndex& cell : cells) unvisited.push_back(Key(cell));
+  std::sort(unvisited.begin(), unvisited.end());
+  std::vector<char> visited(unvisited.size(), 0);
+  const auto index_of = [&unvisited](const CellIndex& cell) -> long {
+    const auto it = std::lower_bound(unvisited.begin(), unvisited.end(), Key(cell));
+    return it != unvisited.end() && *it == Key(cell) ? it - unvisited.begin() : -1;
+  };
+  std::vector<Frontier> pieces;
+  std::vector<CellIndex> stack;
+  for (size_t seed = 0; seed < unvisited.size(); ++seed) {
+    if (visited[seed]) continue;
+    visited[seed] = 1;
+    const std::int64_t key = unvisited[seed];
+    stack.assign(1, {static_cast<int>(static_cast<std::uint32_t>(key)), static_cast<int>(key >> 32)});
+    Frontier piece;
+    while (!stack.empty()) {
+      const CellIndex cell = stack.back();
+      stack.pop_back();
+      piece.cells.push_back(cell);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const long next = index_of({cell.x + dx, cell.y + dy});
+          if (next < 0 || visited[next]) continue;
+          visited[next] = 1;
+          stack.push_back({cell.x + dx, cell.y + dy});
+        }
+      }
+    }
+    piece.length_m = piece.cells.size() * resolution_m_;
+    if (piece.length_m < options_.min_virtual_frontier_length_m) continue;
+    Point2 sum = Point2::Zero();
+    for (const CellIndex& cell : piece.cells) sum += Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_);
+    piece.centroid = sum / static_cast<double>(piece.cells.size());
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,139 @@
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "agent/exploration_trace.h"
+#include "simulator/lidar.h"
+#include "tests/test_worlds.h"
+
+namespace rendezvous {
+namespace {
+
+// A 12 x 12 m room (free in [0.5, 11.5]) mapped from its centre: all known.
+struct KnownRoom {
+  GroundTruthMap world = testing::WorldFromText(
+      {"########################", "#......................#", "#......................#",
+       "#......................#", "#......................#", "#......................#",
+       "#......................#", "#......................#", "#......................#",
+       "#......................#", "#......................#", "#......................#",
+       "#......................#", "#......................#", "#......................#",
+       "#......................#", "#......................#", "#......................#",
+       "#......................#", "#......................#", "#......................#",
+       "#......................#", "#......................#", "########################"},
+      0.5);
+  OccupancyMap map{OccupancyMapOptions{}};
+  KnownRoom() {
+    std::mt19937_64 rng(1);
+    LidarOptions lidar;
+    lidar.range_noise_stddev_m = 0.0;
+    lidar.beam_count = 2880;
+    for (const Point2& at : {Point2(6.0, 6.0), Point2(3.0, 3.0), Point2(9.0, 9.0), Point2(3.0, 9.0), Point2(9.0, 3.0)}) {
+      map.IntegrateScan({at.x(), at.y(), 0.0}, SimulateScan(world, {at.x(), at.y(), 0.0}, lidar, rng));
+    }
+  }
+};
+
+ExplorationTraceOptions FastDecay(int poses_per_frontier) {
+  ExplorationTraceOptions options;
+  options.decay_time_s = 10.0;
+  options.poses_per_virtual_frontier = poses_per_frontier;
+  return options;
+}
+
+double DistanceToNearest(const Point2& point, const std::vector<Point2>& centres) {
+  double best = 1e9;
+  for (const Point2& centre : centres) best = std::min(best, (point - centre).norm());
+  return best;
+}
+
+TEST_CASE("exploration trace: poses are recorded once per period and cover a disc of the footprint radius") {
+  const KnownRoom room;
+  ExplorationTrace trace(0.05, ExplorationTraceOptions{});
+  trace.Update(0.0, {4.0, 4.0}, room.map);
+  trace.Update(1.0, {4.5, 4.0}, room.map);  // Within the period: not recorded.
+  trace.Update(2.0, {5.0, 4.0}, room.map);
+  REQUIRE(trace.remembered_poses().size() == 2u);
+  CHECK(trace.Covers(Point2(4.0, 5.4)));
+  CHECK_FALSE(trace.Covers(Point2(4.0, 5.6)));
+  CHECK(trace.Covers(Point2(6.4, 4.0)));
+  CHECK_FALSE(trace.Covers(Point2(2.4, 4.0)));
+  CHECK(trace.virtual_frontiers().empty());
+}
+
+TEST_CASE("exploration trace: one forgotten pose leaves the crescent's contour as one virtual frontier") {
+  const KnownRoom room;
+  ExplorationTrace trace(0.05, FastDecay(1));
+  const Point2 forgotten(5.0, 6.0), kept(7.0, 6.0);
+  trace.Update(0.0, forgotten, room.map);
+  trace.Update(8.0, kept, room.map);
+  CHECK(trace.virtual_frontiers().empty());  // Nothing older than 10 s yet.
+  trace.Update(10.5, kept, room.map);         // The first pose is forgotten.
+  REQUIRE(trace.remembered_poses().front().time_s == 8.0);
+  REQUIRE(trace.virtual_frontiers().size() == 1u);
+  const Frontier& frontier = trace.virtual_frontiers()[0];
+  // Outer arc of the forgotten disc outside the kept one (263.6 deg of r = 1.5)
+  // plus the kept disc's arc inside it (96.4 deg): 9.4 m, counted in cells.
+  CHECK(frontier.length_m > 7.5);
+  CHECK(frontier.length_m < 12.0);
+  for (const CellIndex& cell : frontier.cells) {
+    const Point2 centre((cell.x + 0.5) * 0.05, (cell.y + 0.5) * 0.05);
+    const double to_forgotten = (centre - forgotten).norm(), to_kept = (centre - kept).norm();
+    // Discs are centred on the pose's cell: allow a cell's half-diagonal.
+    CHECK(to_forgotten <= 1.5 + 0.04);  // Inside the forgotten disc...
+    CHECK(to_kept > 1.5 - 0.04);        // ...outside the remembered one...
+    // ...on one of the two circles.
+    CHECK(std::min(std::abs(to_forgotten - 1.5), std::abs(to_kept - 1.5)) < 0.1);
+  }
+  CHECK(frontier.centroid.x() < forgotten.x());  // The long arc lies away from the kept pose.
+}
+
+TEST_CASE("exploration trace: virtual frontiers appear only once a batch of poses is forgotten") {
+  const KnownRoom room;
+  ExplorationTrace trace(0.05, FastDecay(3));
+  // A walk along x; poses every 2 s, 1 m apart.
+  for (int step = 0; step <= 5; ++step) trace.Update(2.0 * step, {2.5 + step, 6.0}, room.map);
+  trace.Update(12.5, {8.0, 6.0}, room.map);  // Poses at t = 0, 2 forgotten: a batch of 3 is not full.
+  CHECK(trace.virtual_frontiers().empty());
+  trace.Update(14.5, {8.0, 6.0}, room.map);  // The third is forgotten.
+  CHECK_FALSE(trace.virtual_frontiers().empty());
+}
+
+TEST_CASE("exploration trace: the trace clips virtual frontiers when the robot comes back") {
+  const KnownRoom room;
+  ExplorationTrace trace(0.05, FastDecay(1));
+  trace.Update(0.0, {4.0, 6.0}, room.map);
+  trace.Update(10.5, {8.0, 6.0}, room.map);
+  REQUIRE(trace.virtual_frontiers().size() == 1u);  // The whole circle around (4, 6).
+  const double full_length = trace.virtual_frontiers()[0].length_m;
+  // Back near the forgotten place: the new disc removes part of the circle.
+  trace.Update(12.5, {5.5, 6.0}, room.map);
+  double clipped_length = 0.0;
+  for (const Frontier& frontier : trace.virtual_frontiers()) {
+    clipped_length += frontier.length_m;
+    for (const CellIndex& cell : frontier.cells) CHECK_FALSE(trace.Covers(cell));
+  }
+  CHECK(clipped_length < full_length - 1.0);
+  CHECK(clipped_length > 0.0);
+  // Standing on it: what is left is shorter than the minimum and dropped.
+  trace.Update(14.5, {4.0, 6.0}, room.map);
+  CHECK(trace.virtual_frontiers().empty());
+}
+
+TEST_CASE("exploration trace: virtual frontiers lie in known free space only") {
+  KnownRoom room;
+  ExplorationTrace trace(0.05, FastDecay(1));
+  // Next to the wall at x = 0.5: the disc's left part is wall or beyond.
+  trace.Update(0.0, {1.0, 6.0}, room.map);
+  trace.Update(10.5, {9.0, 6.0}, room.map);
+  REQUIRE_FALSE(trace.virtual_frontiers().empty());
+  for (const Frontier& frontier : trace.virtual_frontiers()) {
+    for (const CellIndex& cell : frontier.cells) {
+      CHECK(room.map.IsFree(cell));
+      CHECK((cell.x + 0.5) * 0.05 > 0.5);
+    }
+  }
+  CHECK(DistanceToNearest(trace.virtual_frontiers()[0].centroid, {{1.0, 6.0}}) < 1.5);
+}
+
+}  // namespace
+}  // namespace rendezvous
