@@ -46,6 +46,7 @@ target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)
 add_library(rendezvous_simulator STATIC
   simulator/batch_run.cpp
   simulator/building_generator.cpp
+  simulator/communication_links.cpp
   simulator/coverage_tracker.cpp
   simulator/explorable_area.cpp
   simulator/lidar.cpp
@@ -68,4 +69,11 @@ target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simula
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+
+# Benchmarks of the incremental mapping stack (Google Benchmark), when installed.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(incremental_costs_bench bench/incremental_costs_bench.cpp)
+  target_link_libraries(incremental_costs_bench PRIVATE rendezvous_simulator benchmark::benchmark)
 endif()

@@ -87,4 +87,60 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   return merged;
 }
 
+std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
+                                                     const Pose2& other_in_this) {
+  // Growing this map would move the cells being read.
+  if (&other == this) return MergeFrom(OccupancyMap(other), other_in_this);
+
+  // Other's storage box carries growth margins that hold nothing: bound its
+  // known cells so this map grows no more than the evidence needs.
+  const CellBox& source = other.classes_.box();
+  int min_x = std::numeric_limits<int>::max(), min_y = min_x;
+  int max_x = std::numeric_limits<int>::min(), max_y = max_x;
+  for (int flat = 0; flat < source.CellCount(); ++flat) {
+    if (other.classes_[flat] == CellClass::kUnknown) continue;
+    const CellIndex cell = source.Unflat(flat);
+    min_x = std::min(min_x, cell.x);
+    max_x = std::max(max_x, cell.x);
+    min_y = std::min(min_y, cell.y);
+    max_y = std::max(max_y, cell.y);
+  }
+  if (max_x < min_x) return {};
+
+  // The known region's corners in this frame bound the cells to fill.
+  const double source_resolution = other.resolution();
+  Point2 low = Point2::Constant(std::numeric_limits<double>::infinity());
+  Point2 high = -low;
+  for (const int x : {min_x, max_x + 1}) {
+    for (const int y : {min_y, max_y + 1}) {
+      const Point2 corner = other_in_this * Point2(x * source_resolution, y * source_resolution);
+      low = low.cwiseMin(corner);
+      high = high.cwiseMax(corner);
+    }
+  }
+  const CellIndex first = CellOf(low), last = CellOf(high);
+  const CellBox target{first, last.x - first.x + 1, last.y - first.y + 1};
+  EnsureContains(target);
+
+  // One step along this map's x axis moves the sample point by a constant
+  // vector in other's frame.
+  const Pose2 this_to_other = other_in_this.inverse();
+  const Point2 step =
+      options_.resolution_m * Point2(std::cos(this_to_other.theta), std::sin(this_to_other.theta));
+  std::vector<CellClassChange> changes;
+  for (int y = target.min.y; y < target.min.y + target.height; ++y) {
+    const Point2 row_start = this_to_other * CenterOf({target.min.x, y});
+    for (int i = 0; i < target.width; ++i) {
+      const Point2 sample = row_start + i * step;
+      const int source_x = static_cast<int>(std::floor(sample.x() / source_resolution));
+      const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
+      if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) continue;
+      const int source_flat = source.Flat({source_x, source_y});
+      if (other.classes_[source_flat] == CellClass::kUnknown) continue;
+      Update({target.min.x + i, y}, other.log_odds_[source_flat], &changes);
+    }
+  }
+  return changes;
+}
+
 }  // namespace rendezvous

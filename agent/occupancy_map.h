@@ -40,6 +40,39 @@ class OccupancyMap {
   // Returns the cells whose class changed, each once.
   std::vector<CellClassChange> IntegrateScan(const Pose2& sensor_pose, const LaserScan& scan);
 
+  // Adds the evidence of `other`, whose frame is `other_in_this` in this
+  // map's frame (see MapFrameTransform in agent/relative_pose.h).
+  //
+  // Rule: the log-odds of a cell becomes the clamped sum of this map's and
+  // other's log-odds there. With the 0.5 prior (log-odds 0) this is Bayes'
+  // fusion of independent evidence, the same update IntegrateScan applies per
+  // beam; a cell only other knew takes other's value and class. The sum
+  // assumes the two maps share no scans: merging the same map twice, or
+  // merging back a map that already holds this map's evidence, counts that
+  // evidence twice (harmless for cells both see alike, as the sign decides
+  // the class and the sum is clamped, but it makes them harder to overturn).
+  //
+  // Sampling: each cell of this map under other's known region takes the
+  // value of the cell of `other` that contains its centre (backward mapping,
+  // nearest neighbour). Pushing other's cells forward instead would, for a
+  // rotated frame, leave some cells of this map with no source (holes in
+  // free space) and hit others twice. Backward mapping visits each cell of
+  // this map once, so no holes appear and each change is reported once; the
+  // price is that at oblique angles a cell of other with no 4-neighbour of
+  // its class (a lone hit touching a wall only at a corner) can fall between
+  // samples. Walls, 4-connected runs of cells, come through, shifted by at
+  // most a cell, and the costmap's inflation covers such a one-cell gap.
+  //
+  // Grows this map to cover other's known region. Costs O(area of the box
+  // around other's known cells, rotated into this frame): at most twice that
+  // box. Returns the cells whose class changed, each once, ordered by y then x,
+  // as IntegrateScan does, so the costmap and frontier detector can be updated
+  // incrementally. Merging a map with no known cell changes nothing.
+  std::vector<CellClassChange> MergeFrom(const OccupancyMap& other, const Pose2& other_in_this);
+
+  // The cell's log-odds; 0 (the prior) for a cell never touched.
+  float LogOddsOf(const CellIndex& cell) const { return log_odds_.Get(cell); }
+
   CellClass ClassOf(const CellIndex& cell) const { return classes_.Get(cell); }
   bool IsFree(const CellIndex& cell) const { return ClassOf(cell) == CellClass::kFree; }
   bool IsKnown(const CellIndex& cell) const { return ClassOf(cell) != CellClass::kUnknown; }

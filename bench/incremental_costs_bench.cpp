@@ -1,0 +1,95 @@
+// How the per-cycle costs of the robot's mapping stack grow with the area it
+// has already explored. A robot has mapped an L x L m hall (pillars every 4 m);
+// each benchmark then times one cycle at the hall's centre: integrating a
+// scan (map, costmap, frontier bookkeeping), extracting and grouping the
+// frontiers, and planning a fixed 8 m path. Incremental updates should stay
+// flat as L grows; extraction grows with the frontier (the hall's perimeter),
+// not its area.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+
+#include "agent/costmap.h"
+#include "agent/frontier_detector.h"
+#include "agent/path_planner.h"
+#include "simulator/lidar.h"
+
+namespace rendezvous {
+namespace {
+
+GroundTruthMap Hall(double side_m) {
+  GridLimits limits;
+  limits.resolution = 0.05;
+  limits.width = limits.height = static_cast<int>(side_m / limits.resolution);
+  GroundTruthMap map{Grid<TerrainCell>(limits, TerrainCell::kFree), "hall"};
+  for (int y = 0; y < limits.height; ++y) {
+    for (int x = 0; x < limits.width; ++x) {
+      const bool border = x < 4 || y < 4 || x >= limits.width - 4 || y >= limits.height - 4;
+      const bool pillar = (x % 80) < 6 && (y % 80) < 6 && x > 40 && y > 40;
+      if (border || pillar) map.cells.at(x, y) = TerrainCell::kOccupied;
+    }
+  }
+  return map;
+}
+
+struct MappedHall {
+  explicit MappedHall(double side_m) : world(Hall(side_m)) {
+    LidarOptions lidar;
+    for (double y = 2.0; y < side_m - 1.0; y += 4.0) {
+      for (double x = 2.0; x < side_m - 1.0; x += 4.0) Integrate({x, y, 0.0});
+    }
+    center = {side_m / 2 + 1.0, side_m / 2 + 1.0, 0.0};
+  }
+  void Integrate(const Pose2& pose) {
+    const std::vector<CellClassChange> changes = map.IntegrateScan(pose, SimulateScan(world, pose, LidarOptions{}, rng));
+    costmap.Update(changes);
+    frontiers.Update(changes);
+  }
+
+  GroundTruthMap world;
+  std::mt19937_64 rng{1};
+  OccupancyMap map{OccupancyMapOptions{}};
+  Costmap costmap{map, CostmapOptions{}};
+  FrontierDetector frontiers{map};
+  PathPlanner planner{costmap, PathPlannerOptions{}};
+  Pose2 center;
+};
+
+MappedHall& HallOfSide(int side_m) {
+  static std::map<int, std::unique_ptr<MappedHall>> halls;
+  std::unique_ptr<MappedHall>& hall = halls[side_m];
+  if (!hall) hall = std::make_unique<MappedHall>(side_m);
+  return *hall;
+}
+
+void ScanIntegration(benchmark::State& state) {
+  MappedHall& hall = HallOfSide(static_cast<int>(state.range(0)));
+  for (auto _ : state) hall.Integrate(hall.center);
+  state.counters["known_m2"] = hall.map.known_cell_count() * 0.0025;
+}
+
+void FrontierExtraction(benchmark::State& state) {
+  MappedHall& hall = HallOfSide(static_cast<int>(state.range(0)));
+  size_t count = 0;
+  for (auto _ : state) count = hall.frontiers.ExtractFrontiers(1.5).size();
+  state.counters["frontier_cells"] = hall.frontiers.frontier_cell_count();
+  state.counters["frontiers"] = static_cast<double>(count);
+}
+
+void PlanEightMetres(benchmark::State& state) {
+  MappedHall& hall = HallOfSide(static_cast<int>(state.range(0)));
+  const Point2 start = hall.center.position(), goal = start + Point2(6.0, 5.3);
+  for (auto _ : state) benchmark::DoNotOptimize(hall.planner.PlanPath(start, goal));
+  state.counters["expansions"] = hall.planner.last_expansion_count();
+}
+
+BENCHMARK(ScanIntegration)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
+BENCHMARK(FrontierExtraction)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
+BENCHMARK(PlanEightMetres)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace rendezvous
+
+BENCHMARK_MAIN();

@@ -1,0 +1,37 @@
+// Who can talk to whom. The simulator alone knows the true poses and walls, so
+// it decides the links (range plus line of sight on the true map, as in the
+// paper) and the clusters they form; agents only ever learn the result, as the
+// published link state.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "common/geometry.h"
+#include "simulator/ground_truth_map.h"
+
+namespace rendezvous {
+
+struct LinkOptions {
+  // The paper's communication range d.
+  double range_m = 2.7;
+  // Walls block the radio as in the paper; off, only the range counts.
+  bool require_line_of_sight = true;
+};
+
+// Pairs (i, j), i < j, of robots that can talk: at most `range_m` apart and,
+// if required, with a straight segment between them crossing only free cells
+// of the true map. Sorted by i, then j.
+std::vector<std::pair<int, int>> ComputeLinks(const GroundTruthMap& map,
+                                              const std::vector<Point2>& positions,
+                                              const LinkOptions& options);
+
+// Connected components of the link graph over robots 0..robot_count-1: links
+// relay, so robots talk multi-hop. Each cluster is sorted ascending and the
+// clusters by their lowest id, so the same links always give the same result
+// (leader election and logs rely on it). An unlinked robot is its own cluster.
+// Every id in `links` must be in [0, robot_count).
+std::vector<std::vector<int>> ComputeClusters(int robot_count,
+                                              const std::vector<std::pair<int, int>>& links);
+
+}  // namespace rendezvous
