@@ -131,12 +131,6 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
   return scored;
 }
 
-std::vector<FrontierCandidate> Explorer::RankedCandidates(const Pose2& pose, double time_s) {
-  std::vector<FrontierCandidate> ranked;
-  for (const Scored& scored : ScoreCandidates(pose, time_s, false)) ranked.push_back(scored.candidate);
-  return ranked;
-}
-
 void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
                             double utility, bool is_virtual) {
   selection_failed_ = false;

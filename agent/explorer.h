@@ -83,24 +83,20 @@ class Explorer {
   bool finished() const { return state_ == ExplorerState::kFinished; }
   const std::optional<Point2>& goal() const { return goal_; }
   const std::vector<Point2>& path() const { return path_; }
+  const ExplorerStats& stats() const { return stats_; }
+  const OccupancyMap& map() const { return map_; }
+  const FrontierDetector& frontiers() const { return frontier_detector_; }
+  // The exploration trace, when the strategy uses virtual frontiers.
+  const std::optional<ExplorationTrace>& trace() const { return trace_; }
+
+
+ private:
   // A place the robot gave up on, for now (strikes < blacklist_strikes) or for good.
   struct BlacklistEntry {
     Point2 point;
     int strikes = 0;
     double retry_time_s = 0.0;
   };
-  const std::vector<BlacklistEntry>& blacklist() const { return blacklist_; }
-  const ExplorerStats& stats() const { return stats_; }
-  const OccupancyMap& map() const { return map_; }
-  const Costmap& costmap() const { return costmap_; }
-  const FrontierDetector& frontiers() const { return frontier_detector_; }
-  // The exploration trace, when the strategy uses virtual frontiers.
-  const std::optional<ExplorationTrace>& trace() const { return trace_; }
-
-  // Ranked candidates (best first) as the next selection would see them.
-  std::vector<FrontierCandidate> RankedCandidates(const Pose2& pose, double time_s);
-
- private:
   struct Scored {
     FrontierCandidate candidate;
     double utility;
