@@ -155,7 +155,9 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
   // Nothing new to try: retry what failed before, until it fails for good.
   if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, true);
   if (scored.empty()) {
-    if (!keep_current_if_close) {
+    // FBE is done when no frontier is left; FBR never is: forgotten poses
+    // keep turning into virtual frontiers, so it waits for the next ones.
+    if (!keep_current_if_close && !trace_) {
       state_ = ExplorerState::kFinished;
       goal_.reset();
       path_.clear();

@@ -2,7 +2,8 @@
 // costmap current, choose a frontier with the strategy, plan to it with A*,
 // follow the path, and handle the cases that stop real robots: goals that turn
 // out unreachable or toward which it makes no progress (blacklisted), getting
-// stuck (a recovery manoeuvre), and running out of frontiers (finished).
+// stuck (a recovery manoeuvre), and running out of frontiers (finished; with
+// virtual frontiers, waiting for the next ones).
 // All poses are in the robot's own map frame (its start pose).
 #pragma once
 

@@ -126,3 +126,34 @@ TEST_CASE("batch run: robots that cannot be placed are an input error naming the
 
 }  // namespace
 }  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+
+TEST_CASE("explorer: FBR keeps driving to virtual frontiers after the real ones are exhausted") {
+  const GroundTruthMap world = SmallBuilding();
+  RunConfig fbe = OneRobot(1);
+  RunConfig fbr = fbe;
+  fbr.method = "fbr";
+  fbr.exploration.trace.decay_time_s = 60.0;  // Forget fast so the small building decays in time.
+  fbe.time_limit_s = fbr.time_limit_s = 600.0;
+  const RunOutcome fbe_outcome = RunBatch(fbe, world);
+  const RunOutcome fbr_outcome = RunBatch(fbr, world);
+  // FBE stops when the building is explored; FBR never runs out of frontiers.
+  CHECK(fbe_outcome.end_reason == "exploration_complete");
+  CHECK(fbr_outcome.end_reason == "time_limit");
+  CHECK(fbr_outcome.coverage >= 0.95);
+  const ExplorerStats& stats = fbr_outcome.robots[0].stats;
+  CHECK(stats.virtual_goals_selected > 0);
+  CHECK(fbr_outcome.robots[0].distance_m > fbe_outcome.robots[0].distance_m);
+  // It moves during the last minutes too, long after the real frontiers ran out.
+  const std::vector<TrajectorySample>& trajectory = fbr_outcome.robots[0].trajectory;
+  double late_distance = 0.0;
+  for (size_t i = trajectory.size() - 100; i + 1 < trajectory.size(); ++i) {
+    late_distance += (trajectory[i + 1].pose.position() - trajectory[i].pose.position()).norm();
+  }
+  CHECK(late_distance > 3.0);
+}
+
+}  // namespace
+}  // namespace rendezvous
