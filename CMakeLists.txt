@@ -38,6 +38,7 @@ add_library(rendezvous_agent STATIC
   agent/exploration_trace.cpp
   agent/explorer.cpp
   agent/frontier_detector.cpp
+  agent/leader_election.cpp
   agent/occupancy_map.cpp
   agent/path_planner.cpp)
 target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)

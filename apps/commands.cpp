@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 std::string MapPathFor(const std::string& map) {
   RunConfig config;
   config.map = map;
+  config.source = "map describe";
   return ResolveMapPath(config);
 }
 
@@ -88,7 +89,12 @@ int GenerateMapCommand(const GenerateMapOptions& options) {
   BuildingOptions building_options;
   building_options.seed = options.seed;
   building_options.resolution_m = options.resolution_m;
-  const GeneratedBuilding building = GenerateBuilding(*kind, building_options);
+  GeneratedBuilding building;
+  try {
+    building = GenerateBuilding(*kind, building_options);
+  } catch (const InputError& error) {
+    throw InputError(std::string("--resolution: ") + error.what());
+  }
   SaveRosMap(building.map, options.output_yaml);
   const MapDescription description = DescribeMap(building.map);
   std::printf("%s (seed %llu): %.1f x %.1f m, free %.0f m^2, %d rooms -> %s\n", options.kind.c_str(),

@@ -307,6 +307,13 @@ std::string ResolveMapPath(const RunConfig& config) {
   }
   std::filesystem::path path(config.map);
   if (path.is_relative()) path = std::filesystem::path(config.base_directory) / path;
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) {
+    std::string list;
+    for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+    throw InputError(config.source + ": key 'map': value \"" + config.map + "\" is neither a shipped map (" + list +
+                     ") nor an existing file ('" + path.string() + "')");
+  }
   return path.string();
 }
 

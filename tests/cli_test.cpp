@@ -200,7 +200,8 @@ std::string ConfigWithMap(const std::string& yaml_name) {
 TEST_CASE("cli: a config naming a missing map YAML exits 2 with one line naming the YAML file") {
   TempDir dir;
   const CliResult result = RunExpectingNoOutput(dir, ConfigWithMap("absent.yaml"));
-  CheckInputError(result, {dir.File("absent.yaml"), "file not found"});
+  CheckInputError(result, {dir.File("config.json"), "key 'map'", "\"absent.yaml\"", "nor an existing file",
+                           dir.File("absent.yaml")});
 }
 
 TEST_CASE("cli: a garbled map YAML exits 2 with one line naming the YAML file") {
@@ -397,7 +398,7 @@ TEST_CASE("cli: map describe --json prints JSON with free_area_m2, regions and f
 TEST_CASE("cli: map describe on a missing map YAML exits 2 with one line naming it") {
   TempDir dir;
   const CliResult result = RunCli({"map", "describe", dir.File("absent.yaml")});
-  CheckInputError(result, {dir.File("absent.yaml"), "file not found"});
+  CheckInputError(result, {dir.File("absent.yaml"), "nor an existing file"});
 }
 
 // --- Runs ------------------------------------------------------------------
