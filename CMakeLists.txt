@@ -55,7 +55,8 @@ add_library(rendezvous_simulator STATIC
   simulator/map_io.cpp
   simulator/robot_motion.cpp
   simulator/run_config.cpp
-  simulator/start_poses.cpp)
+  simulator/start_poses.cpp
+  simulator/team.cpp)
 target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json
                                            PRIVATE yaml-cpp opencv)
 target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

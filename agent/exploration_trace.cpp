@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace rendezvous {
 namespace {
@@ -52,6 +53,28 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
       AddVirtualFrontiers(map);
       forgotten_batch_.clear();
     }
+  }
+  ClipVirtualFrontiers();
+}
+
+void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this) {
+  std::deque<TracePose> mapped;
+  for (const TracePose& pose : other.remembered_) {
+    mapped.push_back({pose.time_s, other_in_this * pose.position});
+    Stamp(mapped.back().position, +1);
+  }
+  // Time order keeps forgetting oldest-first.
+  std::deque<TracePose> merged;
+  std::merge(remembered_.begin(), remembered_.end(), mapped.begin(), mapped.end(), std::back_inserter(merged),
+             [](const TracePose& a, const TracePose& b) { return a.time_s < b.time_s; });
+  remembered_.swap(merged);
+  // The teammate's virtual frontiers become this robot's, cell by cell.
+  for (const Frontier& frontier : other.virtual_frontiers_) {
+    std::vector<CellIndex> cells;
+    for (const CellIndex& cell : frontier.cells) {
+      cells.push_back(CellOf(other_in_this * Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_)));
+    }
+    for (Frontier& piece : Pieces(cells)) virtual_frontiers_.push_back(std::move(piece));
   }
   ClipVirtualFrontiers();
 }

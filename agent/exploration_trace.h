@@ -44,6 +44,11 @@ class ExplorationTrace {
   // frontiers by the trace.
   void Update(double time_s, const Point2& position, const OccupancyMap& map);
 
+  // Adds a teammate's remembered poses (their positions mapped by
+  // `other_in_this` into this trace's frame, times kept) and virtual
+  // frontiers; virtual frontiers inside either robot's trace are then clipped.
+  void MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this);
+
   // Whether `cell` lies inside the disc of a remembered pose.
   bool Covers(const CellIndex& cell) const { return coverage_count_.Get(cell) > 0; }
   bool Covers(const Point2& point) const { return Covers(CellOf(point)); }

@@ -310,6 +310,45 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   return FollowPath(pose);
 }
 
+void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this) {
+  {
+    ScopedTimer timer(timing_, "map_merge");
+    const std::vector<CellClassChange> changes = map_.MergeFrom(map, other_in_this);
+    costmap_.Update(changes);
+    frontier_detector_.Update(changes);
+  }
+  if (trace_ && trace) trace_->MergeFrom(*trace, other_in_this);
+  path_needs_check_ = true;
+  next_reselect_time_s_ = 0.0;  // The goal may now be known: re-rank at once.
+}
+
+VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2& target, double distance_m) {
+  if (state_ != ExplorerState::kSelecting) {
+    state_ = ExplorerState::kSelecting;
+    goal_.reset();
+    path_.clear();
+  }
+  selection_failed_ = false;
+  if ((target - pose.position()).norm() <= distance_m) {
+    path_.clear();
+    return {};
+  }
+  if (time_s >= next_follow_plan_time_s_ || path_.empty()) {
+    ScopedTimer timer(timing_, "planning");
+    next_follow_plan_time_s_ = time_s + 1.0;
+    // The leader's own cell is near walls as often as not: aim at the
+    // nearest comfortable cell around it.
+    const std::optional<CellIndex> cell =
+        SnapGoal(target, {}, [&](const CellIndex& candidate) { return costmap_.IsComfortable(candidate); });
+    std::optional<PlannedPath> path;
+    if (cell) path = planner_.PlanPath(pose.position(), map_.CenterOf(*cell));
+    path_ = path ? std::move(path->points) : std::vector<Point2>{};
+    path_index_ = 0;
+  }
+  if (path_.empty()) return {};
+  return FollowPath(pose);
+}
+
 void Explorer::StartRecovery(double time_s, const Pose2& pose) {
   ++stats_.recoveries;
   state_ = ExplorerState::kRecovering;

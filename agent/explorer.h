@@ -80,6 +80,15 @@ class Explorer {
   // One control step at `time_s` with the robot at `pose`.
   VelocityCommand Step(double time_s, const Pose2& pose);
 
+  // Merges a teammate's map and (if both keep one) exploration trace; their
+  // frame is `other_in_this` in this robot's map frame.
+  void MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this);
+
+  // Follower mode, instead of Step: drive to within `distance_m` of `target`
+  // (this map's frame). The explorer drops its own goal and selects a new
+  // one when Step is called again.
+  VelocityCommand Follow(double time_s, const Pose2& pose, const Point2& target, double distance_m);
+
   ExplorerState state() const { return state_; }
   bool finished() const { return state_ == ExplorerState::kFinished; }
   const std::optional<Point2>& goal() const { return goal_; }
@@ -154,6 +163,7 @@ class Explorer {
   Point2 stuck_reference_ = Point2::Zero();
   double stuck_reference_time_s_ = 0.0;
   double recovery_end_time_s_ = 0.0;
+  double next_follow_plan_time_s_ = 0.0;
   Point2 recovery_target_ = Point2::Zero();
   ExplorerStats stats_;
 };

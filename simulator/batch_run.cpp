@@ -10,6 +10,7 @@
 #include "simulator/lidar.h"
 #include "simulator/robot_motion.h"
 #include "simulator/start_poses.h"
+#include "simulator/team.h"
 
 namespace rendezvous {
 namespace {
@@ -65,13 +66,30 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   const long progress_every = StepsPer(progress_period_s, step_s);
   const long last_step = std::lround(config.time_limit_s / step_s);
 
+  const long link_every = StepsPer(config.team.link_period_s, step_s);
+  Team team(config.robots, config.team, config.seed ^ 0x2545f4914f6cdd1dULL);
+  std::vector<TeamMember> members;
+  for (SimulatedRobot& robot : robots) members.push_back({robot.explorer.get(), robot.world_pose, robot.map_frame});
+
   RunOutcome outcome;
   outcome.end_reason = "time_limit";
   long step = 0;
   for (;; ++step) {
     const double time_s = step * step_s;
+    for (size_t id = 0; id < robots.size(); ++id) members[id].world_pose = robots[id].world_pose;
+    if (config.robots > 1) {
+      ScopedTimer timer(timing, "team");
+      if (step % link_every == 0) team.UpdateLinks(time_s, map, members);
+      team.TickElections(time_s);
+    }
+    if (config.robots > 1 && team.largest_cluster_size() == config.robots) {
+      outcome.end_reason = "rendezvous";
+      outcome.rendezvous_time_s = time_s;
+      break;
+    }
     bool all_finished = true;
-    for (SimulatedRobot& robot : robots) {
+    for (size_t id = 0; id < robots.size(); ++id) {
+      SimulatedRobot& robot = robots[id];
       const Pose2 local_pose = robot.map_frame.inverse() * robot.world_pose;
       if (step % scan_every == 0) {
         LaserScan scan;
@@ -84,8 +102,11 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
         coverage.Update(robot.explorer->map(), robot.map_frame, changes);
       }
       if (step % trajectory_every == 0) robot.outcome.trajectory.push_back({time_s, robot.world_pose});
-      const VelocityCommand command = robot.explorer->Step(time_s, local_pose);
-      if (robot.explorer->finished()) {
+      const VelocityCommand command = team.Command(static_cast<int>(id), time_s, members);
+      // A cluster is done when its leader has run out of frontiers.
+      const std::optional<int> leader = team.leader_of(static_cast<int>(id));
+      const bool done = robot.explorer->finished() || (leader && robots[*leader].explorer->finished());
+      if (done) {
         if (!robot.outcome.finished_exploring) {
           robot.outcome.finished_exploring = true;
           robot.outcome.finish_time_s = time_s;
@@ -105,6 +126,9 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
     }
     if (step >= last_step) break;
   }
+  outcome.cluster_times_s = team.cluster_times_s();
+  outcome.cluster_events = team.events();
+  for (int id = 0; id < config.robots; ++id) outcome.final_leaders.push_back(team.leader_of(id));
   outcome.sim_time_s = step * step_s;
   if (outcome.coverage_series.empty() || outcome.coverage_series.back().first != outcome.sim_time_s) {
     outcome.coverage_series.emplace_back(outcome.sim_time_s, coverage.coverage());
@@ -152,6 +176,16 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
         {"trajectory", trajectory},
     });
   }
+  json cluster_times = json::array();
+  for (const std::optional<double>& time_s : outcome.cluster_times_s) {
+    cluster_times.push_back(time_s ? json(*time_s) : json(nullptr));
+  }
+  json events = json::array();
+  for (const ClusterEvent& event : outcome.cluster_events) {
+    events.push_back({{"time_s", event.time_s}, {"kind", event.kind}, {"clusters", event.clusters}});
+  }
+  json leaders = json::array();
+  for (const std::optional<int>& leader : outcome.final_leaders) leaders.push_back(leader ? json(*leader) : json(nullptr));
   json series = json::array();
   for (const auto& [time_s, value] : outcome.coverage_series) series.push_back({time_s, value});
   return {
@@ -162,6 +196,12 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
       {"map", config.map},
       {"map_path", map_path},
       {"end_reason", outcome.end_reason},
+      {"rendezvous", outcome.end_reason == "rendezvous"},
+      {"time_s", outcome.rendezvous_time_s ? json(*outcome.rendezvous_time_s) : json(nullptr)},
+      {"cluster_times_s", cluster_times},
+      {"cluster_events", events},
+      {"final_leaders", leaders},
+      {"area_m2", outcome.known_free_area_m2},
       {"sim_time_s", outcome.sim_time_s},
       {"wall_time_s", outcome.wall_time_s},
       {"real_time_factor", outcome.wall_time_s > 0 ? outcome.sim_time_s / outcome.wall_time_s : 0.0},

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "common/timing_stats.h"
 #include "simulator/ground_truth_map.h"
 #include "simulator/run_config.h"
+#include "simulator/team.h"
 
 namespace rendezvous {
 
@@ -31,7 +33,13 @@ struct RobotOutcome {
 };
 
 struct RunOutcome {
-  std::string end_reason;  // "exploration_complete" or "time_limit".
+  // "rendezvous" (all robots in one cluster), "exploration_complete" (every
+  // cluster's leader ran out of frontiers) or "time_limit".
+  std::string end_reason;
+  std::optional<double> rendezvous_time_s;
+  std::vector<std::optional<double>> cluster_times_s;  // t_i, i = 1..robots.
+  std::vector<ClusterEvent> cluster_events;
+  std::vector<std::optional<int>> final_leaders;  // Each robot's elected leader at the end.
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double coverage = 0.0;

@@ -199,6 +199,18 @@ class OptionTable {
     Number("exploration.lookahead_m", e.lookahead_m, 0.0, 5.0, true);
     Number("exploration.stuck_timeout_s", e.stuck_timeout_s, 0.0, 1e4, true);
 
+    TeamOptions& team = c.team;
+    Number("team.comm_range_m", team.links.range_m, 0.0, 1000.0, true);
+    Boolean("team.line_of_sight", team.links.require_line_of_sight);
+    Number("team.link_period_s", team.link_period_s, 0.0, 60.0, true);
+    Number("team.follow_distance_m", team.follow_distance_m, 0.0, 10.0, true);
+    Number("team.relative_pose_noise_m", team.relative_pose_noise_m, 0.0, 1.0, false);
+    Number("team.relative_pose_noise_rad", team.relative_pose_noise_rad, 0.0, 1.0, false);
+    Number("team.bus_latency_s", team.bus.latency_s, 0.0, 10.0, false);
+    Number("team.bus_loss_probability", team.bus.loss_probability, 0.0, 0.95, false);
+    Number("team.heartbeat_period_s", team.election.heartbeat_period_s, 0.0, 60.0, true);
+    Number("team.peer_timeout_s", team.election.peer_timeout_s, 0.0, 600.0, true);
+
     ExplorationTraceOptions& trace = e.trace;
     Number("trace.pose_period_s", trace.pose_period_s, 0.0, 1e4, true);
     Number("trace.footprint_radius_m", trace.footprint_radius_m, 0.0, 50.0, true);

@@ -14,6 +14,7 @@
 #include "agent/explorer.h"
 #include "simulator/lidar.h"
 #include "simulator/robot_motion.h"
+#include "simulator/team.h"
 
 namespace rendezvous {
 
@@ -44,6 +45,7 @@ struct RunConfig {
   LidarOptions lidar;
   StartOptions starts;
   ExplorerOptions exploration;
+  TeamOptions team;
 
   // Where the config came from (named in errors found later, e.g. when
   // placing robots) and the directory `map` is resolved against.
