@@ -1,0 +1,145 @@
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "simulator/batch_run.h"
+#include "simulator/lidar.h"
+#include "simulator/team.h"
+#include "tests/test_worlds.h"
+
+namespace rendezvous {
+namespace {
+
+// A 2 m wide loop corridor around a solid block, 20 x 15 m.
+GroundTruthMap Loop() {
+  return testing::WorldFromText({
+       "########################################",
+       "#......................................#",
+       "#......................................#",
+       "#......................................#",
+       "#......................................#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#....##############################....#",
+       "#......................................#",
+       "#......................................#",
+       "#......................................#",
+       "#......................................#",
+       "########################################"},
+      0.5);
+}
+
+RunConfig ThreeRobots(const std::string& method) {
+  RunConfig config = ParseRunConfig({{"robots", 3}, {"method", method}, {"time_limit_s", 2000}}, "test");
+  // Three corners of the loop, out of each other's sight.
+  config.starts.poses = {{1.5, 1.5, 0.0}, {18.5, 13.5, 3.1}, {18.5, 1.5, 1.6}};
+  config.exploration.trace.decay_time_s = 120.0;
+  return config;
+}
+
+TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster") {
+  const RunOutcome outcome = RunBatch(ThreeRobots("fbr"), Loop());
+  REQUIRE(outcome.end_reason == "rendezvous");
+  REQUIRE(outcome.rendezvous_time_s);
+  REQUIRE(outcome.cluster_times_s.size() == 3u);
+  CHECK(*outcome.cluster_times_s[0] == 0.0);
+  REQUIRE(outcome.cluster_times_s[1]);
+  REQUIRE(outcome.cluster_times_s[2]);
+  CHECK(*outcome.cluster_times_s[1] > 0.0);
+  CHECK(*outcome.cluster_times_s[1] <= *outcome.cluster_times_s[2]);
+  CHECK(*outcome.cluster_times_s[2] == doctest::Approx(*outcome.rendezvous_time_s));
+  REQUIRE_FALSE(outcome.cluster_events.empty());
+  CHECK(outcome.cluster_events.back().kind == "merge");
+  CHECK(outcome.cluster_events.back().clusters == std::vector<std::vector<int>>{{0, 1, 2}});
+}
+
+TEST_CASE("team: the same seed gives the same team run") {
+  const RunConfig config = ThreeRobots("fbe");
+  const auto without_wall_time = [](nlohmann::json result) {
+    result.erase("wall_time_s");
+    result.erase("real_time_factor");
+    return result;
+  };
+  const GroundTruthMap world = Loop();
+  CHECK(without_wall_time(ResultJson(config, "loop", RunBatch(config, world))) ==
+        without_wall_time(ResultJson(config, "loop", RunBatch(config, world))));
+}
+
+// Two robots side by side in the loop's bottom corridor, each having scanned
+// only its own surroundings.
+struct MetPair {
+  GroundTruthMap world = Loop();
+  ExplorerOptions options;
+  Explorer first{options, MakeExplorationStrategy("fbe", 0.25)};
+  Explorer second{options, MakeExplorationStrategy("fbe", 0.25)};
+  std::vector<TeamMember> members;
+  Team team{2, TeamOptions{}, 7};
+
+  MetPair() {
+    // Map frames rotated and shifted against the world and each other.
+    members.push_back({&first, {4.0, 1.5, 0.0}, {4.0, 1.5, 0.3}});
+    members.push_back({&second, {6.0, 1.5, 0.0}, {6.0, 1.5, -1.2}});
+    std::mt19937_64 rng(3);
+    LidarOptions lidar;
+    lidar.range_m = 1.5;  // Each sees only a little around itself.
+    for (TeamMember& member : members) {
+      member.explorer->IntegrateScan(member.local_pose(), SimulateScan(world, member.world_pose, lidar, rng));
+    }
+  }
+};
+
+TEST_CASE("team: robots that link merge maps, elect the lowest id, and the other follows") {
+  MetPair pair;
+  // Cells near x = 7.3 only the second robot saw (the first saw up to 5.5).
+  const Point2 seen_by_second_only(7.3, 1.5);
+  const auto known_to = [&](int robot, const Point2& world_point) {
+    const TeamMember& member = pair.members[robot];
+    const OccupancyMap& map = member.explorer->map();
+    return map.IsKnown(map.CellOf(member.map_frame.inverse() * world_point));
+  };
+  REQUIRE_FALSE(known_to(0, seen_by_second_only));
+  pair.team.UpdateLinks(0.0, pair.world, pair.members);
+  CHECK(pair.team.clusters() == std::vector<std::vector<int>>{{0, 1}});
+  CHECK(known_to(0, seen_by_second_only));  // Merged through the measured transform.
+  for (double time_s = 0.0; time_s < 5.0; time_s += 0.1) pair.team.TickElections(time_s);
+  CHECK(pair.team.leader_of(0) == 0);
+  CHECK(pair.team.leader_of(1) == 0);
+  // Move the leader away: the follower drives after it.
+  pair.members[0].world_pose = {3.0, 1.5, 0.0};
+  const VelocityCommand command = pair.team.Command(1, 5.0, pair.members);
+  CHECK(command.linear_mps + std::abs(command.angular_rps) > 0.0);
+}
+
+TEST_CASE("team: robots out of range or sight stay apart, and a split is recorded") {
+  MetPair pair;
+  pair.team.UpdateLinks(0.0, pair.world, pair.members);
+  REQUIRE(pair.team.clusters().size() == 1u);
+  pair.members[1].world_pose = {18.5, 7.0, 0.0};  // Around the block: no line of sight.
+  pair.team.UpdateLinks(0.5, pair.world, pair.members);
+  CHECK(pair.team.clusters() == std::vector<std::vector<int>>{{0}, {1}});
+  REQUIRE(pair.team.events().size() == 2u);
+  CHECK(pair.team.events()[0].kind == "merge");
+  CHECK(pair.team.events()[1].kind == "split");
+  CHECK(pair.team.largest_cluster_size() == 1);
+  CHECK(*pair.team.cluster_times_s()[1] == 0.0);
+}
+
+}  // namespace
+}  // namespace rendezvous
