@@ -53,6 +53,7 @@ add_library(rendezvous_simulator STATIC
   simulator/lidar.cpp
   simulator/map_description.cpp
   simulator/map_io.cpp
+  simulator/oracle_meeting.cpp
   simulator/robot_motion.cpp
   simulator/run_config.cpp
   simulator/start_poses.cpp

@@ -8,6 +8,7 @@
 #include "simulator/coverage_tracker.h"
 #include "simulator/explorable_area.h"
 #include "simulator/lidar.h"
+#include "simulator/oracle_meeting.h"
 #include "simulator/robot_motion.h"
 #include "simulator/start_poses.h"
 #include "simulator/team.h"
@@ -66,6 +67,13 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   const long progress_every = StepsPer(progress_period_s, step_s);
   const long last_step = std::lround(config.time_limit_s / step_s);
 
+  std::optional<OracleMeeting> oracle;
+  if (config.robots > 1) {
+    ScopedTimer timer(timing, "oracle_meeting");
+    std::vector<Point2> start_positions;
+    for (const Pose2& start : starts) start_positions.push_back(start.position());
+    oracle = ComputeOracleMeeting(map, start_positions, config.robot.radius_m, config.robot.max_speed_mps);
+  }
   const long link_every = StepsPer(config.team.link_period_s, step_s);
   Team team(config.robots, config.team, config.seed ^ 0x2545f4914f6cdd1dULL);
   std::vector<TeamMember> members;
@@ -126,6 +134,7 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
     }
     if (step >= last_step) break;
   }
+  if (oracle) outcome.oracle_time_s = oracle->time_s;
   outcome.cluster_times_s = team.cluster_times_s();
   outcome.cluster_events = team.events();
   for (int id = 0; id < config.robots; ++id) outcome.final_leaders.push_back(team.leader_of(id));
@@ -202,6 +211,10 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
       {"cluster_events", events},
       {"final_leaders", leaders},
       {"area_m2", outcome.known_free_area_m2},
+      {"oracle_time_s", outcome.oracle_time_s ? json(*outcome.oracle_time_s) : json(nullptr)},
+      {"time_over_oracle", outcome.rendezvous_time_s && outcome.oracle_time_s && *outcome.oracle_time_s > 0
+                               ? json(*outcome.rendezvous_time_s / *outcome.oracle_time_s)
+                               : json(nullptr)},
       {"sim_time_s", outcome.sim_time_s},
       {"wall_time_s", outcome.wall_time_s},
       {"real_time_factor", outcome.wall_time_s > 0 ? outcome.sim_time_s / outcome.wall_time_s : 0.0},

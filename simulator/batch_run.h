@@ -40,6 +40,8 @@ struct RunOutcome {
   std::vector<std::optional<double>> cluster_times_s;  // t_i, i = 1..robots.
   std::vector<ClusterEvent> cluster_events;
   std::vector<std::optional<int>> final_leaders;  // Each robot's elected leader at the end.
+  // Earliest possible meeting with full knowledge (teams only; see oracle_meeting.h).
+  std::optional<double> oracle_time_s;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double coverage = 0.0;
