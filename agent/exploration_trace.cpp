@@ -40,12 +40,16 @@ void ExplorationTrace::Stamp(const Point2& center, int delta) {
 }
 
 void ExplorationTrace::Update(double time_s, const Point2& position, const OccupancyMap& map) {
+  // The trace (and so the clipping) changes only when a pose comes or goes.
+  bool changed = false;
   if (time_s - last_pose_time_s_ >= options_.pose_period_s - 1e-9) {
     remembered_.push_back({time_s, position});
     Stamp(position, +1);
     last_pose_time_s_ = time_s;
+    changed = true;
   }
   while (!remembered_.empty() && time_s - remembered_.front().time_s > options_.decay_time_s) {
+    changed = true;
     Stamp(remembered_.front().position, -1);
     forgotten_batch_.push_back(remembered_.front());
     remembered_.pop_front();
@@ -54,7 +58,7 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
       forgotten_batch_.clear();
     }
   }
-  ClipVirtualFrontiers();
+  if (changed) ClipVirtualFrontiers();
 }
 
 void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this) {
