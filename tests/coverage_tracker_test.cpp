@@ -16,24 +16,6 @@
 namespace rendezvous {
 namespace {
 
-// Two closed 5 x 5 m rooms side by side: A has x in [0.5, 5.5], B x in
-// [6.0, 11.0], with a solid 0.5 m wall between them.
-GroundTruthMap TwoRooms() {
-  return testing::WorldFromText({"#######################",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#..........#..........#",
-                                 "#######################"},
-                                0.5);
-}
-
 constexpr double kRoomArea = 25.0;
 
 // Scans the 5 x 5 m room whose free space starts at x = `x0` (y in [0.5, 5.5])
@@ -73,7 +55,7 @@ TEST_CASE("coverage tracker: a robot map in a rotated, shifted frame that scans 
 }
 
 TEST_CASE("coverage tracker: a room behind a solid wall stays uncovered, so coverage is the first room's share") {
-  const GroundTruthMap world = TwoRooms();
+  const GroundTruthMap world = testing::TwoClosedRooms();
   CoverageTracker tracker(world, {});
   REQUIRE(tracker.free_area_m2() == doctest::Approx(2 * kRoomArea));
   OccupancyMap robot_map(OccupancyMapOptions{});
@@ -85,7 +67,7 @@ TEST_CASE("coverage tracker: a room behind a solid wall stays uncovered, so cove
 }
 
 TEST_CASE("coverage tracker: cells two robots both observe are counted once") {
-  const GroundTruthMap world = TwoRooms();
+  const GroundTruthMap world = testing::TwoClosedRooms();
   CoverageTracker tracker(world, {});
   OccupancyMap first_map(OccupancyMapOptions{}), second_map(OccupancyMapOptions{});
   ScanRoom(world, 0.5, {1.0, 0.5, 0.7}, &first_map, &tracker);
@@ -100,7 +82,7 @@ TEST_CASE("coverage tracker: cells two robots both observe are counted once") {
 }
 
 TEST_CASE("coverage tracker: a mask excluding the second room gives full explorable coverage at half coverage") {
-  const GroundTruthMap world = TwoRooms();
+  const GroundTruthMap world = testing::TwoClosedRooms();
   const GridLimits& limits = world.limits();
   std::vector<std::uint8_t> explorable(limits.CellCount(), 0);
   for (int flat = 0; flat < limits.CellCount(); ++flat) {

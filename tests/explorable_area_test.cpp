@@ -18,19 +18,7 @@ namespace {
 // between them (cells x 110..119) has a gap of `gap_cells` cells centred on
 // y = 3.0 (none when 0).
 GroundTruthMap TwoRoomsWithGap(int gap_cells) {
-  GroundTruthMap map = testing::WorldFromText({"#######################",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#..........#..........#",
-                                               "#######################"},
-                                              0.5);
+  GroundTruthMap map = testing::TwoClosedRooms();
   for (int y = 60 - gap_cells / 2; y < 60 - gap_cells / 2 + gap_cells; ++y) {
     for (int x = 110; x < 120; ++x) map.cells.at(x, y) = TerrainCell::kFree;
   }

@@ -50,4 +50,23 @@ inline GroundTruthMap ClosedRoom() {
                        0.5);
 }
 
+// Two closed 5 x 5 m rooms side by side: A has x in [0.5, 5.5], B x in
+// [6.0, 11.0], y in [0.5, 5.5] for both, a solid 0.5 m wall between them
+// (cells x 110..119 at 0.05 m).
+inline GroundTruthMap TwoClosedRooms() {
+  return WorldFromText({"#######################",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#..........#..........#",
+                        "#######################"},
+                       0.5);
+}
+
 }  // namespace rendezvous::testing
