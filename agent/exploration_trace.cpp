@@ -72,14 +72,16 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   std::merge(remembered_.begin(), remembered_.end(), mapped.begin(), mapped.end(), std::back_inserter(merged),
              [](const TracePose& a, const TracePose& b) { return a.time_s < b.time_s; });
   remembered_.swap(merged);
-  // The teammate's virtual frontiers become this robot's, cell by cell.
+  // The teammate's virtual frontiers become this robot's, cell by cell, as a
+  // union: robots that meet again must not collect copies of each other's.
+  std::vector<CellIndex> cells;
+  for (const Frontier& frontier : virtual_frontiers_) cells.insert(cells.end(), frontier.cells.begin(), frontier.cells.end());
   for (const Frontier& frontier : other.virtual_frontiers_) {
-    std::vector<CellIndex> cells;
     for (const CellIndex& cell : frontier.cells) {
       cells.push_back(CellOf(other_in_this * Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_)));
     }
-    for (Frontier& piece : Pieces(cells)) virtual_frontiers_.push_back(std::move(piece));
   }
+  virtual_frontiers_ = Pieces(cells);  // Pieces drops duplicate cells.
   ClipVirtualFrontiers();
 }
 
@@ -132,6 +134,7 @@ std::vector<Frontier> ExplorationTrace::Pieces(const std::vector<CellIndex>& cel
   unvisited.reserve(cells.size());
   for (const CellIndex& cell : cells) unvisited.push_back(Key(cell));
   std::sort(unvisited.begin(), unvisited.end());
+  unvisited.erase(std::unique(unvisited.begin(), unvisited.end()), unvisited.end());
   std::vector<char> visited(unvisited.size(), 0);
   const auto index_of = [&unvisited](const CellIndex& cell) -> long {
     const auto it = std::lower_bound(unvisited.begin(), unvisited.end(), Key(cell));

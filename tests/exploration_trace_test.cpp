@@ -135,5 +135,26 @@ TEST_CASE("exploration trace: virtual frontiers lie in known free space only") {
   CHECK(DistanceToNearest(trace.virtual_frontiers()[0].centroid, {{1.0, 6.0}}) < 1.5);
 }
 
+TEST_CASE("exploration trace: merging a teammate's trace again does not duplicate its virtual frontiers") {
+  const KnownRoom room;
+  ExplorationTrace mine(0.05, FastDecay(1)), teammate(0.05, FastDecay(1));
+  teammate.Update(0.0, {4.0, 6.0}, room.map);
+  teammate.Update(10.5, {9.0, 9.0}, room.map);
+  REQUIRE(teammate.virtual_frontiers().size() == 1u);
+  const auto cell_count = [](const ExplorationTrace& trace) {
+    size_t cells = 0;
+    for (const Frontier& frontier : trace.virtual_frontiers()) cells += frontier.cells.size();
+    return cells;
+  };
+  mine.Update(10.5, {9.0, 3.0}, room.map);
+  mine.MergeFrom(teammate, Pose2{});
+  const size_t after_first = cell_count(mine);
+  CHECK(after_first > 0u);
+  mine.MergeFrom(teammate, Pose2{});
+  CHECK(cell_count(mine) == after_first);
+  // And the teammate's remembered poses now clip this robot's frontiers too.
+  CHECK(mine.Covers(Point2(9.0, 9.0)));
+}
+
 }  // namespace
 }  // namespace rendezvous
