@@ -1,5 +1,6 @@
 #include "agent/costmap.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rendezvous {
@@ -45,20 +46,37 @@ void Costmap::Stamp(const CellIndex& center, int delta) {
 }
 
 void Costmap::Update(const std::vector<CellClassChange>& changes) {
-  if (inscribed_.count.box() != map_.box()) {
-    // The map grew. Occupied cells near the old border stamped only the
-    // part of their disc inside the old box: re-stamp the whole map so the
-    // counts stay exact. Growth is rare (amortised).
-    for (Zone* zone : {&inscribed_, &margin_, &caution_}) {
-      zone->count = GrowableGrid<std::uint16_t>(0);
-      zone->count.Reshape(map_.box());
+  const CellBox old_box = inscribed_.count.box();
+  if (old_box != map_.box()) {
+    // The map grew; the counts inside the old box carry over. Cells occupied
+    // before this update near the old border stamped only the part of their
+    // disc inside the old box: add the rest.
+    for (Zone* zone : {&inscribed_, &margin_, &caution_}) zone->count.Reshape(map_.box());
+    std::vector<CellClassChange> sorted = changes;  // IntegrateScan sorts by (y, x); MergeFrom too.
+    const auto before = [&sorted, this](const CellIndex& cell) {
+      const auto it = std::lower_bound(sorted.begin(), sorted.end(), cell, [](const CellClassChange& change, const CellIndex& c) {
+        return change.cell.y != c.y ? change.cell.y < c.y : change.cell.x < c.x;
+      });
+      return it != sorted.end() && it->cell == cell ? it->before : map_.ClassOf(cell);
+    };
+    std::sort(sorted.begin(), sorted.end(), [](const CellClassChange& a, const CellClassChange& b) {
+      return a.cell.y != b.cell.y ? a.cell.y < b.cell.y : a.cell.x < b.cell.x;
+    });
+    const int reach = static_cast<int>(std::ceil(options_.caution_radius_m / map_.resolution())) + 1;
+    for (int y = old_box.min.y; y < old_box.min.y + old_box.height; ++y) {
+      const bool near_y = y < old_box.min.y + reach || y >= old_box.min.y + old_box.height - reach;
+      for (int x = old_box.min.x; x < old_box.min.x + old_box.width; ++x) {
+        if (!near_y && x == old_box.min.x + reach && old_box.width > 2 * reach) x = old_box.min.x + old_box.width - reach;
+        const CellIndex cell{x, y};
+        if (before(cell) != CellClass::kOccupied) continue;
+        for (Zone* zone : {&inscribed_, &margin_, &caution_}) {
+          for (const CellIndex& offset : zone->disc) {
+            const CellIndex target{cell.x + offset.x, cell.y + offset.y};
+            if (!old_box.Contains(target) && zone->count.Contains(target)) ++zone->count.at(target);
+          }
+        }
+      }
     }
-    const CellBox& box = map_.box();
-    for (int flat = 0; flat < box.CellCount(); ++flat) {
-      const CellIndex cell = box.Unflat(flat);
-      if (map_.ClassOf(cell) == CellClass::kOccupied) Stamp(cell, +1);
-    }
-    return;  // The map already holds these changes.
   }
   for (const CellClassChange& change : changes) {
     const bool was_occupied = change.before == CellClass::kOccupied;
