@@ -4,6 +4,7 @@
 
 #include "simulator/batch_run.h"
 #include "simulator/lidar.h"
+#include "simulator/robot_motion.h"
 #include "simulator/team.h"
 #include "tests/test_worlds.h"
 
@@ -139,6 +140,77 @@ TEST_CASE("team: robots out of range or sight stay apart, and a split is recorde
   CHECK(pair.team.events()[1].kind == "split");
   CHECK(pair.team.largest_cluster_size() == 1);
   CHECK(*pair.team.cluster_times_s()[1] == 0.0);
+}
+
+}  // namespace
+}  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+
+TEST_CASE("team: a follower keeps up with its leader through a door") {
+  // Two 4 x 4 m rooms joined by a 1 m door in a 0.25 m wall at x = 4.
+  const GroundTruthMap world = testing::WorldFromText({"##################################",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#...............................#",
+                                                       "#...............................#",
+                                                       "#...............................#",
+                                                       "#...............................#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "#................#...............#",
+                                                       "##################################"},
+                                                      0.25);
+  ExplorerOptions options;
+  Explorer leader(options, MakeExplorationStrategy("fbe", 0.25));
+  Explorer follower(options, MakeExplorationStrategy("fbe", 0.25));
+  std::vector<TeamMember> members{{&leader, {2.0, 2.0, 0.0}, {2.0, 2.0, 0.0}},
+                                  {&follower, {1.0, 1.0, 0.0}, {1.0, 1.0, 0.5}}};
+  Team team(2, TeamOptions{}, 11);
+  const RobotMotion motion(world, RobotOptions{});
+  std::mt19937_64 rng(5);
+  LidarOptions lidar;
+  // The leader walks (scripted) through the door to the far room at 0.3 m/s.
+  const std::vector<Point2> route{{2.0, 2.0}, {3.5, 2.1}, {5.0, 2.1}, {7.0, 2.0}, {7.0, 3.3}};
+  size_t leg = 1;
+  int linked_steps = 0, following_steps = 0, steps = 0;
+  for (double time_s = 0.0; time_s < 60.0; time_s += 0.1, ++steps) {
+    if (leg < route.size()) {
+      const Point2 delta = route[leg] - members[0].world_pose.position();
+      if (delta.norm() < 0.03) {
+        ++leg;
+      } else {
+        const Point2 next = members[0].world_pose.position() + std::min(0.03, delta.norm()) * delta.normalized();
+        members[0].world_pose = {next.x(), next.y(), std::atan2(delta.y(), delta.x())};
+      }
+    }
+    if (steps % 5 == 0) {
+      for (TeamMember& member : members) {
+        member.explorer->IntegrateScan(member.local_pose(), SimulateScan(world, member.world_pose, lidar, rng));
+      }
+      team.UpdateLinks(time_s, world, members);
+    }
+    team.TickElections(time_s);
+    linked_steps += team.clusters().size() == 1;
+    if (time_s > 3.0) {  // After the election has settled.
+      following_steps += team.leader_of(1) == 0;
+      motion.Step(team.Command(1, time_s, members), 0.1, rng, &members[1].world_pose);
+    }
+  }
+  CHECK(members[1].world_pose.x > 4.25);  // Through the door, in the far room...
+  CHECK((members[1].world_pose.position() - members[0].world_pose.position()).norm() < 2.7);  // ...and in range.
+  // Followers plan to the leader's position, not along its path: at the
+  // door's corner line of sight breaks for a few seconds (86% linked here)
+  // and the cluster re-forms on the other side.
+  CHECK(linked_steps > 0.8 * steps);
+  CHECK(following_steps > 0.75 * steps);
 }
 
 }  // namespace
