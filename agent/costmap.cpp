@@ -52,16 +52,17 @@ void Costmap::Update(const std::vector<CellClassChange>& changes) {
     // before this update near the old border stamped only the part of their
     // disc inside the old box: add the rest.
     for (Zone* zone : {&inscribed_, &margin_, &caution_}) zone->count.Reshape(map_.box());
-    std::vector<CellClassChange> sorted = changes;  // IntegrateScan sorts by (y, x); MergeFrom too.
+    // What each cell was before this update: its change's `before`, else its class.
+    std::vector<CellClassChange> sorted = changes;
+    std::sort(sorted.begin(), sorted.end(), [](const CellClassChange& a, const CellClassChange& b) {
+      return a.cell.y != b.cell.y ? a.cell.y < b.cell.y : a.cell.x < b.cell.x;
+    });
     const auto before = [&sorted, this](const CellIndex& cell) {
       const auto it = std::lower_bound(sorted.begin(), sorted.end(), cell, [](const CellClassChange& change, const CellIndex& c) {
         return change.cell.y != c.y ? change.cell.y < c.y : change.cell.x < c.x;
       });
       return it != sorted.end() && it->cell == cell ? it->before : map_.ClassOf(cell);
     };
-    std::sort(sorted.begin(), sorted.end(), [](const CellClassChange& a, const CellClassChange& b) {
-      return a.cell.y != b.cell.y ? a.cell.y < b.cell.y : a.cell.x < b.cell.x;
-    });
     const int reach = static_cast<int>(std::ceil(options_.caution_radius_m / map_.resolution())) + 1;
     for (int y = old_box.min.y; y < old_box.min.y + old_box.height; ++y) {
       const bool near_y = y < old_box.min.y + reach || y >= old_box.min.y + old_box.height - reach;

@@ -147,11 +147,11 @@ std::vector<Frontier> ExplorationTrace::Pieces(const std::vector<CellIndex>& cel
     visited[seed] = 1;
     const std::int64_t key = unvisited[seed];
     stack.assign(1, {static_cast<int>(static_cast<std::uint32_t>(key)), static_cast<int>(key >> 32)});
-    Frontier piece;
+    std::vector<CellIndex> cells;
     while (!stack.empty()) {
       const CellIndex cell = stack.back();
       stack.pop_back();
-      piece.cells.push_back(cell);
+      cells.push_back(cell);
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const long next = index_of({cell.x + dx, cell.y + dy});
@@ -161,12 +161,8 @@ std::vector<Frontier> ExplorationTrace::Pieces(const std::vector<CellIndex>& cel
         }
       }
     }
-    piece.length_m = piece.cells.size() * resolution_m_;
-    if (piece.length_m < options_.min_virtual_frontier_length_m) continue;
-    Point2 sum = Point2::Zero();
-    for (const CellIndex& cell : piece.cells) sum += Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_);
-    piece.centroid = sum / static_cast<double>(piece.cells.size());
-    pieces.push_back(std::move(piece));
+    if (cells.size() * resolution_m_ < options_.min_virtual_frontier_length_m) continue;
+    pieces.push_back(MakeFrontier(std::move(cells), resolution_m_));
   }
   return pieces;
 }

@@ -9,6 +9,16 @@ constexpr CellIndex kFourNeighbours[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
 
 }  // namespace
 
+Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m) {
+  Frontier frontier;
+  frontier.length_m = cells.size() * resolution_m;
+  Point2 sum = Point2::Zero();
+  for (const CellIndex& cell : cells) sum += Point2((cell.x + 0.5) * resolution_m, (cell.y + 0.5) * resolution_m);
+  if (!cells.empty()) frontier.centroid = sum / static_cast<double>(cells.size());
+  frontier.cells = std::move(cells);
+  return frontier;
+}
+
 FrontierDetector::FrontierDetector(const OccupancyMap& map) : map_(map) {}
 
 bool FrontierDetector::IsFrontierCell(const CellIndex& cell) const {
@@ -67,13 +77,13 @@ std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) {
   std::vector<CellIndex> stack;
   for (const CellIndex& seed : listed_) {
     if (!(flags_.at(seed) & kListed)) continue;
-    Frontier frontier;
+    std::vector<CellIndex> cells;
     flags_.at(seed) &= ~kListed;
     stack.assign(1, seed);
     while (!stack.empty()) {
       const CellIndex cell = stack.back();
       stack.pop_back();
-      frontier.cells.push_back(cell);
+      cells.push_back(cell);
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const CellIndex next{cell.x + dx, cell.y + dy};
@@ -83,12 +93,8 @@ std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) {
         }
       }
     }
-    frontier.length_m = frontier.cells.size() * map_.resolution();
-    if (frontier.length_m < min_length_m) continue;
-    Point2 sum = Point2::Zero();
-    for (const CellIndex& cell : frontier.cells) sum += map_.CenterOf(cell);
-    frontier.centroid = sum / static_cast<double>(frontier.cells.size());
-    frontiers.push_back(std::move(frontier));
+    if (cells.size() * map_.resolution() < min_length_m) continue;
+    frontiers.push_back(MakeFrontier(std::move(cells), map_.resolution()));
   }
   for (const CellIndex& cell : listed_) flags_.at(cell) |= kListed;
   return frontiers;

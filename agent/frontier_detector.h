@@ -22,6 +22,10 @@ struct Frontier {
   Point2 centroid = Point2::Zero();
 };
 
+// A frontier over `cells` (any order) of a map with the given resolution:
+// its length and centroid, measured the same way for real and virtual ones.
+Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m);
+
 class FrontierDetector {
  public:
   explicit FrontierDetector(const OccupancyMap& map);

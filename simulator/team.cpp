@@ -85,16 +85,14 @@ void Team::Meet(int a, int b, std::vector<TeamMember>& members) {
   const OccupancyMap map_a = members[a].explorer->map(), map_b = members[b].explorer->map();
   const std::optional<ExplorationTrace> trace_a = members[a].explorer->trace();
   const std::optional<ExplorationTrace> trace_b = members[b].explorer->trace();
-  members[a].explorer->MergeTeammate(map_b, trace_b ? &*trace_b : nullptr, b_in_a);
-  members[b].explorer->MergeTeammate(map_a, trace_a ? &*trace_a : nullptr, b_in_a.inverse());
-  // The rest of each cluster merges the same knowledge through its meeting
-  // member, whose frame it knows.
+  // Each cluster merges it through its meeting member, whose frame its
+  // members know (the meeting member's own frame is the identity).
   for (const int side : {a, b}) {
     const OccupancyMap& other_map = side == a ? map_b : map_a;
     const std::optional<ExplorationTrace>& other_trace = side == a ? trace_b : trace_a;
     const Pose2 other_in_side = side == a ? b_in_a : b_in_a.inverse();
     for (const int member : ClusterOf(side)) {
-      if (member == side || !frames_[member][side]) continue;
+      if (!frames_[member][side]) continue;
       members[member].explorer->MergeTeammate(other_map, other_trace ? &*other_trace : nullptr,
                                               *frames_[member][side] * other_in_side);
     }
