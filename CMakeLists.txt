@@ -16,6 +16,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
+find_package(Threads REQUIRED)
 
 # Debian's split OpenCV packages ship no CMake config: find the three modules.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
@@ -47,6 +48,7 @@ target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)
 add_library(rendezvous_simulator STATIC
   simulator/batch_run.cpp
   simulator/building_generator.cpp
+  simulator/campaign.cpp
   simulator/communication_links.cpp
   simulator/coverage_tracker.cpp
   simulator/explorable_area.cpp
@@ -57,6 +59,7 @@ add_library(rendezvous_simulator STATIC
   simulator/robot_motion.cpp
   simulator/run_config.cpp
   simulator/start_poses.cpp
+  simulator/statistics.cpp
   simulator/team.cpp)
 target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json
                                            PRIVATE yaml-cpp opencv)
@@ -66,8 +69,8 @@ target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="$
 add_library(rendezvous_visualizer STATIC visualizer/trajectory_sketch.cpp)
 target_link_libraries(rendezvous_visualizer PUBLIC rendezvous_simulator PRIVATE opencv)
 
-add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp)
-target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator CLI11::CLI11)
+add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp apps/campaign_command.cpp)
+target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator CLI11::CLI11 Threads::Threads)
 
 include(CTest)
 if(BUILD_TESTING)

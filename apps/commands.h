@@ -34,4 +34,15 @@ struct BenchOptions {
 };
 int BenchCommand(const BenchOptions& options);
 
+struct CampaignOptions {
+  std::string config_path;
+  std::string output_directory;  // Empty: out/<campaign name>.
+  int jobs = 0;                  // 0: one per core.
+  int seeds = 0;                 // 0: the campaign file's count.
+  std::string shard;             // "i/n", empty: all runs.
+  std::vector<std::string> merge_directories;  // Shard outputs to merge instead of running.
+  bool quiet = false;
+};
+int CampaignCommand(const CampaignOptions& options);
+
 }  // namespace rendezvous

@@ -42,6 +42,20 @@ int main(int argc, char** argv) {
   bench_command->add_option("--repeats", bench.repeats, "Runs to take medians over");
   bench_command->add_option("--json", bench.json_path, "Also write the figures as JSON");
 
+  CampaignOptions campaign;
+  CLI::App* campaign_command = app.add_subcommand(
+      "campaign", "Run a grid of paired FBR/FBE batch runs (e.g. the paper's Table I) and write the table");
+  campaign_command->add_option("--config", campaign.config_path, "Campaign JSON (see config/campaigns/)")
+      ->required();
+  campaign_command->add_option("--out", campaign.output_directory,
+                               "Output directory (default out/<campaign>); holds runs/ and the tables");
+  campaign_command->add_option("--jobs", campaign.jobs, "Runs in parallel (default: one per core)");
+  campaign_command->add_option("--seeds", campaign.seeds, "Seeds per cell instead of the file's count");
+  campaign_command->add_option("--shard", campaign.shard, "Run only shard i of n (i/n, 1-based), e.g. 2/4");
+  campaign_command->add_option("--merge", campaign.merge_directories,
+                               "Merge finished runs from these shard output directories, then write the table");
+  campaign_command->add_flag("--quiet", campaign.quiet, "No progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -53,6 +67,7 @@ int main(int argc, char** argv) {
     if (*generate_command) return GenerateMapCommand(generate);
     if (*describe_command) return DescribeMapCommand(describe_map, describe_json);
     if (*bench_command) return BenchCommand(bench);
+    if (*campaign_command) return CampaignCommand(campaign);
   } catch (const InputError& error) {
     std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
     return 2;
