@@ -333,8 +333,10 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
     path_.clear();
     return {};
   }
-  if (time_s >= next_follow_plan_time_s_ || path_.empty()) {
-    ScopedTimer timer(timing_, "planning");
+  // Replan every second; a failed plan (the leader not reachable in this
+  // map yet) waits for the next second rather than searching every step.
+  if (time_s >= next_follow_plan_time_s_ || (path_.empty() && !follow_plan_failed_)) {
+    ScopedTimer timer(timing_, "follow_planning");
     next_follow_plan_time_s_ = time_s + 1.0;
     // The leader's own cell is near walls as often as not: aim at the
     // nearest comfortable cell around it.
@@ -344,6 +346,7 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
     if (cell) path = planner_.PlanPath(pose.position(), map_.CenterOf(*cell));
     path_ = path ? std::move(path->points) : std::vector<Point2>{};
     path_index_ = 0;
+    follow_plan_failed_ = !path;
   }
   if (path_.empty()) return {};
   return FollowPath(pose);

@@ -163,6 +163,7 @@ class Explorer {
   Point2 stuck_reference_ = Point2::Zero();
   double stuck_reference_time_s_ = 0.0;
   double recovery_end_time_s_ = 0.0;
+  bool follow_plan_failed_ = false;
   double next_follow_plan_time_s_ = 0.0;
   Point2 recovery_target_ = Point2::Zero();
   ExplorerStats stats_;

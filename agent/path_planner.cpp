@@ -33,7 +33,7 @@ double PathPlanner::CostFactor(const CellIndex& cell) const {
   return costmap_.map().IsKnown(cell) ? costmap_.CostFactor(cell) : options_.unknown_cost_factor;
 }
 
-bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal) {
+bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
   const CellBox& box = costmap_.map().box();
   visited_generation_.Reshape(box);
   closed_generation_.Reshape(box);
@@ -72,12 +72,16 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     // the suboptimality bound; with weight 1 the first expansion is optimal).
     if (closed_generation_[entry.flat] == generation_ || entry.priority > cell_cost + heuristic + 1e-4f) continue;
     closed_generation_[entry.flat] = generation_;
-    ++last_expansion_count_;
+    if (++last_expansion_count_ > max_expansions) return false;
     if (entry.flat != start_flat) last_search_left_start_ = true;
     if (entry.flat == goal_flat) return true;
     for (const CellIndex& step : kSteps) {
       const CellIndex next{cell.x + step.x, cell.y + step.y};
-      if (!box.Contains(next) || !CanEnter(next)) continue;
+      if (!box.Contains(next)) continue;
+      // The goal is enterable by definition (a search from a goal back to a
+      // robot pressed against a wall must still reach the robot).
+      const int next_flat = box.Flat(next);
+      if (next_flat != goal_flat && !CanEnter(next)) continue;
       const bool diagonal = step.x != 0 && step.y != 0;
       if (diagonal && (!CanEnter({cell.x + step.x, cell.y}) || !CanEnter({cell.x, cell.y + step.y}))) {
         continue;
@@ -85,7 +89,6 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
       const float next_cost =
           cell_cost + step_length * static_cast<float>(CostFactor(next));
-      const int next_flat = box.Flat(next);
       if (closed_generation_[next_flat] == generation_) continue;
       if (visited_generation_[next_flat] == generation_ && cost_[next_flat] <= next_cost) continue;
       visited_generation_[next_flat] = generation_;
@@ -102,6 +105,12 @@ std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Poin
   const OccupancyMap& map = costmap_.map();
   const CellIndex start_cell = map.CellOf(start), goal_cell = map.CellOf(goal);
   if (!costmap_.IsTraversable(goal_cell)) return std::nullopt;
+  const double cell_area = map.resolution() * map.resolution();
+  const int pocket_cells = static_cast<int>(options_.pocket_check_area_m2 / cell_area);
+  if (pocket_cells > 0 && !Search(goal_cell, start_cell, pocket_cells) && last_search_exhausted_) {
+    last_search_exhausted_ = false;  // What was exhausted is the goal's pocket, not the robot's reach.
+    return std::nullopt;
+  }
   if (!Search(start_cell, goal_cell)) return std::nullopt;
   return TracePath(goal_cell);
 }

@@ -24,6 +24,11 @@ struct PathPlannerOptions {
   // Weighted A* (Pohl 1970): paths cost at most this factor more than the
   // shortest, for far fewer expansions. 1 gives exact shortest paths.
   double heuristic_weight = 1.5;
+  // Before searching from the start, PlanPath searches from the goal over at
+  // most this area: a goal enclosed in a smaller pocket (free space seen
+  // through a gap too narrow to pass) is then known to be unreachable without
+  // searching everything the robot can reach. 0 disables the check.
+  double pocket_check_area_m2 = 50.0;
 };
 
 struct PlannedPath {
@@ -60,8 +65,10 @@ class PathPlanner {
   int last_expansion_count() const { return last_expansion_count_; }
 
  private:
-  // One search; with `goal` it stops there (A*), without it explores all (Dijkstra).
-  bool Search(const CellIndex& start, const std::optional<CellIndex>& goal);
+  // One search; with `goal` it stops there (A*), without it explores all
+  // (Dijkstra). After `max_expansions` it gives up (false, not exhausted).
+  bool Search(const CellIndex& start, const std::optional<CellIndex>& goal,
+              int max_expansions = std::numeric_limits<int>::max());
   bool CanEnter(const CellIndex& cell) const;
   double CostFactor(const CellIndex& cell) const;
   // Follows parents from `goal` (visited by the last search) to the start.

@@ -136,6 +136,13 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds) {
         Fail(path, "set." + key, value, "is set by the campaign itself (cells, methods, seeds)");
       }
       common_overrides.push_back(key + "=" + value.dump());
+      try {  // Checked alone, so the error names this file rather than a --set.
+        ParseRunConfig(json::object(), path, {common_overrides.back()});
+      } catch (const InputError& error) {
+        const std::string message = error.what();
+        const size_t detail = message.find(": key '");
+        throw InputError(path + ": set" + (detail == std::string::npos ? ": " + message : message.substr(detail)));
+      }
     }
   }
 

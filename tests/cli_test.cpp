@@ -480,5 +480,84 @@ TEST_CASE("cli: the same seed gives the same result.json, another seed another s
   CHECK(first["robot_results"][0]["start_pose"] != other["robot_results"][0]["start_pose"]);
 }
 
+
+// --- Campaigns -------------------------------------------------------------
+
+// A two-robot campaign on the two-room map: the robots start in different
+// rooms and meet through the door. Returns the campaign file's path.
+std::string WriteTwoRoomCampaign(const TempDir& dir, int seeds) {
+  WriteMap(dir, "two_rooms", kTwoRooms);
+  dir.Write("pair.json", R"({"map": "two_rooms.yaml", "time_limit_s": 300,
+                            "starts": {"poses": [[1.5, 3.0, 0.0], [5.5, 3.0, 3.14]]}})");
+  return dir.Write("pairs.json", R"({"seeds": )" + std::to_string(seeds) + R"(, "set": {"write_png": false},
+      "cells": [{"environment": "TwoRooms", "config": "pair.json", "robots": 2}]})");
+}
+
+TEST_CASE("cli: a campaign writes one JSON per run and the tables, and a rerun resumes without redoing runs") {
+  TempDir dir;
+  const std::string campaign = WriteTwoRoomCampaign(dir, 2);
+  const std::string out = dir.File("out");
+  const CliResult first = RunCli({"campaign", "--config", campaign, "--out", out, "--jobs", "2"});
+  INFO("stderr: " << first.err);
+  REQUIRE(first.exit_code == 0);
+  CHECK(dir.Entries(out + "/runs") == std::vector<std::string>{"tworooms-m2-fbe-s001.json", "tworooms-m2-fbe-s002.json",
+                                                               "tworooms-m2-fbr-s001.json", "tworooms-m2-fbr-s002.json"});
+  CHECK(dir.Entries(out) == std::vector<std::string>{"runs", "runs.csv", "table.csv", "table.json", "table.md"});
+  const json table = json::parse(ReadFile(out + "/table.json"));
+  REQUIRE(table["cells"].size() == 1u);
+  CHECK(table["cells"][0]["environment"] == "TwoRooms");
+  CHECK(table["cells"][0]["methods"]["fbr"]["runs"] == 2);
+  CHECK(table["cells"][0]["methods"]["fbr"]["R"] == 1.0);
+  CHECK(table["cells"][0]["methods"]["fbe"]["R"] == 1.0);
+  CHECK(Contains(ReadFile(out + "/table.md"), "| TwoRooms | 2 | ours (2+2 runs) |"));
+
+  // The same run, but for its wall time.
+  const auto result_without_wall_time = [&out](const std::string& name) {
+    json result = json::parse(ReadFile(out + "/runs/" + name), nullptr, /*allow_exceptions=*/false);
+    if (result.is_object()) result.erase("wall_time_s"), result.erase("real_time_factor");
+    return result;
+  };
+  const json before = result_without_wall_time("tworooms-m2-fbr-s001.json");
+  const std::string before_text = ReadFile(out + "/runs/tworooms-m2-fbr-s001.json");
+  const CliResult second = RunCli({"campaign", "--config", campaign, "--out", out});
+  CHECK(second.exit_code == 0);
+  CHECK(Contains(second.err, "4 already done, 0 to run"));
+  CHECK(ReadFile(out + "/runs/tworooms-m2-fbr-s001.json") == before_text);
+  // A run from another config is stale and redone.
+  const std::string stale = ReadFile(out + "/runs/tworooms-m2-fbe-s001.json");
+  std::ofstream(out + "/runs/tworooms-m2-fbr-s001.json") << stale;
+  const CliResult third = RunCli({"campaign", "--config", campaign, "--out", out});
+  CHECK(Contains(third.err, "3 already done, 1 to run"));
+  CHECK(result_without_wall_time("tworooms-m2-fbr-s001.json") == before);
+}
+
+TEST_CASE("cli: campaign shards merged give the same table as one campaign") {
+  TempDir dir;
+  const std::string campaign = WriteTwoRoomCampaign(dir, 1);
+  REQUIRE(RunCli({"campaign", "--config", campaign, "--out", dir.File("all"), "--quiet"}).exit_code == 0);
+  const CliResult shard = RunCli({"campaign", "--config", campaign, "--out", dir.File("s1"), "--shard", "1/2"});
+  CHECK(shard.exit_code == 0);
+  CHECK(Contains(shard.out, "1 of 2 runs"));
+  CHECK_FALSE(fs::exists(dir.File("s1/table.json")));
+  REQUIRE(RunCli({"campaign", "--config", campaign, "--out", dir.File("s2"), "--shard", "2/2", "--quiet"}).exit_code == 0);
+  const CliResult merged = RunCli({"campaign", "--config", campaign, "--out", dir.File("merged"), "--merge",
+                                   dir.File("s1"), "--merge", dir.File("s2")});
+  INFO("stderr: " << merged.err);
+  REQUIRE(merged.exit_code == 0);
+  CHECK(ReadFile(dir.File("merged/table.json")) == ReadFile(dir.File("all/table.json")));
+}
+
+TEST_CASE("cli: bad campaign arguments exit 2 with one line and run nothing") {
+  TempDir dir;
+  const std::string campaign = WriteTwoRoomCampaign(dir, 1);
+  CheckInputError(RunCli({"campaign", "--config", campaign, "--out", dir.File("o"), "--shard", "3/2"}),
+                  {"--shard", "3/2"});
+  CheckInputError(RunCli({"campaign", "--config", dir.File("absent.json")}), {dir.File("absent.json")});
+  const std::string bad = dir.Write("bad.json", R"({"seeds": 2, "cells": [{"environment": "X", "config": "pair.json",
+                                                     "robots": 2}], "set": {"lidar.range_m": "far"}})");
+  CheckInputError(RunCli({"campaign", "--config", bad, "--out", dir.File("o")}), {"bad.json", "lidar.range_m", "far"});
+  CHECK_FALSE(fs::exists(dir.File("o")));
+}
+
 }  // namespace
 }  // namespace rendezvous
