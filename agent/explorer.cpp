@@ -131,16 +131,20 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
   return scored;
 }
 
-void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
-                            double utility, bool is_virtual) {
+void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal, const Point2& candidate_goal,
+                            PlannedPath path, double utility, bool is_virtual) {
   selection_failed_ = false;
-  if (!goal_ || (*goal_ - goal).norm() > options_.goal_tolerance_m) {
+  // A fresh selection (even of the goal that just timed out, retried because
+  // nothing else is left) gets a full progress timeout; a replan or re-rank
+  // while driving to the same goal does not.
+  if (state_ != ExplorerState::kDriving || !goal_ || (*goal_ - goal).norm() > options_.goal_tolerance_m) {
     ++stats_.goals_selected;
     stats_.virtual_goals_selected += is_virtual;
     best_goal_distance_m_ = (goal - pose.position()).norm();
     last_progress_time_s_ = time_s;
   }
   goal_ = goal;
+  goal_candidate_ = candidate_goal;
   goal_utility_ = utility;
   goal_is_virtual_ = is_virtual;
   path_ = std::move(path.points);
@@ -167,7 +171,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
   if (keep_current_if_close && goal_) {
     // Keep the current goal while its frontier exists and nothing clearly better appeared.
     for (const Scored& entry : scored) {
-      if ((entry.candidate.goal - *goal_).norm() > 1.0) continue;
+      if ((entry.candidate.goal - goal_candidate_).norm() > 1.0) continue;
       if (scored.front().utility < entry.utility + options_.switch_margin) return true;
       break;
     }
@@ -181,7 +185,8 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
       ++stats_.plans;
       std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), scored[rank].candidate.goal);
       if (path) {
-        StartDriving(time_s, pose, scored[rank].candidate.goal, std::move(*path), scored[rank].utility,
+        StartDriving(time_s, pose, scored[rank].candidate.goal, scored[rank].candidate.goal, std::move(*path),
+                     scored[rank].utility,
                      scored[rank].candidate.is_virtual);
         return true;
       }
@@ -203,8 +208,8 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
           return costmap_.IsComfortable(cell) && std::isfinite(planner_.CostTo(cell));
         });
     if (reachable && !IsBlacklisted(map_.CenterOf(*reachable), time_s, false)) {
-      StartDriving(time_s, pose, map_.CenterOf(*reachable), *planner_.PathFromLastSearch(*reachable),
-                   scored[rank].utility, scored[rank].candidate.is_virtual);
+      StartDriving(time_s, pose, map_.CenterOf(*reachable), scored[rank].candidate.goal,
+                   *planner_.PathFromLastSearch(*reachable), scored[rank].utility, scored[rank].candidate.is_virtual);
       return true;
     }
     Blacklist(scored[rank].candidate.goal, time_s, false);
@@ -264,6 +269,8 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
       // Reached: whatever frontier is left here cannot be seen from here.
       ++stats_.goals_reached;
       Blacklist(*goal_, time_s, /*for_good=*/true);
+      // A stand-in for an unreachable cell of its frontier: that cell gets a strike.
+      if ((goal_candidate_ - *goal_).norm() > options_.blacklist_radius_m) Blacklist(goal_candidate_, time_s, false);
       state_ = ExplorerState::kSelecting;
     } else {
       if (goal_distance < best_goal_distance_m_ - options_.progress_step_m) {
@@ -281,7 +288,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         ++stats_.plans;
         std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), *goal_);
         if (path) {
-          StartDriving(time_s, pose, *goal_, std::move(*path), goal_utility_, goal_is_virtual_);
+          StartDriving(time_s, pose, *goal_, goal_candidate_, std::move(*path), goal_utility_, goal_is_virtual_);
         } else {
           ++stats_.goals_blacklisted_unreachable;
           Blacklist(*goal_, time_s, false);

@@ -125,8 +125,10 @@ class Explorer {
   bool IsBlacklisted(const Point2& point, double time_s, bool retry_all) const;
   // Chooses and plans to a new goal; false when none could be planned this step.
   bool SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close);
-  void StartDriving(double time_s, const Pose2& pose, const Point2& goal, PlannedPath path,
-                    double utility, bool is_virtual);
+  // `candidate_goal` is the ranked candidate's goal that `goal` stands for
+  // (another cell of the same frontier when that one was unreachable).
+  void StartDriving(double time_s, const Pose2& pose, const Point2& goal, const Point2& candidate_goal,
+                    PlannedPath path, double utility, bool is_virtual);
   // Adds a strike at `point`; `for_good` gives it up at once.
   void Blacklist(const Point2& point, double time_s, bool for_good);
   bool PathStillTraversable() const;
@@ -152,6 +154,9 @@ class Explorer {
   bool path_needs_check_ = false;
   bool selection_failed_ = false;  // The last selection found no goal to drive to.
   std::optional<Point2> goal_;
+  // The candidate goal the current goal was chosen for: re-ranking keeps the
+  // goal while that candidate stays best, without planning to it again.
+  Point2 goal_candidate_ = Point2::Zero();
   double goal_utility_ = 0.0;
   bool goal_is_virtual_ = false;
   std::vector<Point2> path_;

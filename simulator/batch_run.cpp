@@ -5,6 +5,7 @@
 #include <memory>
 #include <random>
 
+#include "common/input_error.h"
 #include "simulator/coverage_tracker.h"
 #include "simulator/explorable_area.h"
 #include "simulator/lidar.h"
@@ -228,6 +229,46 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
       {"robot_results", robots},
       {"config", ToJson(config)},
   };
+}
+
+RunOutcome OutcomeFromResultJson(const nlohmann::json& result, const std::string& source) {
+  using nlohmann::json;
+  const auto optional_double = [](const json& value) {
+    return value.is_null() ? std::nullopt : std::optional<double>(value.get<double>());
+  };
+  RunOutcome outcome;
+  try {
+    outcome.end_reason = result.at("end_reason").get<std::string>();
+    outcome.rendezvous_time_s = optional_double(result.at("time_s"));
+    for (const json& time_s : result.at("cluster_times_s")) outcome.cluster_times_s.push_back(optional_double(time_s));
+    for (const json& event : result.at("cluster_events")) {
+      outcome.cluster_events.push_back({event.at("time_s").get<double>(), event.at("kind").get<std::string>(),
+                                        event.at("clusters").get<std::vector<std::vector<int>>>()});
+    }
+    for (const json& leader : result.at("final_leaders")) {
+      outcome.final_leaders.push_back(leader.is_null() ? std::nullopt : std::optional<int>(leader.get<int>()));
+    }
+    outcome.oracle_time_s = optional_double(result.at("oracle_time_s"));
+    outcome.sim_time_s = result.at("sim_time_s").get<double>();
+    outcome.wall_time_s = result.at("wall_time_s").get<double>();
+    outcome.coverage = result.at("coverage").get<double>();
+    outcome.known_free_area_m2 = result.at("known_free_area_m2").get<double>();
+    for (const json& entry : result.at("robot_results")) {
+      RobotOutcome robot;
+      robot.id = entry.at("id").get<int>();
+      const json& start = entry.at("start_pose");
+      robot.start = {start.at(0).get<double>(), start.at(1).get<double>(), start.at(2).get<double>()};
+      robot.distance_m = entry.at("distance_m").get<double>();
+      for (const json& sample : entry.at("trajectory")) {
+        robot.trajectory.push_back({sample.at(0).get<double>(),
+                                    {sample.at(1).get<double>(), sample.at(2).get<double>(), sample.at(3).get<double>()}});
+      }
+      outcome.robots.push_back(std::move(robot));
+    }
+  } catch (const json::exception& error) {
+    throw InputError(source + ": malformed result (" + error.what() + ")");
+  }
+  return outcome;
 }
 
 }  // namespace rendezvous

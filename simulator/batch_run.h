@@ -66,4 +66,9 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
 nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
                           const RunOutcome& outcome);
 
+// Reads back what pictures need of a result.json: end, times, cluster
+// events, leaders and each robot's start and trajectory (counters and
+// coverage series are left out). Throws InputError naming `source` when malformed.
+RunOutcome OutcomeFromResultJson(const nlohmann::json& result, const std::string& source);
+
 }  // namespace rendezvous
