@@ -107,8 +107,19 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
           scan = SimulateScan(map, robot.world_pose, config.lidar, noise_rng);
         }
         const std::vector<CellClassChange> changes = robot.explorer->IntegrateScan(local_pose, scan);
-        ScopedTimer timer(timing, "coverage");
-        coverage.Update(robot.explorer->map(), robot.map_frame, changes);
+        {
+          ScopedTimer timer(timing, "coverage");
+          coverage.Update(robot.explorer->map(), robot.map_frame, changes);
+        }
+        // Followers keep sensing into the cluster's map, which is the map
+        // their leader explores with (the scan reaches it over the bus).
+        if (const std::optional<int> leader = team.FollowedLeader(static_cast<int>(id))) {
+          SimulatedRobot& lead = robots[*leader];
+          const Pose2 in_leader_map = *team.FrameIn(static_cast<int>(id), *leader) * local_pose;
+          const std::vector<CellClassChange> shared = lead.explorer->IntegrateScan(in_leader_map, scan);
+          ScopedTimer timer(timing, "coverage");
+          coverage.Update(lead.explorer->map(), lead.map_frame, shared);
+        }
       }
       if (step % trajectory_every == 0) robot.outcome.trajectory.push_back({time_s, robot.world_pose});
       const VelocityCommand command = team.Command(static_cast<int>(id), time_s, members);

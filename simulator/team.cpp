@@ -134,14 +134,21 @@ void Team::TickElections(double time_s) {
   }
 }
 
+std::optional<int> Team::FollowedLeader(int robot) const {
+  const std::optional<int> leader = elections_[robot].leader();
+  if (!leader || *leader == robot || !bus_.SameCluster(robot, *leader) || !frames_[robot][*leader] ||
+      !frames_[*leader][robot]) {
+    return std::nullopt;
+  }
+  return leader;
+}
+
 VelocityCommand Team::Command(int robot, double time_s, std::vector<TeamMember>& members) {
   TeamMember& member = members[robot];
-  const std::optional<int> leader = elections_[robot].leader();
   // Follow only a leader that is reachable now and whose frame is known;
   // otherwise lead (explore) yourself.
-  if (!leader || *leader == robot || !bus_.SameCluster(robot, *leader) || !frames_[robot][*leader]) {
-    return member.explorer->Step(time_s, member.local_pose());
-  }
+  const std::optional<int> leader = FollowedLeader(robot);
+  if (!leader) return member.explorer->Step(time_s, member.local_pose());
   // The leader's pose reaches followers over the bus; in-process it is read
   // directly, and only within the cluster.
   const Point2 leader_here = *frames_[robot][*leader] * members[*leader].local_pose().position();

@@ -63,6 +63,11 @@ class Team {
   const std::vector<std::optional<double>>& cluster_times_s() const { return cluster_times_s_; }
   const std::vector<ClusterEvent>& events() const { return events_; }
   std::optional<int> leader_of(int robot) const { return elections_[robot].leader(); }
+  // The leader `robot` follows now: elected, in its cluster, and with both
+  // map frames known to each other. nullopt when `robot` explores itself.
+  std::optional<int> FollowedLeader(int robot) const;
+  // `robot`'s map frame in `observer`'s map frame, once `observer` knows it.
+  const std::optional<Pose2>& FrameIn(int robot, int observer) const { return frames_[observer][robot]; }
 
  private:
   void Meet(int a, int b, std::vector<TeamMember>& members);
