@@ -65,9 +65,21 @@ target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json
                                            PRIVATE yaml-cpp opencv)
 target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Pictures of runs.
-add_library(rendezvous_visualizer STATIC visualizer/trajectory_sketch.cpp)
-target_link_libraries(rendezvous_visualizer PUBLIC rendezvous_simulator PRIVATE opencv)
+# Pictures of runs and campaigns, rendered offscreen with OpenGL: OSMesa always,
+# EGL when found. GL stays private to this library (its headers name no GL type).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL IMPORTED_TARGET egl)
+add_library(rendezvous_visualizer STATIC
+  visualizer/canvas.cpp
+  visualizer/gl_context.cpp
+  visualizer/line_plot.cpp
+  visualizer/trajectory_report.cpp)
+target_link_libraries(rendezvous_visualizer PUBLIC rendezvous_simulator opencv PRIVATE PkgConfig::OSMESA)
+if(EGL_FOUND)
+  target_link_libraries(rendezvous_visualizer PRIVATE PkgConfig::EGL)
+  target_compile_definitions(rendezvous_visualizer PRIVATE RENDEZVOUS_HAVE_EGL)
+endif()
 
 add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp apps/campaign_command.cpp)
 target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator CLI11::CLI11 Threads::Threads)
@@ -77,9 +89,11 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
-# Benchmarks of the incremental mapping stack (Google Benchmark), when installed.
+# Benchmarks of the incremental mapping stack and the renderer (Google Benchmark), when installed.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(incremental_costs_bench bench/incremental_costs_bench.cpp)
   target_link_libraries(incremental_costs_bench PRIVATE rendezvous_simulator benchmark::benchmark)
+  add_executable(render_bench bench/render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE rendezvous_visualizer benchmark::benchmark)
 endif()

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -20,6 +22,8 @@
 #include "simulator/batch_run.h"
 #include "simulator/campaign.h"
 #include "simulator/map_io.h"
+#include "visualizer/line_plot.h"
+#include "visualizer/trajectory_report.h"
 
 namespace rendezvous {
 namespace {
@@ -70,18 +74,111 @@ class MapCache {
   std::map<std::string, std::shared_ptr<const GroundTruthMap>> maps_;
 };
 
-void WriteTables(const CampaignPlan& plan, const std::vector<RunRecord>& records, const std::string& directory) {
+std::string Upper(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::string Slug(const CampaignCell& cell) {
+  std::string slug = cell.environment + "-m" + std::to_string(cell.robots);
+  for (char& c : slug) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? std::tolower(c) : '_';
+  return slug;
+}
+
+PlotPoint PointOf(double x, const SampleSummary& summary) {
+  return {x, summary.mean.value_or(NAN), summary.stddev.value_or(NAN)};
+}
+
+// The campaign's pictures: Fig. 4 (time until the largest cluster has i
+// robots, per cell; time to rendezvous against team size, per environment
+// with several sizes) and FBR beside FBE on each cell's first seed. Returns
+// the Markdown that links them.
+std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummary>& cells,
+                          const std::string& directory, MapCache& maps, RenderBackend backend) {
+  const fs::path out(directory);
+  fs::create_directories(out / "plots");
+  fs::create_directories(out / "reports");
+  std::string index;
+  LinePlotOptions plot_options;
+  plot_options.backend = backend;
+  index += "## Time until the largest cluster has i robots (Fig. 4, left)\n\n"
+           "Mean over the runs that reached i, band: one standard deviation.\n\n";
+  std::map<std::string, std::vector<const CellSummary*>> by_environment;
+  for (const CellSummary& cell : cells) {
+    by_environment[cell.cell->environment].push_back(&cell);
+    LinePlot plot;
+    plot.title = cell.cell->environment + ", " + std::to_string(cell.cell->robots) + " robots";
+    plot.x_label = "largest cluster size i";
+    plot.y_label = "t_i (s)";
+    for (size_t m = 0; m < plan.methods.size(); ++m) {
+      PlotSeries series{Upper(plan.methods[m]), {}};
+      const std::vector<SampleSummary>& times = cell.methods[m].cluster_times_s;
+      for (size_t i = 0; i < times.size(); ++i) series.points.push_back(PointOf(i + 1.0, times[i]));
+      plot.series.push_back(series);
+    }
+    const std::string name = "plots/cluster_size_" + Slug(*cell.cell) + ".png";
+    WriteLinePlot(plot, plot_options, (out / name).string());
+    index += "![" + plot.title + "](" + name + ")\n";
+  }
+  index += "\n## Time to rendezvous against team size (Fig. 4, right)\n\nMean over the runs that met.\n\n";
+  for (const auto& [environment, rows] : by_environment) {
+    if (rows.size() < 2) continue;
+    LinePlot plot;
+    plot.title = environment + ": time to rendezvous";
+    plot.x_label = "robots m";
+    plot.y_label = "t (s)";
+    for (size_t m = 0; m < plan.methods.size(); ++m) {
+      PlotSeries series{Upper(plan.methods[m]), {}};
+      for (const CellSummary* row : rows) series.points.push_back(PointOf(row->cell->robots, row->methods[m].time_s));
+      plot.series.push_back(series);
+    }
+    std::string slug = environment;
+    for (char& c : slug) c = std::isalnum(static_cast<unsigned char>(c)) ? std::tolower(c) : '_';
+    const std::string name = "plots/team_size_" + slug + ".png";
+    WriteLinePlot(plot, plot_options, (out / name).string());
+    index += "![" + plot.title + "](" + name + ")\n";
+  }
+  index += "\n## Paths, " + Upper(plan.methods[0]) + " beside " + Upper(plan.methods[1]) +
+           " (Fig. 1), each cell's first seed\n\n";
+  TrajectoryReportOptions report_options;
+  report_options.backend = backend;
+  for (size_t c = 0; c < plan.cells.size(); ++c) {
+    std::vector<RunOutcome> outcomes;
+    const CampaignRun* first = nullptr;
+    for (const CampaignRun& run : plan.runs) {
+      if (run.cell != static_cast<int>(c) || (first && run.seed != first->seed)) continue;
+      if (!first) first = &run;
+      const std::string path = RunPath(directory, run);
+      std::ifstream file(path);
+      outcomes.push_back(OutcomeFromResultJson(json::parse(file, nullptr, /*allow_exceptions=*/false), path));
+    }
+    report_options.seed = first->seed;
+    const std::string name = "reports/" + Slug(plan.cells[c]) + "-s" + std::to_string(first->seed) + ".png";
+    WriteComparisonReport(*maps.Get(ResolveMapPath(first->config)), outcomes,
+                          {Upper(plan.methods[0]), Upper(plan.methods[1])}, report_options, (out / name).string());
+    index += "![" + plan.cells[c].environment + ", " + std::to_string(plan.cells[c].robots) + " robots](" + name + ")\n";
+  }
+  return index;
+}
+
+void WriteTables(const CampaignPlan& plan, const std::vector<RunRecord>& records, const std::string& directory,
+                 MapCache& maps, RenderBackend backend) {
   const std::vector<CellSummary> cells = SummarizeCampaign(plan, records);
   const fs::path out(directory);
   WriteTextAtomically((out / "table.md").string(), CampaignMarkdown(plan, cells));
   WriteTextAtomically((out / "table.csv").string(), CampaignCsv(plan, cells));
   WriteTextAtomically((out / "table.json").string(), CampaignJson(plan, cells).dump(1) + "\n");
   WriteTextAtomically((out / "runs.csv").string(), RunsCsv(plan, records));
+  const std::string pictures = WritePictures(plan, cells, directory, maps, backend);
+  WriteTextAtomically((out / "index.md").string(),
+                      "# Campaign `" + plan.name + "`\n\nThe table: [table.md](table.md) (also [table.csv](table.csv), "
+                      "[table.json](table.json)); every run: [runs.csv](runs.csv) and `runs/*.json`.\n\n" + pictures);
 }
 
 }  // namespace
 
 int CampaignCommand(const CampaignOptions& options) {
+  const RenderBackend backend = BackendOption(options.render_backend);
   const CampaignPlan plan =
       LoadCampaign(options.config_path, options.seeds > 0 ? std::optional<int>(options.seeds) : std::nullopt);
   const std::vector<const CampaignRun*> shard = ShardRuns(plan, options.shard);
@@ -206,9 +303,9 @@ int CampaignCommand(const CampaignOptions& options) {
                 records.size(), plan.runs.size(), directory.c_str(), options.config_path.c_str());
     return failures.empty() ? 0 : 1;
   }
-  WriteTables(plan, records, directory);
-  std::printf("campaign %s: %zu runs -> %s/table.md, table.csv, table.json, runs.csv\n", plan.name.c_str(),
-              records.size(), directory.c_str());
+  WriteTables(plan, records, directory, maps, backend);
+  std::printf("campaign %s: %zu runs -> %s/index.md (table.md, table.csv, table.json, runs.csv, plots/, reports/)\n",
+              plan.name.c_str(), records.size(), directory.c_str());
   return failures.empty() ? 0 : 1;
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,7 +14,7 @@
 #include "simulator/map_description.h"
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
-#include "visualizer/trajectory_sketch.h"
+#include "visualizer/trajectory_report.h"
 
 namespace rendezvous {
 namespace {
@@ -40,8 +41,21 @@ bool PrepareOutputDirectory(const std::string& directory) {
 
 }  // namespace
 
+RenderBackend BackendOption(const std::string& name) {
+  try {
+    return RenderBackendFromName(name);
+  } catch (const InputError& error) {
+    throw InputError(std::string("--render-backend: ") + error.what());
+  }
+}
+
 int RunCommand(const RunCommandOptions& options) {
   const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
+  TrajectoryReportOptions report;
+  report.backend = BackendOption(options.render_backend);
+  report.method = config.method;
+  for (char& c : report.method) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  report.seed = config.seed;
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   const bool created = PrepareOutputDirectory(options.output_directory);
@@ -69,7 +83,7 @@ int RunCommand(const RunCommandOptions& options) {
   std::string png_note;
   if (config.write_png) {
     const std::string png_path = (fs::path(options.output_directory) / "trajectories.png").string();
-    WriteTrajectorySketch(map, outcome, png_path);
+    WriteTrajectoryReport(map, outcome, report, png_path);
     png_note = ", " + png_path;
   }
   std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%% "

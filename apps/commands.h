@@ -7,10 +7,15 @@
 
 namespace rendezvous {
 
+enum class RenderBackend;
+// Parses --render-backend; throws InputError naming the option.
+RenderBackend BackendOption(const std::string& name);
+
 struct RunCommandOptions {
   std::string config_path;
   std::vector<std::string> overrides;
   std::string output_directory;
+  std::string render_backend = "auto";  // For trajectories.png: auto, osmesa or egl.
   bool quiet = false;
 };
 int RunCommand(const RunCommandOptions& options);
@@ -41,6 +46,7 @@ struct CampaignOptions {
   int seeds = 0;                 // 0: the campaign file's count.
   std::string shard;             // "i/n", empty: all runs.
   std::vector<std::string> merge_directories;  // Shard outputs to merge instead of running.
+  std::string render_backend = "auto";  // For the plots and reports: auto, osmesa or egl.
   bool quiet = false;
 };
 int CampaignCommand(const CampaignOptions& options);

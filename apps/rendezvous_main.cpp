@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   run_command->add_option("--set", run.overrides, "Override a config key: key=value, e.g. lidar.range_m=8");
   run_command->add_option("--out", run.output_directory, "Directory for result.json and trajectories.png")
       ->required();
+  run_command->add_option("--render-backend", run.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   run_command->add_flag("--quiet", run.quiet, "No progress output");
 
   CLI::App* map_command = app.add_subcommand("map", "Generate or describe building maps");
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
   campaign_command->add_option("--shard", campaign.shard, "Run only shard i of n (i/n, 1-based), e.g. 2/4");
   campaign_command->add_option("--merge", campaign.merge_directories,
                                "Merge finished runs from these shard output directories, then write the table");
+  campaign_command->add_option("--render-backend", campaign.render_backend,
+                               "OpenGL backend for plots and reports: auto, osmesa or egl");
   campaign_command->add_flag("--quiet", campaign.quiet, "No progress output");
 
   try {

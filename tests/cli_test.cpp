@@ -502,7 +502,15 @@ TEST_CASE("cli: a campaign writes one JSON per run and the tables, and a rerun r
   REQUIRE(first.exit_code == 0);
   CHECK(dir.Entries(out + "/runs") == std::vector<std::string>{"tworooms-m2-fbe-s001.json", "tworooms-m2-fbe-s002.json",
                                                                "tworooms-m2-fbr-s001.json", "tworooms-m2-fbr-s002.json"});
-  CHECK(dir.Entries(out) == std::vector<std::string>{"runs", "runs.csv", "table.csv", "table.json", "table.md"});
+  CHECK(dir.Entries(out) == std::vector<std::string>{"index.md", "plots", "reports", "runs", "runs.csv", "table.csv",
+                                                     "table.json", "table.md"});
+  // Fig. 4 per cell (no team-size plot: one size only) and FBR beside FBE on seed 1, linked from the index.
+  CHECK(dir.Entries(out + "/plots") == std::vector<std::string>{"cluster_size_tworooms-m2.png"});
+  CHECK(dir.Entries(out + "/reports") == std::vector<std::string>{"tworooms-m2-s1.png"});
+  CHECK(ReadFile(out + "/reports/tworooms-m2-s1.png").substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
+  const std::string index = ReadFile(out + "/index.md");
+  CHECK(Contains(index, "(plots/cluster_size_tworooms-m2.png)"));
+  CHECK(Contains(index, "(reports/tworooms-m2-s1.png)"));
   const json table = json::parse(ReadFile(out + "/table.json"));
   REQUIRE(table["cells"].size() == 1u);
   CHECK(table["cells"][0]["environment"] == "TwoRooms");
@@ -553,6 +561,8 @@ TEST_CASE("cli: bad campaign arguments exit 2 with one line and run nothing") {
   CheckInputError(RunCli({"campaign", "--config", campaign, "--out", dir.File("o"), "--shard", "3/2"}),
                   {"--shard", "3/2"});
   CheckInputError(RunCli({"campaign", "--config", dir.File("absent.json")}), {dir.File("absent.json")});
+  CheckInputError(RunCli({"campaign", "--config", campaign, "--out", dir.File("o"), "--render-backend", "vulkan"}),
+                  {"--render-backend", "vulkan"});
   const std::string bad = dir.Write("bad.json", R"({"seeds": 2, "cells": [{"environment": "X", "config": "pair.json",
                                                      "robots": 2}], "set": {"lidar.range_m": "far"}})");
   CheckInputError(RunCli({"campaign", "--config", bad, "--out", dir.File("o")}), {"bad.json", "lidar.range_m", "far"});
