@@ -113,12 +113,9 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
         }
         // Followers keep sensing into the cluster's map, which is the map
         // their leader explores with (the scan reaches it over the bus).
-        if (const std::optional<int> leader = team.FollowedLeader(static_cast<int>(id))) {
-          SimulatedRobot& lead = robots[*leader];
-          const Pose2 in_leader_map = *team.FrameIn(static_cast<int>(id), *leader) * local_pose;
-          const std::vector<CellClassChange> shared = lead.explorer->IntegrateScan(in_leader_map, scan);
+        if (const auto shared = team.ShareScan(static_cast<int>(id), local_pose, scan, members)) {
           ScopedTimer timer(timing, "coverage");
-          coverage.Update(lead.explorer->map(), lead.map_frame, shared);
+          coverage.Update(robots[shared->first].explorer->map(), robots[shared->first].map_frame, shared->second);
         }
       }
       if (step % trajectory_every == 0) robot.outcome.trajectory.push_back({time_s, robot.world_pose});

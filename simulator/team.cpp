@@ -143,6 +143,15 @@ std::optional<int> Team::FollowedLeader(int robot) const {
   return leader;
 }
 
+std::optional<std::pair<int, std::vector<CellClassChange>>> Team::ShareScan(int robot, const Pose2& local_pose,
+                                                                            const LaserScan& scan,
+                                                                            std::vector<TeamMember>& members) const {
+  const std::optional<int> leader = FollowedLeader(robot);
+  if (!leader) return std::nullopt;
+  const Pose2 in_leader_map = *frames_[*leader][robot] * local_pose;
+  return std::make_pair(*leader, members[*leader].explorer->IntegrateScan(in_leader_map, scan));
+}
+
 VelocityCommand Team::Command(int robot, double time_s, std::vector<TeamMember>& members) {
   TeamMember& member = members[robot];
   // Follow only a leader that is reachable now and whose frame is known;

@@ -66,8 +66,13 @@ class Team {
   // The leader `robot` follows now: elected, in its cluster, and with both
   // map frames known to each other. nullopt when `robot` explores itself.
   std::optional<int> FollowedLeader(int robot) const;
-  // `robot`'s map frame in `observer`'s map frame, once `observer` knows it.
-  const std::optional<Pose2>& FrameIn(int robot, int observer) const { return frames_[observer][robot]; }
+  // Followers keep sensing into the cluster map, the one their leader
+  // explores with: a follower's scan (taken at `local_pose` in its own map
+  // frame) is integrated into its leader's map too. Returns the leader and
+  // its map's changes; nullopt when `robot` follows no one.
+  std::optional<std::pair<int, std::vector<CellClassChange>>> ShareScan(int robot, const Pose2& local_pose,
+                                                                        const LaserScan& scan,
+                                                                        std::vector<TeamMember>& members) const;
 
  private:
   void Meet(int a, int b, std::vector<TeamMember>& members);

@@ -71,6 +71,17 @@ TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster
   CHECK(outcome.cluster_events.back().clusters == std::vector<std::vector<int>>{{0, 1, 2}});
 }
 
+TEST_CASE("team: with 30% of election messages lost the team still meets") {
+  RunConfig config = ThreeRobots("fbr");
+  config.team.bus.loss_probability = 0.3;
+  const RunOutcome outcome = RunBatch(config, Loop());
+  REQUIRE(outcome.end_reason == "rendezvous");
+  REQUIRE(outcome.cluster_times_s.size() == 3u);
+  REQUIRE(outcome.cluster_times_s[1]);
+  REQUIRE(outcome.cluster_times_s[2]);
+  CHECK(*outcome.cluster_times_s[1] <= *outcome.cluster_times_s[2]);
+}
+
 TEST_CASE("team: the same seed gives the same team run") {
   const RunConfig config = ThreeRobots("fbe");
   const auto without_wall_time = [](nlohmann::json result) {
@@ -211,6 +222,30 @@ TEST_CASE("team: a follower keeps up with its leader through a door") {
   // and the cluster re-forms on the other side.
   CHECK(linked_steps > 0.8 * steps);
   CHECK(following_steps > 0.75 * steps);
+}
+
+TEST_CASE("team: a follower's scans reach its leader's map") {
+  MetPair pair;
+  pair.team.UpdateLinks(0.0, pair.world, pair.members);
+  for (double time_s = 0.0; time_s < 5.0; time_s += 0.1) pair.team.TickElections(time_s);
+  REQUIRE(pair.team.FollowedLeader(1) == std::optional<int>(0));
+  CHECK_FALSE(pair.team.FollowedLeader(0));
+  // Down the corridor, beyond what either robot has seen (each scanned 1.5 m).
+  const Point2 far_world(10.0, 1.5);
+  const auto known_to_leader = [&] {
+    return pair.first.map().IsKnown(pair.first.map().CellOf(pair.members[0].map_frame.inverse() * far_world));
+  };
+  REQUIRE_FALSE(known_to_leader());
+  std::mt19937_64 rng(5);
+  const LaserScan scan = SimulateScan(pair.world, pair.members[1].world_pose, LidarOptions{}, rng);
+  const std::optional<std::pair<int, std::vector<CellClassChange>>> shared =
+      pair.team.ShareScan(1, pair.members[1].local_pose(), scan, pair.members);
+  REQUIRE(shared);
+  CHECK(shared->first == 0);
+  CHECK_FALSE(shared->second.empty());
+  CHECK(known_to_leader());
+  // The leader's own scans are not shared: it explores with its own map.
+  CHECK_FALSE(pair.team.ShareScan(0, pair.members[0].local_pose(), scan, pair.members));
 }
 
 }  // namespace
