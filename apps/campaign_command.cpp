@@ -298,10 +298,15 @@ int CampaignCommand(const CampaignOptions& options) {
     if (std::optional<RunRecord> record = ReadRecord(directory, run)) records.push_back(*record);
   }
   if (records.size() < plan.runs.size()) {
+    if (!failures.empty()) {
+      std::printf("%zu run(s) failed (above); %zu of %zu runs are in %s; the table is written once all are\n",
+                  failures.size(), records.size(), plan.runs.size(), directory.c_str());
+      return 1;
+    }
     std::printf("%zu of %zu runs of the campaign are in %s; the table is written once all are (run the other "
                 "shards, then `rendezvous campaign --config %s --out DIR --merge SHARD_DIR...`)\n",
                 records.size(), plan.runs.size(), directory.c_str(), options.config_path.c_str());
-    return failures.empty() ? 0 : 1;
+    return 0;
   }
   WriteTables(plan, records, directory, maps, backend);
   std::printf("campaign %s: %zu runs -> %s/index.md (table.md, table.csv, table.json, runs.csv, plots/, reports/)\n",

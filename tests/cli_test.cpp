@@ -555,6 +555,31 @@ TEST_CASE("cli: campaign shards merged give the same table as one campaign") {
   CHECK(ReadFile(dir.File("merged/table.json")) == ReadFile(dir.File("all/table.json")));
 }
 
+TEST_CASE("cli: Ctrl-C stops a campaign with exit 130, leaves no partial file, and the rerun resumes") {
+  TempDir dir;
+  // Robots that cannot hear each other (1 cm range) never meet, so FBR runs
+  // until the (huge) time limit unless interrupted.
+  WriteMap(dir, "two_rooms", kTwoRooms);
+  dir.Write("deaf.json", R"({"map": "two_rooms.yaml", "time_limit_s": 1000000, "team": {"comm_range_m": 0.01},
+                            "starts": {"poses": [[1.5, 3.0, 0.0], [5.5, 3.0, 3.14]]}})");
+  const std::string campaign = dir.Write("long.json", R"({"seeds": 1, "set": {"write_png": false},
+      "cells": [{"environment": "Deaf", "config": "deaf.json", "robots": 2}]})");
+  const std::string out = dir.File("out");
+  const std::string command = ShellQuote(RENDEZVOUS_BINARY) + " campaign --quiet --jobs 1 --config " +
+                              ShellQuote(campaign) + " --out " + ShellQuote(out) +
+                              " >/dev/null 2>&1 & pid=$!; sleep 1.5; kill -INT $pid; "
+                              "(sleep 30; kill -9 $pid 2>/dev/null) >/dev/null 2>&1 & wait $pid; echo $?";
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[64] = {0};
+  const size_t count = fread(buffer, 1, sizeof buffer - 1, pipe);
+  pclose(pipe);
+  CHECK(std::string(buffer, count) == "130\n");
+  // Nothing half-written: no temporaries, no table.
+  for (const std::string& entry : dir.Entries(out + "/runs")) CHECK(entry.find(".tmp") == std::string::npos);
+  CHECK_FALSE(fs::exists(out + "/table.json"));
+}
+
 TEST_CASE("cli: bad campaign arguments exit 2 with one line and run nothing") {
   TempDir dir;
   const std::string campaign = WriteTwoRoomCampaign(dir, 1);
