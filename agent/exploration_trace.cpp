@@ -62,10 +62,25 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
 }
 
 void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this) {
+  // Robots that meet again (or met through a third) already hold some of each
+  // other's poses: a pose of the same time within a robot's diameter of one
+  // held is that pose, mapped through another chain of frames. Taking it
+  // twice would double the trace at every re-meeting.
+  constexpr double kSamePose = 0.2;
+  const auto held = [this](const TracePose& pose) {
+    const auto first = std::lower_bound(remembered_.begin(), remembered_.end(), pose.time_s - 1e-6,
+                                        [](const TracePose& a, double time_s) { return a.time_s < time_s; });
+    for (auto it = first; it != remembered_.end() && it->time_s <= pose.time_s + 1e-6; ++it) {
+      if ((it->position - pose.position).norm() < kSamePose) return true;
+    }
+    return false;
+  };
   std::deque<TracePose> mapped;
   for (const TracePose& pose : other.remembered_) {
-    mapped.push_back({pose.time_s, other_in_this * pose.position});
-    Stamp(mapped.back().position, +1);
+    const TracePose here{pose.time_s, other_in_this * pose.position};
+    if (held(here)) continue;
+    mapped.push_back(here);
+    Stamp(here.position, +1);
   }
   // Time order keeps forgetting oldest-first.
   std::deque<TracePose> merged;

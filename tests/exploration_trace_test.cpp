@@ -156,5 +156,33 @@ TEST_CASE("exploration trace: merging a teammate's trace again does not duplicat
   CHECK(mine.Covers(Point2(9.0, 9.0)));
 }
 
+TEST_CASE("exploration trace: robots that meet again do not multiply each other's poses") {
+  const KnownRoom room;
+  ExplorationTrace a(0.05, ExplorationTraceOptions{}), b(0.05, ExplorationTraceOptions{});
+  for (double time_s = 0.0; time_s < 20.0; time_s += 2.0) {
+    a.Update(time_s, {3.0 + 0.2 * time_s, 3.0}, room.map);
+    b.Update(time_s, {3.0 + 0.2 * time_s, 9.0}, room.map);
+  }
+  REQUIRE(a.remembered_poses().size() == 10u);
+  // b's frame is a's shifted by 1 cm (a slightly different measurement each time).
+  const Pose2 b_in_a{0.01, 0.0, 0.0};
+  a.MergeFrom(b, b_in_a);
+  b.MergeFrom(a, b_in_a.inverse());
+  CHECK(a.remembered_poses().size() == 20u);
+  CHECK(b.remembered_poses().size() == 20u);
+  // Meeting again, and again through a third chain of frames: nothing new.
+  for (int meeting = 0; meeting < 5; ++meeting) {
+    a.MergeFrom(b, Pose2{0.02, -0.01, 0.001});
+    b.MergeFrom(a, Pose2{-0.02, 0.01, -0.001});
+  }
+  CHECK(a.remembered_poses().size() == 20u);
+  CHECK(b.remembered_poses().size() == 20u);
+  // Forgetting still clears the whole trace: the disc counts stayed balanced.
+  a.Update(1000.0, {6.0, 6.0}, room.map);
+  CHECK(a.remembered_poses().size() == 1u);
+  CHECK_FALSE(a.Covers(Point2(3.0, 3.0)));
+  CHECK_FALSE(a.Covers(Point2(3.0, 9.0)));
+}
+
 }  // namespace
 }  // namespace rendezvous
