@@ -67,7 +67,7 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   // held is that pose, mapped through another chain of frames. Taking it
   // twice would double the trace at every re-meeting.
   constexpr double kSamePose = 0.2;
-  const auto held = [this](const TracePose& pose) {
+  const auto already_held = [this](const TracePose& pose) {
     const auto first = std::lower_bound(remembered_.begin(), remembered_.end(), pose.time_s - 1e-6,
                                         [](const TracePose& a, double time_s) { return a.time_s < time_s; });
     for (auto it = first; it != remembered_.end() && it->time_s <= pose.time_s + 1e-6; ++it) {
@@ -78,7 +78,7 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   std::deque<TracePose> mapped;
   for (const TracePose& pose : other.remembered_) {
     const TracePose here{pose.time_s, other_in_this * pose.position};
-    if (held(here)) continue;
+    if (already_held(here)) continue;
     mapped.push_back(here);
     Stamp(here.position, +1);
   }
@@ -89,11 +89,27 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   remembered_.swap(merged);
   // The teammate's virtual frontiers become this robot's, cell by cell, as a
   // union: robots that meet again must not collect copies of each other's.
+  // A copy comes back through another chain of frames a cell or two off, so
+  // a cell next to one held (within 2 cells) is that cell.
   std::vector<CellIndex> cells;
   for (const Frontier& frontier : virtual_frontiers_) cells.insert(cells.end(), frontier.cells.begin(), frontier.cells.end());
+  std::vector<std::int64_t> held_cells;
+  held_cells.reserve(cells.size());
+  for (const CellIndex& cell : cells) held_cells.push_back(Key(cell));
+  std::sort(held_cells.begin(), held_cells.end());
+  const auto near_held = [&held_cells](const CellIndex& cell) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        if (std::binary_search(held_cells.begin(), held_cells.end(), Key({cell.x + dx, cell.y + dy}))) return true;
+      }
+    }
+    return false;
+  };
   for (const Frontier& frontier : other.virtual_frontiers_) {
     for (const CellIndex& cell : frontier.cells) {
-      cells.push_back(CellOf(other_in_this * Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_)));
+      const CellIndex here =
+          CellOf(other_in_this * Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_));
+      if (!near_held(here)) cells.push_back(here);
     }
   }
   virtual_frontiers_ = Pieces(cells);  // Pieces drops duplicate cells.

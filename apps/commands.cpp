@@ -56,6 +56,11 @@ int RunCommand(const RunCommandOptions& options) {
   report.method = config.method;
   for (char& c : report.method) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   report.seed = config.seed;
+  if (options.frames_every_s < 0.0 ||
+      (options.frames_every_s > 0.0 && config.time_limit_s / options.frames_every_s > 10000.0)) {
+    throw InputError("--frames-every: value " + std::to_string(options.frames_every_s) +
+                     " must be > 0 and give at most 10000 frames over time_limit_s");
+  }
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   const bool created = PrepareOutputDirectory(options.output_directory);
@@ -85,6 +90,14 @@ int RunCommand(const RunCommandOptions& options) {
     const std::string png_path = (fs::path(options.output_directory) / "trajectories.png").string();
     WriteTrajectoryReport(map, outcome, report, png_path);
     png_note = ", " + png_path;
+  }
+  if (options.frames_every_s > 0.0) {
+    const std::string frames = (fs::path(options.output_directory) / "frames").string();
+    std::error_code error;
+    fs::create_directories(frames, error);
+    if (error) throw InputError(frames + ": cannot create the frames directory (" + error.message() + ")");
+    const int count = WriteTrajectoryFrames(map, outcome, report, options.frames_every_s, frames);
+    png_note += ", " + std::to_string(count) + " frames in " + frames;
   }
   std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%% "
               "(%.1f%% of explorable), %.2f s wall (%.0fx real time) -> %s%s\n",

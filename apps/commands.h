@@ -16,6 +16,7 @@ struct RunCommandOptions {
   std::vector<std::string> overrides;
   std::string output_directory;
   std::string render_backend = "auto";  // For trajectories.png: auto, osmesa or egl.
+  double frames_every_s = 0.0;  // > 0: also an animation, frames/frame_NNNN.png this often.
   bool quiet = false;
 };
 int RunCommand(const RunCommandOptions& options);

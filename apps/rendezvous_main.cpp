@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   run_command->add_option("--out", run.output_directory, "Directory for result.json and trajectories.png")
       ->required();
   run_command->add_option("--render-backend", run.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
+  run_command->add_option("--frames-every", run.frames_every_s,
+                          "Also write an animation: frames/frame_NNNN.png every this many simulated seconds");
   run_command->add_flag("--quiet", run.quiet, "No progress output");
 
   CLI::App* map_command = app.add_subcommand("map", "Generate or describe building maps");

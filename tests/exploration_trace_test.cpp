@@ -152,6 +152,11 @@ TEST_CASE("exploration trace: merging a teammate's trace again does not duplicat
   CHECK(after_first > 0u);
   mine.MergeFrom(teammate, Pose2{});
   CHECK(cell_count(mine) == after_first);
+  // Again through slightly different frames (another measurement, another chain).
+  for (int meeting = 0; meeting < 5; ++meeting) {
+    mine.MergeFrom(teammate, Pose2{0.04 * (meeting % 2), -0.03, 0.002 * meeting});
+    CHECK(cell_count(mine) <= after_first + after_first / 10);
+  }
   // And the teammate's remembered poses now clip this robot's frontiers too.
   CHECK(mine.Covers(Point2(9.0, 9.0)));
 }

@@ -290,6 +290,37 @@ TEST_CASE("trajectory report: written as PNG; comparison panels side by side") {
                        "report width 100 px: expected 320 to 4096", InputError);
 }
 
+TEST_CASE("animation: the run as it stood at a time, and one PNG frame per period") {
+  RunOutcome outcome = TwoRobotsJoiningAtHalfTime();
+  outcome.sim_time_s = 100.0;
+  const RunOutcome early = OutcomeAt(outcome, 30.0);
+  CHECK(early.end_reason == "running");
+  CHECK_FALSE(early.rendezvous_time_s);
+  CHECK(early.sim_time_s == 30.0);
+  for (const RobotOutcome& robot : early.robots) {
+    REQUIRE_FALSE(robot.trajectory.empty());
+    CHECK(robot.trajectory.back().time_s == 30.0);
+  }
+  CHECK(early.cluster_events.empty());  // The join at 50 s has not happened yet.
+  CHECK(OutcomeAt(outcome, 60.0).cluster_events.size() == 1u);
+  CHECK(OutcomeAt(outcome, 100.0).end_reason == "rendezvous");
+
+  const TempDir directory;
+  const GroundTruthMap map = testing::TwoClosedRooms();
+  TrajectoryReportOptions options;
+  options.backend = RenderBackend::kOsMesa;
+  options.width_px = 320;
+  CHECK(WriteTrajectoryFrames(map, outcome, options, 40.0, directory.File("")) == 3);  // 40 s, 80 s, the end.
+  CHECK(directory.Entries() == std::vector<std::string>{"frame_0001.png", "frame_0002.png", "frame_0003.png"});
+  // The first frame shows robot 0 only up to x = 2.6 (40 s).
+  const ReportImage first = RenderReport(map, {OutcomeAt(outcome, 40.0)}, {""}, options);
+  CHECK(cv::imread(directory.File("frame_0001.png")).size() == first.image.size());
+  CHECK(AnyNear(first.image, first.panels[0].PixelOf({2.0, 2.0}), 2, PaletteColour(0)));
+  CHECK_FALSE(AnyNear(first.image, first.panels[0].PixelOf({4.0, 2.0}), 2, PaletteColour(0)));
+  CHECK_THROWS_AS(WriteTrajectoryFrames(map, outcome, options, 0.0, directory.File("")), InputError);
+  CHECK_THROWS_AS(WriteTrajectoryFrames(map, outcome, options, 0.001, directory.File("")), InputError);
+}
+
 TEST_CASE("nice ticks: round steps of 1, 2 or 5 inside the range") {
   CHECK(NiceTicks(0.0, 100.0, 5) == std::vector<double>{0, 20, 40, 60, 80, 100});
   CHECK(NiceTicks(0.0, 10.0, 10) == std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10});

@@ -67,6 +67,7 @@ std::string OutcomeText(const RunOutcome& outcome) {
     return team ? "no rendezvous (exploration complete)"
                 : "exploration complete at " + Seconds(outcome.sim_time_s);
   }
+  if (outcome.end_reason == "running") return "at " + Seconds(outcome.sim_time_s);
   return outcome.end_reason;
 }
 
@@ -298,6 +299,39 @@ void WriteComparisonReport(const GroundTruthMap& map, const std::vector<RunOutco
                            const std::vector<std::string>& labels,
                            const TrajectoryReportOptions& options, const std::string& png_path) {
   WritePngAtomically(RenderReport(map, outcomes, labels, options).image, png_path);
+}
+
+RunOutcome OutcomeAt(const RunOutcome& outcome, double time_s) {
+  RunOutcome at = outcome;
+  at.end_reason = "running";
+  at.rendezvous_time_s.reset();
+  at.sim_time_s = std::min(time_s, outcome.sim_time_s);
+  if (time_s >= outcome.sim_time_s) return outcome;
+  for (RobotOutcome& robot : at.robots) {
+    const auto later = std::upper_bound(robot.trajectory.begin(), robot.trajectory.end(), time_s,
+                                        [](double time, const TrajectorySample& sample) { return time < sample.time_s; });
+    robot.trajectory.erase(later, robot.trajectory.end());
+  }
+  const auto later = std::upper_bound(at.cluster_events.begin(), at.cluster_events.end(), time_s,
+                                      [](double time, const ClusterEvent& event) { return time < event.time_s; });
+  at.cluster_events.erase(later, at.cluster_events.end());
+  return at;
+}
+
+int WriteTrajectoryFrames(const GroundTruthMap& map, const RunOutcome& outcome, const TrajectoryReportOptions& options,
+                          double period_s, const std::string& directory) {
+  if (!(period_s > 0.0) || outcome.sim_time_s / period_s > 10000.0) {
+    throw InputError("--frames-every: value " + std::to_string(period_s) +
+                     " must be > 0 and give at most 10000 frames for " + Seconds(outcome.sim_time_s));
+  }
+  int frame = 0;
+  for (double time_s = period_s;; time_s += period_s) {
+    const bool last = time_s >= outcome.sim_time_s;
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%04d.png", ++frame);
+    WriteTrajectoryReport(map, last ? outcome : OutcomeAt(outcome, time_s), options, directory + name);
+    if (last) return frame;
+  }
 }
 
 }  // namespace rendezvous

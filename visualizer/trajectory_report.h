@@ -62,4 +62,16 @@ void WriteComparisonReport(const GroundTruthMap& map, const std::vector<RunOutco
                            const std::vector<std::string>& labels,
                            const TrajectoryReportOptions& options, const std::string& png_path);
 
+// The run as it stood at `time_s`: trajectories and cluster events up to
+// then, captioned "at 120 s". The outcome itself at or after its end.
+RunOutcome OutcomeAt(const RunOutcome& outcome, double time_s);
+
+// An animation as a PNG sequence in `directory` (which must exist):
+// frame_0001.png, ... one every `period_s` simulated seconds and the last at
+// the end (`ffmpeg -framerate 10 -i frame_%04d.png run.mp4` makes a video).
+// Returns the number of frames; throws InputError for a period that is not
+// positive or gives over 10000 frames, or an unwritable directory.
+int WriteTrajectoryFrames(const GroundTruthMap& map, const RunOutcome& outcome, const TrajectoryReportOptions& options,
+                          double period_s, const std::string& directory);
+
 }  // namespace rendezvous
