@@ -19,6 +19,7 @@
 #include "apps/commands.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/text.h"
 #include "simulator/batch_run.h"
 #include "simulator/campaign.h"
 #include "simulator/map_io.h"
@@ -74,11 +75,6 @@ class MapCache {
   std::map<std::string, std::shared_ptr<const GroundTruthMap>> maps_;
 };
 
-std::string Upper(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return text;
-}
-
 std::string Slug(const CampaignCell& cell) {
   std::string slug = cell.environment + "-m" + std::to_string(cell.robots);
   for (char& c : slug) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? std::tolower(c) : '_';
@@ -111,7 +107,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     plot.x_label = "largest cluster size i";
     plot.y_label = "t_i (s)";
     for (size_t m = 0; m < plan.methods.size(); ++m) {
-      PlotSeries series{Upper(plan.methods[m]), {}};
+      PlotSeries series{UpperCase(plan.methods[m]), {}};
       const std::vector<SampleSummary>& times = cell.methods[m].cluster_times_s;
       for (size_t i = 0; i < times.size(); ++i) series.points.push_back(PointOf(i + 1.0, times[i]));
       plot.series.push_back(series);
@@ -128,7 +124,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     plot.x_label = "robots m";
     plot.y_label = "t (s)";
     for (size_t m = 0; m < plan.methods.size(); ++m) {
-      PlotSeries series{Upper(plan.methods[m]), {}};
+      PlotSeries series{UpperCase(plan.methods[m]), {}};
       for (const CellSummary* row : rows) series.points.push_back(PointOf(row->cell->robots, row->methods[m].time_s));
       plot.series.push_back(series);
     }
@@ -138,7 +134,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     WriteLinePlot(plot, plot_options, (out / name).string());
     index += "![" + plot.title + "](" + name + ")\n";
   }
-  index += "\n## Paths, " + Upper(plan.methods[0]) + " beside " + Upper(plan.methods[1]) +
+  index += "\n## Paths, " + UpperCase(plan.methods[0]) + " beside " + UpperCase(plan.methods[1]) +
            " (Fig. 1), each cell's first seed\n\n";
   TrajectoryReportOptions report_options;
   report_options.backend = backend;
@@ -155,7 +151,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     report_options.seed = first->seed;
     const std::string name = "reports/" + Slug(plan.cells[c]) + "-s" + std::to_string(first->seed) + ".png";
     WriteComparisonReport(*maps.Get(ResolveMapPath(first->config)), outcomes,
-                          {Upper(plan.methods[0]), Upper(plan.methods[1])}, report_options, (out / name).string());
+                          {UpperCase(plan.methods[0]), UpperCase(plan.methods[1])}, report_options, (out / name).string());
     index += "![" + plan.cells[c].environment + ", " + std::to_string(plan.cells[c].robots) + " robots](" + name + ")\n";
   }
   return index;

@@ -2,13 +2,13 @@
 
 #include <unistd.h>
 
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/text.h"
 #include "simulator/batch_run.h"
 #include "simulator/building_generator.h"
 #include "simulator/map_description.h"
@@ -53,8 +53,7 @@ int RunCommand(const RunCommandOptions& options) {
   const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
   TrajectoryReportOptions report;
   report.backend = BackendOption(options.render_backend);
-  report.method = config.method;
-  for (char& c : report.method) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  report.method = UpperCase(config.method);
   report.seed = config.seed;
   if (options.frames_every_s < 0.0 ||
       (options.frames_every_s > 0.0 && config.time_limit_s / options.frames_every_s > 10000.0)) {

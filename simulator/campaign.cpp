@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "common/text.h"
 
 namespace rendezvous {
 namespace {
@@ -44,11 +45,6 @@ int ReadInt(const json& object, const std::string& key, int min, int max, const 
                                           std::to_string(max) + "]");
   }
   return value.get<int>();
-}
-
-std::string Lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
 }
 
 std::string Format(const char* format, double value) {
@@ -179,7 +175,7 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds) {
         overrides.push_back("seed=" + std::to_string(seed));
         CampaignRun run;
         char id[160];
-        std::snprintf(id, sizeof id, "%s-m%d-%s-s%03llu", Lower(cell.environment).c_str(), cell.robots,
+        std::snprintf(id, sizeof id, "%s-m%d-%s-s%03llu", LowerCase(cell.environment).c_str(), cell.robots,
                       method.c_str(), static_cast<unsigned long long>(seed));
         run.id = id;
         run.cell = static_cast<int>(c);
@@ -310,9 +306,7 @@ std::vector<CellSummary> SummarizeCampaign(const CampaignPlan& plan, const std::
 
 std::string CampaignMarkdown(const CampaignPlan& plan, const std::vector<CellSummary>& cells) {
   const std::string a = plan.methods[0], b = plan.methods[1];
-  std::string A = a, B = b;
-  for (char& ch : A) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  for (char& ch : B) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  const std::string A = UpperCase(a), B = UpperCase(b);
   std::ostringstream out;
   out << "# Campaign `" << plan.name << "`\n\n";
   if (!plan.description.empty()) out << plan.description << "\n\n";
