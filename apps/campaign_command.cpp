@@ -75,11 +75,14 @@ class MapCache {
   std::map<std::string, std::shared_ptr<const GroundTruthMap>> maps_;
 };
 
-std::string Slug(const CampaignCell& cell) {
-  std::string slug = cell.environment + "-m" + std::to_string(cell.robots);
-  for (char& c : slug) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? std::tolower(c) : '_';
+// A picture's file name part: lower case, anything but letters, digits and '-' as '_'.
+std::string Slug(const std::string& text) {
+  std::string slug = LowerCase(text);
+  for (char& c : slug) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
   return slug;
 }
+
+std::string Slug(const CampaignCell& cell) { return Slug(cell.environment + "-m" + std::to_string(cell.robots)); }
 
 PlotPoint PointOf(double x, const SampleSummary& summary) {
   return {x, summary.mean.value_or(NAN), summary.stddev.value_or(NAN)};
@@ -128,9 +131,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
       for (const CellSummary* row : rows) series.points.push_back(PointOf(row->cell->robots, row->methods[m].time_s));
       plot.series.push_back(series);
     }
-    std::string slug = environment;
-    for (char& c : slug) c = std::isalnum(static_cast<unsigned char>(c)) ? std::tolower(c) : '_';
-    const std::string name = "plots/team_size_" + slug + ".png";
+    const std::string name = "plots/team_size_" + Slug(environment) + ".png";
     WriteLinePlot(plot, plot_options, (out / name).string());
     index += "![" + plot.title + "](" + name + ")\n";
   }
