@@ -41,13 +41,15 @@ add_library(rendezvous_agent STATIC
   agent/frontier_detector.cpp
   agent/leader_election.cpp
   agent/occupancy_map.cpp
-  agent/path_planner.cpp)
+  agent/path_planner.cpp
+  agent/team_agent.cpp)
 target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)
 
 # The world: maps, buildings, lidar, motion, starts, metrics, batch runs.
 add_library(rendezvous_simulator STATIC
   simulator/batch_run.cpp
   simulator/building_generator.cpp
+  simulator/cluster_tracker.cpp
   simulator/campaign.cpp
   simulator/communication_links.cpp
   simulator/coverage_tracker.cpp

@@ -24,6 +24,19 @@ ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOp
   }
 }
 
+ExplorationTrace ExplorationTrace::FromParts(double resolution_m, const ExplorationTraceOptions& options,
+                                             const std::vector<TracePose>& poses,
+                                             std::vector<Frontier> virtual_frontiers) {
+  ExplorationTrace trace(resolution_m, options);
+  for (const TracePose& pose : poses) {
+    trace.remembered_.push_back(pose);
+    trace.Stamp(pose.position, +1);
+  }
+  if (!poses.empty()) trace.last_pose_time_s_ = poses.back().time_s;
+  trace.virtual_frontiers_ = std::move(virtual_frontiers);
+  return trace;
+}
+
 CellIndex ExplorationTrace::CellOf(const Point2& point) const {
   return {static_cast<int>(std::floor(point.x() / resolution_m_)),
           static_cast<int>(std::floor(point.y() / resolution_m_))};

@@ -38,6 +38,11 @@ class ExplorationTrace {
  public:
   ExplorationTrace(double resolution_m, const ExplorationTraceOptions& options);
 
+  // A trace holding `poses` (time-ordered) and `virtual_frontiers`, e.g. one
+  // received from a teammate; it forgets and clips from there on as usual.
+  static ExplorationTrace FromParts(double resolution_m, const ExplorationTraceOptions& options,
+                                    const std::vector<TracePose>& poses, std::vector<Frontier> virtual_frontiers);
+  double resolution() const { return resolution_m_; }
   // Records the robot at `position` when a pose period has passed, forgets
   // poses older than the decay time (turning every batch of them into
   // virtual frontiers, against `map`'s free space) and clips the virtual

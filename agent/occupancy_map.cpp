@@ -87,6 +87,36 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   return merged;
 }
 
+CellBox OccupancyMap::KnownBox() const {
+  const CellBox& storage = classes_.box();
+  int min_x = std::numeric_limits<int>::max(), min_y = min_x;
+  int max_x = std::numeric_limits<int>::min(), max_y = max_x;
+  for (int flat = 0; flat < storage.CellCount(); ++flat) {
+    if (classes_[flat] == CellClass::kUnknown) continue;
+    const CellIndex cell = storage.Unflat(flat);
+    min_x = std::min(min_x, cell.x);
+    max_x = std::max(max_x, cell.x);
+    min_y = std::min(min_y, cell.y);
+    max_y = std::max(max_y, cell.y);
+  }
+  if (max_x < min_x) return {};
+  return {{min_x, min_y}, max_x - min_x + 1, max_y - min_y + 1};
+}
+
+OccupancyMap OccupancyMap::FromCells(const OccupancyMapOptions& options, const CellBox& box,
+                                     const std::vector<float>& log_odds, const std::vector<CellClass>& classes) {
+  OccupancyMap map(options);
+  map.EnsureContains(box);
+  for (int flat = 0; flat < box.CellCount(); ++flat) {
+    const CellIndex cell = box.Unflat(flat);
+    if (classes[flat] == CellClass::kUnknown) continue;
+    map.log_odds_.at(cell) = std::clamp(log_odds[flat], options.log_odds_min, options.log_odds_max);
+    map.classes_.at(cell) = classes[flat];
+    ++map.known_cell_count_;
+  }
+  return map;
+}
+
 std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
                                                      const Pose2& other_in_this) {
   // Growing this map would move the cells being read.
@@ -95,17 +125,10 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
   // Other's storage box carries growth margins that hold nothing: bound its
   // known cells so this map grows no more than the evidence needs.
   const CellBox& source = other.classes_.box();
-  int min_x = std::numeric_limits<int>::max(), min_y = min_x;
-  int max_x = std::numeric_limits<int>::min(), max_y = max_x;
-  for (int flat = 0; flat < source.CellCount(); ++flat) {
-    if (other.classes_[flat] == CellClass::kUnknown) continue;
-    const CellIndex cell = source.Unflat(flat);
-    min_x = std::min(min_x, cell.x);
-    max_x = std::max(max_x, cell.x);
-    min_y = std::min(min_y, cell.y);
-    max_y = std::max(max_y, cell.y);
-  }
-  if (max_x < min_x) return {};
+  const CellBox known = other.KnownBox();
+  if (known.CellCount() == 0) return {};
+  const int min_x = known.min.x, min_y = known.min.y;
+  const int max_x = known.min.x + known.width - 1, max_y = known.min.y + known.height - 1;
 
   // The known region's corners in this frame bound the cells to fill.
   const double source_resolution = other.resolution();

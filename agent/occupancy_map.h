@@ -70,6 +70,13 @@ class OccupancyMap {
   // incrementally. Merging a map with no known cell changes nothing.
   std::vector<CellClassChange> MergeFrom(const OccupancyMap& other, const Pose2& other_in_this);
 
+  // A map holding `classes` and `log_odds` (row-major over `box`, as many
+  // as box.CellCount(); log-odds clamped to the options' bounds), e.g. one
+  // received from a teammate.
+  static OccupancyMap FromCells(const OccupancyMapOptions& options, const CellBox& box,
+                                const std::vector<float>& log_odds, const std::vector<CellClass>& classes);
+  // The smallest box holding every known cell (empty when none is known).
+  CellBox KnownBox() const;
   // The cell's log-odds; 0 (the prior) for a cell never touched.
   float LogOddsOf(const CellIndex& cell) const { return log_odds_.Get(cell); }
 

@@ -13,6 +13,7 @@
 
 #include "agent/explorer.h"
 #include "agent/leader_election.h"
+#include "simulator/cluster_tracker.h"
 #include "simulator/communication_links.h"
 #include "simulator/ground_truth_map.h"
 #include "simulator/message_bus.h"
@@ -37,12 +38,6 @@ struct TeamMember {
   Pose2 local_pose() const { return map_frame.inverse() * world_pose; }
 };
 
-struct ClusterEvent {
-  double time_s;
-  std::string kind;  // "merge" or "split".
-  std::vector<std::vector<int>> clusters;  // After the event.
-};
-
 class Team {
  public:
   Team(int robot_count, const TeamOptions& options, std::uint64_t seed);
@@ -57,11 +52,11 @@ class Team {
   // leader), following its leader otherwise.
   VelocityCommand Command(int robot, double time_s, std::vector<TeamMember>& members);
 
-  const std::vector<std::vector<int>>& clusters() const { return clusters_; }
-  int largest_cluster_size() const;
+  const std::vector<std::vector<int>>& clusters() const { return tracker_.clusters(); }
+  int largest_cluster_size() const { return tracker_.largest_cluster_size(); }
   // t_i: the first time the largest cluster had i + 1 robots (nullopt: never).
-  const std::vector<std::optional<double>>& cluster_times_s() const { return cluster_times_s_; }
-  const std::vector<ClusterEvent>& events() const { return events_; }
+  const std::vector<std::optional<double>>& cluster_times_s() const { return tracker_.cluster_times_s(); }
+  const std::vector<ClusterEvent>& events() const { return tracker_.events(); }
   std::optional<int> leader_of(int robot) const { return elections_[robot].leader(); }
   // The leader `robot` follows now: elected, in its cluster, and with both
   // map frames known to each other. nullopt when `robot` explores itself.
@@ -75,20 +70,17 @@ class Team {
                                                                         std::vector<TeamMember>& members) const;
 
  private:
-  void Meet(int a, int b, std::vector<TeamMember>& members);
+  // a and b met; `previous_clusters` are the clusters before the meeting.
+  void Meet(int a, int b, const std::vector<std::vector<int>>& previous_clusters, std::vector<TeamMember>& members);
   void CloseFrames(const std::vector<int>& cluster);
-  const std::vector<int>& ClusterOf(int robot) const;
 
   const TeamOptions options_;
   std::mt19937_64 rng_;
   InProcessBus<ElectionMessage> bus_;
   std::vector<LeaderElection> elections_;
-  std::vector<std::vector<int>> clusters_;
-  std::vector<int> cluster_of_;
+  ClusterTracker tracker_;
   // frames_[a][b]: b's map frame in a's, once a has learned it.
   std::vector<std::vector<std::optional<Pose2>>> frames_;
-  std::vector<std::optional<double>> cluster_times_s_;
-  std::vector<ClusterEvent> events_;
 };
 
 }  // namespace rendezvous

@@ -1,0 +1,191 @@
+#include "agent/team_agent.h"
+
+#include <algorithm>
+#include <deque>
+
+#include "agent/exploration_strategy.h"
+#include "agent/relative_pose.h"
+
+namespace rendezvous {
+
+int FollowRank(const std::vector<int>& cluster, int leader, int robot) {
+  int rank = 0;
+  for (const int other : cluster) rank += other != leader && other < robot;
+  return rank;
+}
+
+TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* timing)
+    : self_id_(self_id),
+      options_(options),
+      explorer_(std::make_unique<Explorer>(options.exploration,
+                                           MakeExplorationStrategy(options.method, options.exploration.alpha), timing)),
+      election_(self_id, options.election),
+      cluster_({self_id}) {
+  frames_[self_id] = Pose2{};
+}
+
+void TeamAgent::OnScan(const StampedScan& scan) { explorer_->IntegrateScan(scan.pose, scan.scan); }
+
+std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
+  if (epoch_ && state.epoch <= *epoch_) return std::nullopt;
+  if (self_id_ >= static_cast<int>(state.cluster_of.size())) return std::nullopt;
+  const std::set<int> old_cluster(cluster_.begin(), cluster_.end());
+  const std::uint32_t last_epoch = epoch_.value_or(0);
+  epoch_ = state.epoch;
+  cluster_.clear();
+  for (int robot = 0; robot < static_cast<int>(state.cluster_of.size()); ++robot) {
+    if (state.cluster_of[robot] == state.cluster_of[self_id_]) cluster_.push_back(robot);
+  }
+  UpdateFrames(state);
+
+  // New meetings: each side's old cluster merges the other side's snapshot.
+  std::optional<std::uint32_t> snapshot_epoch;
+  for (const Meeting& meeting : state.meetings) {
+    if (meeting.epoch <= last_epoch) continue;
+    for (const auto& [here, there] : {std::pair{meeting.a, meeting.b}, std::pair{meeting.b, meeting.a}}) {
+      if (!old_cluster.count(here)) continue;
+      if (here == self_id_) snapshot_epoch = std::max(snapshot_epoch.value_or(0), meeting.epoch);
+      pending_.push_back({there, meeting.epoch});
+    }
+  }
+  // A teammate that left the cluster will not send what is still awaited.
+  const auto gone = [this](int peer) { return !std::binary_search(cluster_.begin(), cluster_.end(), peer); };
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [&gone](const PendingMerge& pending) { return gone(pending.peer); }),
+                 pending_.end());
+  for (auto it = snapshots_.begin(); it != snapshots_.end();) it = gone(it->first) ? snapshots_.erase(it) : ++it;
+
+  std::optional<MapSnapshot> snapshot;
+  if (snapshot_epoch) snapshot.emplace(MapSnapshot{self_id_, state.time_s, *snapshot_epoch, explorer_->map(), explorer_->trace()});
+  TryMerges();
+  return snapshot;
+}
+
+void TeamAgent::UpdateFrames(const LinkState& state) {
+  // Breadth-first over the meetings inside this cluster, from this robot.
+  std::map<int, std::vector<std::pair<int, Pose2>>> edges;
+  for (const Meeting& meeting : state.meetings) {
+    const int size = static_cast<int>(state.cluster_of.size());
+    if (meeting.a < 0 || meeting.b < 0 || meeting.a >= size || meeting.b >= size) continue;
+    if (state.cluster_of[meeting.a] != state.cluster_of[self_id_] ||
+        state.cluster_of[meeting.b] != state.cluster_of[self_id_]) {
+      continue;
+    }
+    const Pose2 b_in_a = MapFrameTransform(meeting.a_odom, meeting.b_in_a_body, meeting.b_odom);
+    edges[meeting.a].push_back({meeting.b, b_in_a});
+    edges[meeting.b].push_back({meeting.a, b_in_a.inverse()});
+  }
+  // Frames once learned are kept (as in batch mode): meeting again only adds.
+  std::deque<int> queue(1, self_id_);
+  std::set<int> seen = {self_id_};
+  while (!queue.empty()) {
+    const int robot = queue.front();
+    queue.pop_front();
+    for (const auto& [next, next_in_robot] : edges[robot]) {
+      if (!seen.insert(next).second) continue;
+      if (!frames_.count(next)) frames_[next] = frames_.at(robot) * next_in_robot;
+      queue.push_back(next);
+    }
+  }
+}
+
+std::optional<Pose2> TeamAgent::FrameOf(int peer) const {
+  const auto it = frames_.find(peer);
+  if (it == frames_.end()) return std::nullopt;
+  return it->second;
+}
+
+void TeamAgent::OnPeerSnapshot(MapSnapshot snapshot) {
+  const int peer = snapshot.robot_id;
+  if (peer == self_id_ || !std::binary_search(cluster_.begin(), cluster_.end(), peer)) return;
+  const auto it = snapshots_.find(peer);
+  if (it != snapshots_.end() && it->second.epoch > snapshot.epoch) return;
+  if (it != snapshots_.end()) snapshots_.erase(it);  // Maps are not assignable.
+  snapshots_.emplace(peer, std::move(snapshot));
+  TryMerges();
+}
+
+void TeamAgent::TryMerges() {
+  for (auto pending = pending_.begin(); pending != pending_.end();) {
+    const auto snapshot = snapshots_.find(pending->peer);
+    const std::optional<Pose2> frame = FrameOf(pending->peer);
+    if (snapshot == snapshots_.end() || snapshot->second.epoch < pending->epoch || !frame) {
+      ++pending;
+      continue;
+    }
+    const MapSnapshot& received = snapshot->second;
+    explorer_->MergeTeammate(received.map, received.trace ? &*received.trace : nullptr, *frame);
+    ++merges_;
+    pending = pending_.erase(pending);
+  }
+}
+
+void TeamAgent::OnElection(const ElectionMessage& message, double time_s) {
+  if (!std::binary_search(cluster_.begin(), cluster_.end(), message.sender)) return;
+  election_.Receive(message, time_s);
+}
+
+void TeamAgent::OnPeerPose(const StampedPose& pose) { peer_poses_[pose.robot_id] = pose; }
+
+void TeamAgent::OnPeerStatus(const AgentStatus& status) { peer_states_[status.robot_id] = status.state; }
+
+void TeamAgent::OnPeerScan(const StampedScan& scan) {
+  if (scan.following != self_id_ || FollowedLeader()) return;
+  const std::optional<Pose2> frame = FrameOf(scan.robot_id);
+  if (!frame || !std::binary_search(cluster_.begin(), cluster_.end(), scan.robot_id)) return;
+  explorer_->IntegrateScan(*frame * scan.pose, scan.scan);
+}
+
+std::optional<int> TeamAgent::FollowedLeader() const {
+  const std::optional<int> leader = election_.leader();
+  if (!leader || *leader == self_id_ || !std::binary_search(cluster_.begin(), cluster_.end(), *leader) ||
+      !FrameOf(*leader)) {
+    return std::nullopt;
+  }
+  return leader;
+}
+
+std::vector<int> TeamAgent::ClusterMates() const {
+  std::vector<int> mates;
+  for (const int robot : cluster_) {
+    if (robot != self_id_) mates.push_back(robot);
+  }
+  return mates;
+}
+
+TeamAgent::StepResult TeamAgent::Step(double time_s, const Pose2& pose) {
+  StepResult result;
+  result.election = election_.Tick(time_s);
+  const std::optional<int> leader = FollowedLeader();
+  const auto leader_state = leader ? peer_states_.find(*leader) : peer_states_.end();
+  if (explorer_->finished() || (leader_state != peer_states_.end() && leader_state->second == AgentState::kFinished)) {
+    state_ = AgentState::kFinished;
+    return result;
+  }
+  if (!leader) {
+    state_ = AgentState::kExploring;
+    result.command = explorer_->Step(time_s, pose);
+    return result;
+  }
+  state_ = AgentState::kFollowing;
+  const auto leader_pose = peer_poses_.find(*leader);
+  if (leader_pose == peer_poses_.end()) return result;  // Wait for where it is.
+  const Point2 target = *FrameOf(*leader) * leader_pose->second.pose.position();
+  const double distance = options_.follow_distance_m * (FollowRank(cluster_, *leader, self_id_) + 1);
+  result.command = explorer_->Follow(time_s, pose, target, distance);
+  return result;
+}
+
+AgentStatus TeamAgent::Status(double time_s, std::uint64_t bytes_sent) const {
+  AgentStatus status;
+  status.robot_id = self_id_;
+  status.time_s = time_s;
+  status.state = state_;
+  status.leader = election_.leader().value_or(-1);
+  status.term = election_.term();
+  status.stats = explorer_->stats();
+  status.bytes_sent = bytes_sent;
+  return status;
+}
+
+}  // namespace rendezvous

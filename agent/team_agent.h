@@ -1,0 +1,107 @@
+// One robot of a team as a deployment runs it, one process per robot: the
+// robot's explorer and leader election plus what it learns over the radio
+// (the simulator's link state, teammates' poses, scans, map snapshots and
+// status). Transport-free: the DDS node (apps/agent_command.cpp) feeds it
+// what arrives and sends what it returns, in the robot's own loop.
+//
+// Team mechanics, the same as batch mode's (simulator/team.h):
+//  - A robot hears only the robots of its current cluster.
+//  - Frames: every meeting's measurement links two robots' map frames; a
+//    robot knows a teammate's frame when a chain of meetings inside its
+//    cluster connects them.
+//  - On a meeting (a, b), each member of a's cluster as it was before merges
+//    b's snapshot (map and trace as b had them at the meeting), and the
+//    other way round. a and b send their snapshots at once, before merging
+//    anything of that meeting.
+//  - The elected leader explores; followers line up behind it by id
+//    (follow_distance_m apart), and their scans go into the leader's map.
+//  - A robot stops when it or its leader has run out of frontiers.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "agent/explorer.h"
+#include "agent/leader_election.h"
+#include "agent/team_messages.h"
+
+namespace rendezvous {
+
+struct TeamAgentOptions {
+  int robot_count = 1;
+  std::string method = "fbr";
+  ExplorerOptions exploration;
+  LeaderElectionOptions election;
+  double follow_distance_m = 1.0;
+};
+
+// A follower's place in the line behind `leader`: 0 for the lowest id of
+// `cluster` other than the leader.
+int FollowRank(const std::vector<int>& cluster, int leader, int robot);
+
+class TeamAgent {
+ public:
+  TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* timing = nullptr);
+
+  int id() const { return self_id_; }
+  // The robot's own lidar.
+  void OnScan(const StampedScan& scan);
+  // A new link state (older or repeated ones are ignored). Returns this
+  // robot's snapshot when it took part in a new meeting: send it now.
+  std::optional<MapSnapshot> OnLinkState(const LinkState& state);
+  void OnElection(const ElectionMessage& message, double time_s);
+  void OnPeerPose(const StampedPose& pose);
+  void OnPeerScan(const StampedScan& scan);
+  void OnPeerStatus(const AgentStatus& status);
+  void OnPeerSnapshot(MapSnapshot snapshot);
+
+  struct StepResult {
+    VelocityCommand command;
+    std::vector<ElectionMessage> election;  // To broadcast to the cluster.
+  };
+  // One control step at `time_s` with the robot at `pose` (its map frame).
+  StepResult Step(double time_s, const Pose2& pose);
+
+  // The other members of the robot's cluster: the robots it listens to.
+  std::vector<int> ClusterMates() const;
+  // The leader this robot follows now: elected, in its cluster, frame known.
+  std::optional<int> FollowedLeader() const;
+  // `peer`'s map frame in this robot's, when known.
+  std::optional<Pose2> FrameOf(int peer) const;
+  AgentState state() const { return state_; }
+  AgentStatus Status(double time_s, std::uint64_t bytes_sent) const;
+  const Explorer& explorer() const { return *explorer_; }
+  const LeaderElection& election() const { return election_; }
+  // Meetings whose snapshot has not arrived yet.
+  int pending_merges() const { return static_cast<int>(pending_.size()); }
+  int merges() const { return merges_; }
+
+ private:
+  void UpdateFrames(const LinkState& state);
+  void TryMerges();
+
+  const int self_id_;
+  const TeamAgentOptions options_;
+  std::unique_ptr<Explorer> explorer_;
+  LeaderElection election_;
+  AgentState state_ = AgentState::kStarting;
+
+  std::optional<std::uint32_t> epoch_;  // Of the last link state handled.
+  std::vector<int> cluster_ = {};       // Sorted, self included.
+  std::map<int, Pose2> frames_;         // Teammates' map frames in this one.
+  struct PendingMerge {
+    int peer;
+    std::uint32_t epoch;
+  };
+  std::vector<PendingMerge> pending_;
+  std::map<int, MapSnapshot> snapshots_;  // Latest received per peer, until merged.
+  std::map<int, StampedPose> peer_poses_;
+  std::map<int, AgentState> peer_states_;
+  int merges_ = 0;
+};
+
+}  // namespace rendezvous

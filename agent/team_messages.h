@@ -1,0 +1,78 @@
+// What a robot of a team hears and says besides its own sensors, as plain
+// values: the simulator's link state (who hears whom, and the relative-pose
+// measurements taken when clusters met) and what teammates send (poses,
+// scans, map snapshots, status). The DDS adapter (transport/wire.h) maps each
+// 1:1 to an IDL type; no transport type appears here.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "agent/explorer.h"
+#include "agent/laser_scan.h"
+#include "common/geometry.h"
+
+namespace rendezvous {
+
+// Two clusters met through robots a and b at link-state `epoch`.
+struct Meeting {
+  std::uint32_t epoch = 0;
+  int a = -1;
+  int b = -1;
+  Pose2 b_in_a_body;  // Measured, with noise.
+  Pose2 a_odom;       // a's pose in a's map frame at that moment.
+  Pose2 b_odom;       // b's pose in b's map frame.
+};
+
+struct LinkState {
+  std::uint32_t epoch = 0;  // Grows by one per published state.
+  double time_s = 0.0;
+  std::vector<std::pair<int, int>> links;
+  // The lowest id of each robot's cluster.
+  std::vector<int> cluster_of;
+  // Every meeting so far between robots that are now in one cluster.
+  std::vector<Meeting> meetings;
+};
+
+// A robot's pose in its own map frame (odometry, or what it tells followers).
+struct StampedPose {
+  int robot_id = -1;
+  double time_s = 0.0;
+  Pose2 pose;
+};
+
+// A scan with the pose (robot's map frame) it was taken at; `following` is
+// the leader the robot follows (-1: none), who integrates it.
+struct StampedScan {
+  int robot_id = -1;
+  double time_s = 0.0;
+  Pose2 pose;
+  LaserScan scan;
+  int following = -1;
+};
+
+// What a robot knows, sent to the robots it has just met (epoch: the
+// meeting's). The trace is absent for strategies that keep none (FBE).
+struct MapSnapshot {
+  int robot_id = -1;
+  double time_s = 0.0;
+  std::uint32_t epoch = 0;
+  OccupancyMap map;
+  std::optional<ExplorationTrace> trace;
+};
+
+enum class AgentState : std::uint8_t { kStarting, kExploring, kFollowing, kFinished };
+
+struct AgentStatus {
+  int robot_id = -1;
+  double time_s = 0.0;
+  AgentState state = AgentState::kStarting;
+  int leader = -1;
+  std::uint64_t term = 0;
+  ExplorerStats stats;
+  std::uint64_t bytes_sent = 0;
+};
+
+}  // namespace rendezvous

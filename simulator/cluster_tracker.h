@@ -1,0 +1,65 @@
+// The simulator's view of who can talk: links and clusters over time, the
+// meetings that join clusters, cluster events and t_i. Batch mode
+// (simulator/team.h) and the deployment's simulator process share it.
+#pragma once
+
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/geometry.h"
+#include "simulator/communication_links.h"
+#include "simulator/ground_truth_map.h"
+
+namespace rendezvous {
+
+struct ClusterEvent {
+  double time_s;
+  std::string kind;                        // "merge" or "split".
+  std::vector<std::vector<int>> clusters;  // After the event.
+};
+
+struct ClusterUpdate {
+  std::vector<std::pair<int, int>> links;
+  // (a, b): the first link joining two clusters of before this update (a
+  // union-find over the old clusters keeps later links between them from
+  // counting twice).
+  std::vector<std::pair<int, int>> meetings;
+  std::vector<std::vector<int>> previous_clusters;
+};
+
+class ClusterTracker {
+ public:
+  ClusterTracker(int robot_count, const LinkOptions& options);
+
+  // Recomputes links and clusters at `time_s`. Robots with present[i] false
+  // (e.g. a crashed agent's) have no links; empty `present` means all are.
+  ClusterUpdate Update(double time_s, const GroundTruthMap& map, const std::vector<Point2>& positions,
+                       const std::vector<bool>& present = {});
+
+  const std::vector<std::vector<int>>& clusters() const { return clusters_; }
+  // The lowest id of each robot's cluster.
+  const std::vector<int>& cluster_of() const { return cluster_of_; }
+  const std::vector<int>& ClusterOf(int robot) const;
+  int largest_cluster_size() const;
+  // t_i: the first time the largest cluster had i + 1 robots (nullopt: never).
+  const std::vector<std::optional<double>>& cluster_times_s() const { return cluster_times_s_; }
+  const std::vector<ClusterEvent>& events() const { return events_; }
+
+ private:
+  const LinkOptions options_;
+  std::vector<std::vector<int>> clusters_;
+  std::vector<int> cluster_of_;
+  std::vector<std::optional<double>> cluster_times_s_;
+  std::vector<ClusterEvent> events_;
+};
+
+// What robot b's body looks like from robot a's (both given in the world),
+// measured with Gaussian noise of the given standard deviations per axis and
+// in heading: the relative-pose measurement two robots take when they meet.
+Pose2 MeasureRelativePose(const Pose2& a_world, const Pose2& b_world, double noise_m, double noise_rad,
+                          std::mt19937_64& rng);
+
+}  // namespace rendezvous
