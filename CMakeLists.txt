@@ -55,6 +55,7 @@ add_library(rendezvous_simulator STATIC
   simulator/coverage_tracker.cpp
   simulator/explorable_area.cpp
   simulator/lidar.cpp
+  simulator/live_world.cpp
   simulator/map_description.cpp
   simulator/map_io.cpp
   simulator/oracle_meeting.cpp
@@ -83,8 +84,20 @@ if(EGL_FOUND)
   target_compile_definitions(rendezvous_visualizer PRIVATE RENDEZVOUS_HAVE_EGL)
 endif()
 
-add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp apps/campaign_command.cpp)
-target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator CLI11::CLI11 Threads::Threads)
+# The deployment's transport: IDL types compiled by idlc (C), RAII wrappers
+# over the Cyclone DDS C API, and the adapter between IDL and core types.
+find_package(CycloneDDS REQUIRED)
+find_package(ZLIB REQUIRED)
+idlc_generate(TARGET rendezvous_idl FILES idl/rendezvous.idl)
+add_library(rendezvous_transport STATIC transport/dds.cpp transport/wire.cpp)
+target_link_libraries(rendezvous_transport PUBLIC rendezvous_agent CycloneDDS::ddsc PRIVATE rendezvous_idl ZLIB::ZLIB)
+target_include_directories(rendezvous_transport PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(rendezvous_transport PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp apps/campaign_command.cpp
+                          apps/sim_command.cpp apps/agent_command.cpp apps/launch_command.cpp)
+target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator rendezvous_transport CLI11::CLI11
+                                         Threads::Threads)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -28,7 +28,9 @@ std::string MapPathFor(const std::string& map) {
   return ResolveMapPath(config);
 }
 
-// Creates `directory` if needed; returns whether this call created it.
+
+}  // namespace
+
 bool PrepareOutputDirectory(const std::string& directory) {
   std::error_code error;
   if (fs::is_directory(directory, error)) return false;
@@ -38,8 +40,6 @@ bool PrepareOutputDirectory(const std::string& directory) {
   }
   return true;
 }
-
-}  // namespace
 
 RenderBackend BackendOption(const std::string& name) {
   try {

@@ -11,6 +11,10 @@ enum class RenderBackend;
 // Parses --render-backend; throws InputError naming the option.
 RenderBackend BackendOption(const std::string& name);
 
+// Creates --out `directory` if needed; returns whether this call created it.
+// Throws InputError when it exists as a file or cannot be created.
+bool PrepareOutputDirectory(const std::string& directory);
+
 struct RunCommandOptions {
   std::string config_path;
   std::vector<std::string> overrides;
@@ -51,5 +55,52 @@ struct CampaignOptions {
   bool quiet = false;
 };
 int CampaignCommand(const CampaignOptions& options);
+
+// Where a deployment's processes meet: the DDS domain and the partition
+// prefix that keeps deployments on one domain apart.
+struct DeploymentAddress {
+  int domain = 0;
+  std::string prefix = "rendezvous";
+};
+
+struct SimOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string output_directory;
+  DeploymentAddress address;
+  double real_time_factor = 10.0;
+  double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
+  double startup_timeout_s = 60.0; // Wall seconds to wait for every agent.
+  bool quiet = false;
+};
+// The simulator process: steps the world at the real-time factor, publishes
+// sensors and the link state, applies the agents' commands, writes result.json.
+int SimCommand(const SimOptions& options);
+
+struct AgentOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  int id = 0;
+  DeploymentAddress address;
+};
+// One robot's process: the agent core in its own loop over DDS.
+int AgentCommand(const AgentOptions& options);
+
+struct LaunchOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string output_directory;
+  double real_time_factor = 10.0;
+  int domain = 0;
+  std::string prefix;  // Empty: unique per launch.
+  // Fault injection: "ID@S" kills agent ID with SIGKILL S wall seconds after
+  // the run starts.
+  std::vector<std::string> kills;
+  std::string render_backend = "auto";
+  bool quiet = false;
+};
+// Starts the simulator and one agent per robot, watches them, forwards
+// Ctrl-C, renders the trajectory PNG from result.json.
+int LaunchCommand(const LaunchOptions& options);
 
 }  // namespace rendezvous

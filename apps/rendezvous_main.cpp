@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "common/input_error.h"
+#include "transport/dds.h"
 
 int main(int argc, char** argv) {
   using namespace rendezvous;
@@ -61,6 +62,40 @@ int main(int argc, char** argv) {
                                "OpenGL backend for plots and reports: auto, osmesa or egl");
   campaign_command->add_flag("--quiet", campaign.quiet, "No progress output");
 
+  SimOptions sim;
+  CLI::App* sim_command = app.add_subcommand(
+      "sim", "Deployment: the simulator process (started by `launch`; needs its agents)");
+  sim_command->add_option("--config", sim.config_path, "JSON config (see config/)")->required();
+  sim_command->add_option("--set", sim.overrides, "Override a config key: key=value");
+  sim_command->add_option("--out", sim.output_directory, "Directory for result.json")->required();
+  sim_command->add_option("--domain", sim.address.domain, "DDS domain id");
+  sim_command->add_option("--prefix", sim.address.prefix, "Partition prefix of this deployment");
+  sim_command->add_option("--rtf", sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
+  sim_command->add_option("--agent-timeout", sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
+  sim_command->add_flag("--quiet", sim.quiet, "No progress output");
+
+  AgentOptions agent;
+  CLI::App* agent_command = app.add_subcommand("agent", "Deployment: one robot's process (started by `launch`)");
+  agent_command->add_option("--config", agent.config_path, "JSON config (see config/)")->required();
+  agent_command->add_option("--set", agent.overrides, "Override a config key: key=value");
+  agent_command->add_option("--id", agent.id, "Robot id, 0 .. robots-1")->required();
+  agent_command->add_option("--domain", agent.address.domain, "DDS domain id");
+  agent_command->add_option("--prefix", agent.address.prefix, "Partition prefix of this deployment");
+
+  LaunchOptions launch;
+  CLI::App* launch_command = app.add_subcommand(
+      "launch", "Run a deployment: the simulator and one agent process per robot over Cyclone DDS (loopback)");
+  launch_command->add_option("--config", launch.config_path, "JSON config (see config/)")->required();
+  launch_command->add_option("--set", launch.overrides, "Override a config key: key=value");
+  launch_command->add_option("--out", launch.output_directory, "Directory for result.json and trajectories.png")
+      ->required();
+  launch_command->add_option("--rtf", launch.real_time_factor, "Real-time factor (default 10)");
+  launch_command->add_option("--domain", launch.domain, "DDS domain id (default 0)");
+  launch_command->add_option("--prefix", launch.prefix, "Partition prefix (default: unique per launch)");
+  launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds in");
+  launch_command->add_option("--render-backend", launch.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
+  launch_command->add_flag("--quiet", launch.quiet, "No progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -73,9 +108,15 @@ int main(int argc, char** argv) {
     if (*describe_command) return DescribeMapCommand(describe_map, describe_json);
     if (*bench_command) return BenchCommand(bench);
     if (*campaign_command) return CampaignCommand(campaign);
+    if (*sim_command) return SimCommand(sim);
+    if (*agent_command) return AgentCommand(agent);
+    if (*launch_command) return LaunchCommand(launch);
   } catch (const InputError& error) {
     std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
     return 2;
+  } catch (const dds::DdsError& error) {
+    std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
+    return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rendezvous: internal error: %s\n", error.what());
     return 1;

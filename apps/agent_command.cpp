@@ -1,0 +1,327 @@
+// `rendezvous agent --id N`: one robot's process. The agent core
+// (agent/team_agent.h) runs in this process's own loop, woken by its
+// odometry; DDS is only the edge:
+//  - partition "<prefix>/sim": its odometry and scans in, cmd_vel out, the
+//    link state and run status in;
+//  - partition "<prefix>/robot_N": what it says to its cluster (pose, scans
+//    while following, election, map and trace snapshots, status, plan);
+//  - for each robot of its current cluster, readers in that robot's
+//    partition, created and deleted as the link state changes (partitions
+//    cannot change in place in Cyclone 0.10), so nothing is heard from a
+//    robot outside the cluster.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "agent/team_agent.h"
+#include "apps/commands.h"
+#include "common/input_error.h"
+#include "rendezvous.h"
+#include "simulator/run_config.h"
+#include "transport/topics.h"
+#include "transport/wire.h"
+
+namespace rendezvous {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+template <typename Sample>
+using ReaderPtr = std::unique_ptr<dds::Reader<Sample>>;
+template <typename Sample>
+using WriterPtr = std::unique_ptr<dds::Writer<Sample>>;
+
+template <typename Sample>
+ReaderPtr<Sample> MakeReader(dds::Participant& participant, const std::string& topic,
+                             const dds_topic_descriptor_t* descriptor, const std::string& partition,
+                             const dds::QosSettings& qos) {
+  return std::make_unique<dds::Reader<Sample>>(participant, topic, descriptor, partition, qos);
+}
+template <typename Sample>
+WriterPtr<Sample> MakeWriter(dds::Participant& participant, const std::string& topic,
+                             const dds_topic_descriptor_t* descriptor, const std::string& partition,
+                             const dds::QosSettings& qos) {
+  return std::make_unique<dds::Writer<Sample>>(participant, topic, descriptor, partition, qos);
+}
+
+// Readers on one teammate's partition, alive while it is in the cluster.
+struct PeerReaders {
+  ReaderPtr<rendezvous_msg_Election> election;
+  ReaderPtr<rendezvous_msg_PoseStamped> pose;
+  ReaderPtr<rendezvous_msg_LaserScan> scan;
+  ReaderPtr<rendezvous_msg_AgentStatus> status;
+  ReaderPtr<rendezvous_msg_OccupancyGrid> map;
+  ReaderPtr<rendezvous_msg_ExplorationTrace> trace;
+  std::optional<wire::ReceivedMap> received_map;
+  std::optional<wire::ReceivedTrace> received_trace;
+};
+
+}  // namespace
+
+int AgentCommand(const AgentOptions& options) {
+  const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
+  if (options.id < 0 || options.id >= config.robots) {
+    throw InputError("--id: value " + std::to_string(options.id) + " is not a robot of " + options.config_path +
+                     " (robots = " + std::to_string(config.robots) + ")");
+  }
+  const int self = options.id;
+  const std::string& prefix = options.address.prefix;
+  TeamAgentOptions team;
+  team.robot_count = config.robots;
+  team.method = config.method;
+  team.exploration = config.exploration;
+  team.election = config.team.election;
+  team.follow_distance_m = config.team.follow_distance_m;
+  TeamAgent agent(self, team);
+  const pid_t parent = getppid();
+  const std::string name = "agent " + std::to_string(self);
+
+  dds::Participant participant(options.address.domain);
+  const std::string sim = wire::SimPartition(prefix), own = wire::RobotPartition(prefix, self);
+  auto odometry = MakeReader<rendezvous_msg_PoseStamped>(participant, wire::RobotTopic(self, "odom"),
+                                                         &rendezvous_msg_PoseStamped_desc, sim, dds::kStreamQos);
+  auto sensor_scan = MakeReader<rendezvous_msg_LaserScan>(participant, wire::RobotTopic(self, "scan"),
+                                                          &rendezvous_msg_LaserScan_desc, sim, dds::kScanQos);
+  auto link_state = MakeReader<rendezvous_msg_LinkState>(participant, "link_state", &rendezvous_msg_LinkState_desc, sim,
+                                                         dds::kLatchedQos);
+  auto run_status = MakeReader<rendezvous_msg_RunStatus>(participant, "run_status", &rendezvous_msg_RunStatus_desc, sim,
+                                                         dds::kLatchedQos);
+  auto command_writer = MakeWriter<rendezvous_msg_TwistStamped>(participant, wire::RobotTopic(self, "cmd_vel"),
+                                                                &rendezvous_msg_TwistStamped_desc, sim, dds::kStreamQos);
+  auto pose_writer = MakeWriter<rendezvous_msg_PoseStamped>(participant, wire::RobotTopic(self, "pose"),
+                                                            &rendezvous_msg_PoseStamped_desc, own, dds::kStreamQos);
+  auto scan_writer = MakeWriter<rendezvous_msg_LaserScan>(participant, wire::RobotTopic(self, "scan"),
+                                                          &rendezvous_msg_LaserScan_desc, own, dds::kScanQos);
+  auto election_writer = MakeWriter<rendezvous_msg_Election>(participant, wire::RobotTopic(self, "election"),
+                                                             &rendezvous_msg_Election_desc, own, dds::kElectionQos);
+  auto map_writer = MakeWriter<rendezvous_msg_OccupancyGrid>(participant, wire::RobotTopic(self, "map"),
+                                                             &rendezvous_msg_OccupancyGrid_desc, own, dds::kLatchedQos);
+  auto trace_writer = MakeWriter<rendezvous_msg_ExplorationTrace>(
+      participant, wire::RobotTopic(self, "trace"), &rendezvous_msg_ExplorationTrace_desc, own, dds::kLatchedQos);
+  auto status_writer = MakeWriter<rendezvous_msg_AgentStatus>(participant, wire::RobotTopic(self, "status"),
+                                                              &rendezvous_msg_AgentStatus_desc, own, dds::kStreamQos);
+  auto plan_writer = MakeWriter<rendezvous_msg_Path>(participant, wire::RobotTopic(self, "plan"),
+                                                     &rendezvous_msg_Path_desc, own, dds::kLatchedQos);
+  const auto bytes_sent = [&]() {
+    return command_writer->bytes() + pose_writer->bytes() + scan_writer->bytes() + election_writer->bytes() +
+           map_writer->bytes() + trace_writer->bytes() + status_writer->bytes() + plan_writer->bytes();
+  };
+  const auto warn = [&name](const std::string& topic, const char* what) {
+    std::fprintf(stderr, "%s: dropped a %s sample: %s\n", name.c_str(), topic.c_str(), what);
+  };
+
+  dds::Entity waitset(dds::Check(dds_create_waitset(participant.get()), "create waitset"));
+  dds::Check(dds_set_status_mask(odometry->get(), DDS_DATA_AVAILABLE_STATUS), "status mask");
+  dds::Check(dds_waitset_attach(waitset.get(), odometry->get(), 0), "attach waitset");
+
+  std::map<int, PeerReaders> peers;
+  const auto sync_peers = [&]() {
+    const std::vector<int> mates = agent.ClusterMates();
+    for (auto it = peers.begin(); it != peers.end();) {
+      it = std::find(mates.begin(), mates.end(), it->first) == mates.end() ? peers.erase(it) : ++it;
+    }
+    for (const int peer : mates) {
+      if (peers.count(peer)) continue;
+      const std::string partition = wire::RobotPartition(prefix, peer);
+      PeerReaders readers;
+      readers.election = MakeReader<rendezvous_msg_Election>(participant, wire::RobotTopic(peer, "election"),
+                                                             &rendezvous_msg_Election_desc, partition, dds::kElectionQos);
+      readers.pose = MakeReader<rendezvous_msg_PoseStamped>(participant, wire::RobotTopic(peer, "pose"),
+                                                            &rendezvous_msg_PoseStamped_desc, partition, dds::kStreamQos);
+      readers.scan = MakeReader<rendezvous_msg_LaserScan>(participant, wire::RobotTopic(peer, "scan"),
+                                                          &rendezvous_msg_LaserScan_desc, partition, dds::kScanQos);
+      readers.status = MakeReader<rendezvous_msg_AgentStatus>(participant, wire::RobotTopic(peer, "status"),
+                                                              &rendezvous_msg_AgentStatus_desc, partition, dds::kStreamQos);
+      readers.map = MakeReader<rendezvous_msg_OccupancyGrid>(participant, wire::RobotTopic(peer, "map"),
+                                                             &rendezvous_msg_OccupancyGrid_desc, partition, dds::kLatchedQos);
+      readers.trace = MakeReader<rendezvous_msg_ExplorationTrace>(
+          participant, wire::RobotTopic(peer, "trace"), &rendezvous_msg_ExplorationTrace_desc, partition, dds::kLatchedQos);
+      peers.emplace(peer, std::move(readers));
+    }
+  };
+
+  double time_s = 0.0;
+  bool running = false;
+  std::optional<Clock::time_point> last_odometry;
+  Clock::time_point next_starting_status = Clock::now();
+  double next_status_s = 0.0;
+  std::optional<Point2> published_goal;
+  for (;;) {
+    dds::Check(dds_waitset_wait(waitset.get(), nullptr, 0, DDS_MSECS(100)), "wait");
+    bool ended = false;
+    run_status->TakeEach([&](const rendezvous_msg_RunStatus& sample) {
+      running |= sample.state == rendezvous_msg_RUNNING;
+      ended |= sample.state == rendezvous_msg_ENDED;
+    });
+    if (ended) return 0;
+    if (getppid() != parent) {
+      std::fprintf(stderr, "%s: the launcher is gone; stopping\n", name.c_str());
+      return 1;
+    }
+    if (last_odometry && Clock::now() - *last_odometry > std::chrono::seconds(30)) {
+      std::fprintf(stderr, "%s: no odometry for 30 s; the simulator is gone\n", name.c_str());
+      return 1;
+    }
+
+    // The radio: link state first, so readers match the cluster.
+    link_state->TakeEach([&](const rendezvous_msg_LinkState& sample) {
+      try {
+        const LinkState state = wire::FromWire(sample);
+        if (static_cast<int>(state.cluster_of.size()) != config.robots) {
+          throw wire::WireError("cluster_of has " + std::to_string(state.cluster_of.size()) + " robots, not " +
+                                std::to_string(config.robots));
+        }
+        if (const std::optional<MapSnapshot> snapshot = agent.OnLinkState(state)) {
+          wire::MapToWire(*snapshot, [&](const rendezvous_msg_OccupancyGrid& grid) {
+            map_writer->Write(grid, sizeof(grid) + grid.data._length);
+          });
+          wire::TraceToWire(*snapshot, [&](const rendezvous_msg_ExplorationTrace& trace) {
+            std::size_t size = sizeof(trace) + trace.poses._length * sizeof(rendezvous_msg_TracePose);
+            for (std::uint32_t i = 0; i < trace.virtual_frontiers._length; ++i) {
+              size += trace.virtual_frontiers._buffer[i].cells._length * sizeof(rendezvous_msg_Cell);
+            }
+            trace_writer->Write(trace, size);
+          });
+        }
+      } catch (const wire::WireError& error) {
+        warn("link_state", error.what());
+      }
+    });
+    sync_peers();
+
+    for (auto& [peer, readers] : peers) {
+      const int id = peer;
+      readers.election->TakeEach([&](const rendezvous_msg_Election& sample) {
+        try {
+          const ElectionMessage message = wire::FromWire(sample);
+          if (message.sender == id) agent.OnElection(message, time_s);
+        } catch (const wire::WireError& error) {
+          warn(readers.election->topic(), error.what());
+        }
+      });
+      readers.pose->TakeEach([&](const rendezvous_msg_PoseStamped& sample) {
+        try {
+          const StampedPose pose = wire::FromWire(sample);
+          if (pose.robot_id == id) agent.OnPeerPose(pose);
+        } catch (const wire::WireError& error) {
+          warn(readers.pose->topic(), error.what());
+        }
+      });
+      readers.scan->TakeEach([&](const rendezvous_msg_LaserScan& sample) {
+        try {
+          const StampedScan scan = wire::FromWire(sample);
+          if (scan.robot_id == id) agent.OnPeerScan(scan);
+        } catch (const wire::WireError& error) {
+          warn(readers.scan->topic(), error.what());
+        }
+      });
+      readers.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
+        try {
+          const AgentStatus status = wire::FromWire(sample);
+          if (status.robot_id == id) agent.OnPeerStatus(status);
+        } catch (const wire::WireError& error) {
+          warn(readers.status->topic(), error.what());
+        }
+      });
+      readers.map->TakeEach([&](const rendezvous_msg_OccupancyGrid& sample) {
+        try {
+          wire::ReceivedMap received = wire::MapFromWire(sample, config.exploration.mapping);
+          if (received.robot_id == id) {
+            readers.received_map.reset();
+            readers.received_map.emplace(std::move(received));
+          }
+        } catch (const wire::WireError& error) {
+          warn(readers.map->topic(), error.what());
+        }
+      });
+      readers.trace->TakeEach([&](const rendezvous_msg_ExplorationTrace& sample) {
+        try {
+          wire::ReceivedTrace received = wire::TraceFromWire(sample, config.exploration.mapping, config.exploration.trace);
+          if (received.robot_id == id) {
+            readers.received_trace.reset();
+            readers.received_trace.emplace(std::move(received));
+          }
+        } catch (const wire::WireError& error) {
+          warn(readers.trace->topic(), error.what());
+        }
+      });
+      // A snapshot is whole once map and trace of one epoch are here.
+      if (readers.received_map && readers.received_trace &&
+          readers.received_map->epoch == readers.received_trace->epoch) {
+        agent.OnPeerSnapshot(MapSnapshot{id, readers.received_map->time_s, readers.received_map->epoch,
+                                         std::move(readers.received_map->map),
+                                         std::move(readers.received_trace->trace)});
+        readers.received_map.reset();
+        readers.received_trace.reset();
+      }
+    }
+
+    // Own sensors.
+    sensor_scan->TakeEach([&](const rendezvous_msg_LaserScan& sample) {
+      try {
+        StampedScan scan = wire::FromWire(sample);
+        if (scan.robot_id != self) return;
+        agent.OnScan(scan);
+        if (const std::optional<int> leader = agent.FollowedLeader()) {
+          scan.following = *leader;
+          wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& out) {
+            scan_writer->Write(out, sizeof(out) + out.ranges._length * sizeof(float));
+          });
+        }
+      } catch (const wire::WireError& error) {
+        warn(sensor_scan->topic(), error.what());
+      }
+    });
+    std::optional<StampedPose> pose;
+    odometry->TakeEach([&](const rendezvous_msg_PoseStamped& sample) {
+      try {
+        const StampedPose received = wire::FromWire(sample);
+        if (received.robot_id == self && received.time_s >= time_s) pose = received;
+      } catch (const wire::WireError& error) {
+        warn(odometry->topic(), error.what());
+      }
+    });
+    if (!pose) {
+      // Until the run starts, say that this agent is there.
+      if (!running && Clock::now() >= next_starting_status) {
+        next_starting_status = Clock::now() + std::chrono::milliseconds(250);
+        wire::ToWire(agent.Status(time_s, bytes_sent()), [&](const rendezvous_msg_AgentStatus& sample) {
+          status_writer->Write(sample, sizeof(sample));
+        });
+      }
+      continue;
+    }
+    last_odometry = Clock::now();
+    time_s = pose->time_s;
+
+    const TeamAgent::StepResult step = agent.Step(time_s, pose->pose);
+    wire::ToWire(wire::StampedCommand{self, time_s, step.command}, [&](const rendezvous_msg_TwistStamped& sample) {
+      command_writer->Write(sample, sizeof(sample));
+    });
+    for (const ElectionMessage& message : step.election) {
+      wire::ToWire(message, time_s, [&](const rendezvous_msg_Election& sample) {
+        election_writer->Write(sample, sizeof(sample));
+      });
+    }
+    wire::ToWire(StampedPose{self, time_s, pose->pose}, [&](const rendezvous_msg_PoseStamped& sample) {
+      pose_writer->Write(sample, sizeof(sample));
+    });
+    const std::optional<Point2>& goal = agent.explorer().goal();
+    if (goal != published_goal && agent.state() == AgentState::kExploring) {
+      published_goal = goal;
+      wire::PathToWire(self, time_s, agent.explorer().path(), [&](const rendezvous_msg_Path& sample) {
+        plan_writer->Write(sample, sizeof(sample) + sample.poses._length * sizeof(rendezvous_msg_PoseStamped));
+      });
+    }
+    if (time_s >= next_status_s) {
+      next_status_s = time_s + 0.5;
+      wire::ToWire(agent.Status(time_s, bytes_sent()), [&](const rendezvous_msg_AgentStatus& sample) {
+        status_writer->Write(sample, sizeof(sample));
+      });
+    }
+  }
+}
+
+}  // namespace rendezvous

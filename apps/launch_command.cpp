@@ -1,0 +1,247 @@
+// `rendezvous launch`: a whole deployment from one config. It starts the
+// simulator and one agent per robot as separate processes (posix_spawn; the
+// launcher itself never touches DDS, so no process is forked after DDS
+// init), with the loopback Cyclone DDS config in their environment and a
+// partition prefix of their own. It watches them, forwards Ctrl-C, kills
+// what is left when the run ends or fails (children also stop by themselves
+// when the launcher disappears), adds the processes' fates to result.json
+// and renders trajectories.png from it.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "apps/commands.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "common/text.h"
+#include "simulator/batch_run.h"
+#include "simulator/map_io.h"
+#include "simulator/run_config.h"
+#include "transport/dds.h"
+#include "visualizer/trajectory_report.h"
+
+extern char** environ;
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t interrupted = 0;
+void OnSignal(int) { interrupted = 1; }
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  bool running = false;
+  int exit_code = 0;      // When it exited normally.
+  int signal_number = 0;  // When a signal ended it.
+  bool killed_on_purpose = false;
+  std::optional<double> kill_after_s;
+};
+
+std::string SelfExecutable() {
+  std::error_code error;
+  const fs::path path = fs::read_symlink("/proc/self/exe", error);
+  if (error) throw InputError("launch: cannot find this executable (/proc/self/exe: " + error.message() + ")");
+  return path.string();
+}
+
+pid_t Spawn(const std::vector<std::string>& arguments) {
+  std::vector<char*> argv;
+  for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int status = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (status != 0) throw InputError("launch: cannot start " + arguments[0] + ": " + std::strerror(status));
+  return pid;
+}
+
+// "ID@S" -> (ID, S).
+std::pair<int, double> ParseKill(const std::string& text, int robots) {
+  const size_t at = text.find('@');
+  try {
+    size_t used = 0;
+    const int id = std::stoi(text.substr(0, at), &used);
+    const double after = std::stod(text.substr(at + 1));
+    if (at == std::string::npos || used != at || id < 0 || id >= robots || !(after >= 0.0)) throw std::invalid_argument(text);
+    return {id, after};
+  } catch (const std::exception&) {
+    throw InputError("--kill: value '" + text + "' is not ID@SECONDS with ID a robot (0.." +
+                     std::to_string(robots - 1) + ") and SECONDS >= 0");
+  }
+}
+
+std::string DefaultPrefix() {
+  std::random_device device;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "rdv-%d-%08x", static_cast<int>(getpid()), device());
+  return buffer;
+}
+
+}  // namespace
+
+int LaunchCommand(const LaunchOptions& options) {
+  const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
+  const RenderBackend backend = BackendOption(options.render_backend);
+  const std::string map_path = ResolveMapPath(config);
+  const GroundTruthMap map = LoadRosMap(map_path);  // Checked here, before anything starts.
+  if (!(options.real_time_factor > 0.0)) {
+    throw InputError("--rtf: value " + std::to_string(options.real_time_factor) + " must be > 0");
+  }
+  std::map<int, double> kills;
+  for (const std::string& kill : options.kills) kills.insert(ParseKill(kill, config.robots));
+  const bool created = PrepareOutputDirectory(options.output_directory);
+  const fs::path result_path = fs::path(options.output_directory) / "result.json";
+  std::error_code ignored;
+  fs::remove(result_path, ignored);  // A stale result must not pass for this run's.
+
+  dds::RequireLoopbackConfig();  // Sets CYCLONEDDS_URI for the children.
+  const std::string prefix = options.prefix.empty() ? DefaultPrefix() : options.prefix;
+  const std::string executable = SelfExecutable();
+  std::vector<std::string> common = {"--config", options.config_path, "--domain", std::to_string(options.domain),
+                                     "--prefix", prefix};
+  for (const std::string& override_text : options.overrides) {
+    common.push_back("--set");
+    common.push_back(override_text);
+  }
+
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  std::vector<Child> children;
+  const auto stop_all = [&children](int signal_number) {
+    for (Child& child : children) {
+      if (child.running) kill(child.pid, signal_number);
+    }
+  };
+  const auto reap = [&children]() {
+    int status = 0;
+    for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG)) > 0;) {
+      for (Child& child : children) {
+        if (child.pid != pid) continue;
+        child.running = false;
+        if (WIFEXITED(status)) child.exit_code = WEXITSTATUS(status);
+        if (WIFSIGNALED(status)) child.signal_number = WTERMSIG(status);
+      }
+    }
+  };
+  const auto wait_all = [&](double seconds) {
+    const Clock::time_point deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    while (Clock::now() < deadline &&
+           std::any_of(children.begin(), children.end(), [](const Child& child) { return child.running; })) {
+      reap();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  const auto shut_down = [&]() {
+    stop_all(SIGTERM);
+    wait_all(5.0);
+    stop_all(SIGKILL);
+    wait_all(5.0);
+  };
+
+  try {
+    std::vector<std::string> sim = {executable, "sim", "--out", options.output_directory, "--rtf",
+                                    std::to_string(options.real_time_factor)};
+    sim.insert(sim.end(), common.begin(), common.end());
+    if (options.quiet) sim.push_back("--quiet");
+    children.push_back({"sim", Spawn(sim), true});
+    for (int id = 0; id < config.robots; ++id) {
+      std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id)};
+      agent.insert(agent.end(), common.begin(), common.end());
+      Child child{"agent " + std::to_string(id), Spawn(agent), true};
+      if (kills.count(id)) child.kill_after_s = kills[id];
+      children.push_back(child);
+    }
+  } catch (...) {
+    shut_down();
+    throw;
+  }
+  if (!options.quiet) {
+    std::fprintf(stderr, "launch: simulator and %d agents started (domain %d, partitions %s/*)\n", config.robots,
+                 options.domain, prefix.c_str());
+  }
+
+  const Clock::time_point start = Clock::now();
+  for (;;) {
+    reap();
+    if (interrupted) {
+      std::fprintf(stderr, "launch: interrupted; stopping the deployment\n");
+      shut_down();
+      if (created && !fs::exists(result_path)) fs::remove_all(options.output_directory, ignored);
+      return 130;
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    for (Child& child : children) {
+      if (child.running && child.kill_after_s && elapsed >= *child.kill_after_s && !child.killed_on_purpose) {
+        std::fprintf(stderr, "launch: --kill: SIGKILL to %s (pid %d) at %.1f s\n", child.name.c_str(), child.pid, elapsed);
+        kill(child.pid, SIGKILL);
+        child.killed_on_purpose = true;
+      }
+    }
+    if (!children.front().running) break;  // The simulator ended the run (or failed).
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Agents leave by themselves once they see the run end.
+  wait_all(10.0);
+  shut_down();
+
+  bool failed = false;
+  nlohmann::json processes = nlohmann::json::array();
+  for (const Child& child : children) {
+    const bool ok = child.killed_on_purpose || (child.signal_number == 0 && child.exit_code == 0);
+    if (!ok) {
+      failed = true;
+      std::fprintf(stderr, "launch: %s (pid %d) %s %d\n", child.name.c_str(), child.pid,
+                   child.signal_number ? "was ended by signal" : "exited with code",
+                   child.signal_number ? child.signal_number : child.exit_code);
+    }
+    processes.push_back({{"name", child.name}, {"pid", child.pid}, {"exit_code", child.exit_code},
+                         {"signal", child.signal_number}, {"killed_by_launch", child.killed_on_purpose}});
+  }
+  if (!fs::exists(result_path)) {
+    std::fprintf(stderr, "launch: the simulator wrote no %s\n", result_path.string().c_str());
+    return 1;
+  }
+  nlohmann::json result;
+  {
+    std::ifstream in(result_path);
+    result = nlohmann::json::parse(in, nullptr, false);
+  }
+  if (result.is_discarded()) throw InputError(result_path.string() + ": the simulator's result is not JSON");
+  result["deployment"]["processes"] = processes;
+  WriteTextAtomically(result_path.string(), result.dump(1) + "\n");
+  std::string png_note;
+  if (config.write_png) {
+    TrajectoryReportOptions report;
+    report.backend = backend;
+    report.method = UpperCase(config.method) + " over DDS";
+    report.seed = config.seed;
+    const std::string png_path = (fs::path(options.output_directory) / "trajectories.png").string();
+    WriteTrajectoryReport(map, OutcomeFromResultJson(result, result_path.string()), report, png_path);
+    png_note = ", " + png_path;
+  }
+  const nlohmann::json& deployment = result["deployment"];
+  std::printf("%s on %s over DDS, %d agents, seed %llu: %s at %.0f s simulated, %.1fx real time (asked %.0fx) -> %s%s\n",
+              config.method.c_str(), config.map.c_str(), config.robots, static_cast<unsigned long long>(config.seed),
+              result.value("end_reason", "?").c_str(), result.value("sim_time_s", 0.0),
+              deployment.value("achieved_real_time_factor", 0.0), options.real_time_factor, result_path.string().c_str(),
+              png_note.c_str());
+  return failed ? 1 : 0;
+}
+
+}  // namespace rendezvous

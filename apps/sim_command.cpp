@@ -1,0 +1,269 @@
+// `rendezvous sim`: the deployment's simulator process. It alone knows the
+// true map and poses; it steps the world at the requested real-time factor,
+// publishes each robot's odometry and scans and the link state in the "sim"
+// partition, applies the agents' cmd_vel, watches their status (an agent
+// silent for agent_timeout_s wall seconds is lost: its robot stops and gets
+// no links), and writes result.json when the run ends.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "apps/commands.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "rendezvous.h"
+#include "simulator/live_world.h"
+#include "simulator/map_io.h"
+#include "simulator/run_config.h"
+#include "transport/topics.h"
+#include "transport/wire.h"
+
+namespace rendezvous {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration duration) { return std::chrono::duration<double>(duration).count(); }
+
+struct AgentView {
+  std::unique_ptr<dds::Writer<rendezvous_msg_PoseStamped>> odometry;
+  std::unique_ptr<dds::Writer<rendezvous_msg_LaserScan>> scan;
+  std::unique_ptr<dds::Reader<rendezvous_msg_TwistStamped>> command;
+  std::unique_ptr<dds::Reader<rendezvous_msg_AgentStatus>> status;
+  VelocityCommand last_command;
+  std::optional<AgentStatus> last_status;
+  Clock::time_point last_heard;
+  bool present = true;
+  std::optional<double> lost_time_s;
+};
+
+void ValidateSimOptions(const SimOptions& options) {
+  if (!(options.real_time_factor > 0.0) || options.real_time_factor > 100000.0) {
+    throw InputError("--rtf: value " + std::to_string(options.real_time_factor) + " must be in (0, 100000]");
+  }
+  if (options.address.domain < 0 || options.address.domain > 232) {
+    throw InputError("--domain: value " + std::to_string(options.address.domain) + " must be in [0, 232]");
+  }
+  if (options.address.prefix.empty() || options.address.prefix.find_first_of("*?[]\\") != std::string::npos) {
+    throw InputError("--prefix: value '" + options.address.prefix + "' must be non-empty without wildcards");
+  }
+}
+
+}  // namespace
+
+int SimCommand(const SimOptions& options) {
+  ValidateSimOptions(options);
+  const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
+  const std::string map_path = ResolveMapPath(config);
+  const GroundTruthMap map = LoadRosMap(map_path);
+  PrepareOutputDirectory(options.output_directory);
+  LiveWorld world(config, map);
+  const int robots = world.robot_count();
+  const pid_t parent = getppid();
+
+  dds::Participant participant(options.address.domain);
+  const std::string sim_partition = wire::SimPartition(options.address.prefix);
+  std::vector<AgentView> agents(robots);
+  for (int id = 0; id < robots; ++id) {
+    AgentView& agent = agents[id];
+    agent.odometry = std::make_unique<dds::Writer<rendezvous_msg_PoseStamped>>(
+        participant, wire::RobotTopic(id, "odom"), &rendezvous_msg_PoseStamped_desc, sim_partition, dds::kStreamQos);
+    agent.scan = std::make_unique<dds::Writer<rendezvous_msg_LaserScan>>(
+        participant, wire::RobotTopic(id, "scan"), &rendezvous_msg_LaserScan_desc, sim_partition, dds::kScanQos);
+    agent.command = std::make_unique<dds::Reader<rendezvous_msg_TwistStamped>>(
+        participant, wire::RobotTopic(id, "cmd_vel"), &rendezvous_msg_TwistStamped_desc, sim_partition, dds::kStreamQos);
+    agent.status = std::make_unique<dds::Reader<rendezvous_msg_AgentStatus>>(
+        participant, wire::RobotTopic(id, "status"), &rendezvous_msg_AgentStatus_desc,
+        wire::RobotPartition(options.address.prefix, id), dds::kStreamQos);
+  }
+  dds::Writer<rendezvous_msg_LinkState> link_writer(participant, "link_state", &rendezvous_msg_LinkState_desc,
+                                                    sim_partition, dds::kLatchedQos);
+  dds::Writer<rendezvous_msg_Clock> clock_writer(participant, "clock", &rendezvous_msg_Clock_desc, sim_partition,
+                                                 dds::kStreamQos);
+  dds::Writer<rendezvous_msg_RunStatus> run_writer(participant, "run_status", &rendezvous_msg_RunStatus_desc,
+                                                   sim_partition, dds::kLatchedQos);
+  const auto publish_run = [&](rendezvous_msg_RunState state, const std::string& reason) {
+    std::string frame, end_reason = reason;
+    rendezvous_msg_RunStatus sample{};
+    sample.header.stamp = wire::ToTime(world.time_s());
+    sample.header.frame_id = frame.data();
+    sample.state = state;
+    sample.end_reason = end_reason.data();
+    run_writer.Write(sample, sizeof(sample) + reason.size());
+  };
+
+  // Leader changes as the agents report them.
+  nlohmann::json leader_events = nlohmann::json::array();
+  const auto take_inputs = [&](Clock::time_point now) {
+    for (int id = 0; id < robots; ++id) {
+      AgentView& agent = agents[id];
+      agent.command->TakeEach([&](const rendezvous_msg_TwistStamped& sample) {
+        try {
+          const wire::StampedCommand command = wire::FromWire(sample);
+          if (command.robot_id == id) agent.last_command = command.command;
+        } catch (const wire::WireError& error) {
+          std::fprintf(stderr, "sim: dropped a %s sample: %s\n", agent.command->topic().c_str(), error.what());
+        }
+      });
+      agent.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
+        try {
+          const AgentStatus status = wire::FromWire(sample);
+          if (status.robot_id != id || !agent.present) return;
+          if (agent.last_status && (agent.last_status->leader != status.leader || agent.last_status->term != status.term)) {
+            leader_events.push_back({{"time_s", world.time_s()}, {"robot", id}, {"leader", status.leader},
+                                     {"term", status.term}});
+          }
+          agent.last_status = status;
+          agent.last_heard = now;
+        } catch (const wire::WireError& error) {
+          std::fprintf(stderr, "sim: dropped a %s sample: %s\n", agent.status->topic().c_str(), error.what());
+        }
+      });
+    }
+  };
+
+  // Wait for every agent to say it is there.
+  publish_run(rendezvous_msg_WAITING, "");
+  const Clock::time_point wait_start = Clock::now();
+  for (;;) {
+    take_inputs(Clock::now());
+    int ready = 0;
+    for (const AgentView& agent : agents) ready += agent.last_status.has_value();
+    if (ready == robots) break;
+    if (Seconds(Clock::now() - wait_start) > options.startup_timeout_s) {
+      std::fprintf(stderr, "rendezvous sim: %d of %d agents reported within %.0f s; giving up\n", ready, robots,
+                   options.startup_timeout_s);
+      return 1;
+    }
+    if (getppid() != parent) return 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!options.quiet) std::fprintf(stderr, "sim: %d agents ready, running at %.0fx real time\n", robots, options.real_time_factor);
+  publish_run(rendezvous_msg_RUNNING, "");
+
+  const double step_s = config.simulation.step_s;
+  const double wall_per_step = step_s / options.real_time_factor;
+  const Clock::time_point start = Clock::now();
+  for (AgentView& agent : agents) agent.last_heard = start;
+  nlohmann::json lost = nlohmann::json::array();
+  std::string end_reason = "time_limit";
+  double max_lag_s = 0.0;
+  Clock::time_point next_progress = start + std::chrono::seconds(10);
+  for (;;) {
+    const Clock::time_point now = Clock::now();
+    take_inputs(now);
+    std::vector<bool> present(robots), moving(robots);
+    for (int id = 0; id < robots; ++id) {
+      AgentView& agent = agents[id];
+      if (agent.present && Seconds(now - agent.last_heard) > options.agent_timeout_s) {
+        agent.present = false;
+        agent.lost_time_s = world.time_s();
+        lost.push_back({{"robot", id}, {"time_s", world.time_s()}});
+        std::fprintf(stderr, "sim: agent %d silent for %.1f s at t = %.1f s: lost\n", id, options.agent_timeout_s,
+                     world.time_s());
+      }
+      present[id] = agent.present;
+      const bool finished = agent.last_status && agent.last_status->state == AgentState::kFinished;
+      if (finished) world.MarkFinished(id);
+      moving[id] = agent.present && !finished;
+    }
+    if (world.links_due() && robots > 1) {
+      const LinkState state = world.UpdateLinks(present);
+      wire::ToWire(state, [&](const rendezvous_msg_LinkState& sample) {
+        link_writer.Write(sample, sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting));
+      });
+    }
+    if (robots > 1 && world.AllPresentMet(present)) {
+      end_reason = "rendezvous";
+      break;
+    }
+    if (std::none_of(moving.begin(), moving.end(), [](bool value) { return value; })) {
+      end_reason = "exploration_complete";
+      break;
+    }
+    if (world.time_s() >= config.time_limit_s - 1e-9) break;
+    if (getppid() != parent) {
+      std::fprintf(stderr, "rendezvous sim: the launcher is gone; stopping\n");
+      return 1;
+    }
+
+    for (int id = 0; id < robots; ++id) {
+      if (!agents[id].present) continue;
+      wire::ToWire(world.Odometry(id), [&](const rendezvous_msg_PoseStamped& sample) {
+        agents[id].odometry->Write(sample, sizeof(sample));
+      });
+    }
+    if (world.scan_due()) {
+      for (int id = 0; id < robots; ++id) {
+        if (!agents[id].present) continue;
+        wire::ToWire(world.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
+          agents[id].scan->Write(sample, sizeof(sample) + sample.ranges._length * sizeof(float));
+        });
+      }
+    }
+    const double elapsed = Seconds(Clock::now() - start);
+    {
+      rendezvous_msg_Clock sample{};
+      sample.sim_time = wire::ToTime(world.time_s());
+      sample.requested_real_time_factor = options.real_time_factor;
+      sample.achieved_real_time_factor = elapsed > 0 ? world.time_s() / elapsed : 0.0;
+      clock_writer.Write(sample, sizeof(sample));
+    }
+    max_lag_s = std::max(max_lag_s, elapsed * options.real_time_factor - world.time_s());
+    if (!options.quiet && Clock::now() >= next_progress) {
+      next_progress += std::chrono::seconds(10);
+      std::fprintf(stderr, "sim: t = %.0f / %.0f s, %.1fx real time, largest cluster %d of %d\n", world.time_s(),
+                   config.time_limit_s, elapsed > 0 ? world.time_s() / elapsed : 0.0,
+                   world.clusters().largest_cluster_size(), robots);
+    }
+    // Agents answer this step's odometry; their commands drive the next step.
+    std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
+                                              std::chrono::duration<double>((world.step() + 1) * wall_per_step)));
+    take_inputs(Clock::now());
+    std::vector<VelocityCommand> commands(robots);
+    for (int id = 0; id < robots; ++id) commands[id] = agents[id].last_command;
+    world.Step(commands, moving);
+  }
+  publish_run(rendezvous_msg_ENDED, end_reason);
+  const double wall_s = Seconds(Clock::now() - start);
+
+  RunOutcome outcome = world.Outcome(end_reason);
+  outcome.wall_time_s = wall_s;
+  nlohmann::json bytes = nlohmann::json::array();
+  for (int id = 0; id < robots; ++id) {
+    const std::optional<AgentStatus>& status = agents[id].last_status;
+    outcome.final_leaders.push_back(status && status->leader >= 0 ? std::optional<int>(status->leader) : std::nullopt);
+    if (status) outcome.robots[id].stats = status->stats;
+    const double sent = status ? static_cast<double>(status->bytes_sent) : 0.0;
+    const double active_s = agents[id].lost_time_s.value_or(world.time_s());
+    bytes.push_back({{"robot", id}, {"bytes_sent", sent}, {"bytes_per_sim_s", active_s > 0 ? sent / active_s : 0.0},
+                     {"bytes_per_wall_s", wall_s > 0 ? sent / wall_s : 0.0}});
+  }
+  nlohmann::json result = ResultJson(config, map_path, outcome);
+  result["deployment"] = {
+      {"transport", "cyclonedds"},
+      {"domain", options.address.domain},
+      {"partition_prefix", options.address.prefix},
+      {"requested_real_time_factor", options.real_time_factor},
+      {"achieved_real_time_factor", wall_s > 0 ? world.time_s() / wall_s : 0.0},
+      {"max_lag_s", max_lag_s},
+      {"lost_robots", lost},
+      {"leader_events", leader_events},
+      {"agent_traffic", bytes},
+  };
+  const std::string result_path = (std::filesystem::path(options.output_directory) / "result.json").string();
+  WriteTextAtomically(result_path, result.dump(1) + "\n");
+  if (!options.quiet) {
+    std::fprintf(stderr, "sim: %s at %.0f s simulated, %.1f s wall (%.1fx real time) -> %s\n", end_reason.c_str(),
+                 world.time_s(), wall_s, wall_s > 0 ? world.time_s() / wall_s : 0.0, result_path.c_str());
+  }
+  // Let the agents see the end before this participant goes away.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return 0;
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,51 @@
+#include "transport/dds.h"
+
+#include <cstdlib>
+
+namespace rendezvous::dds {
+
+dds_return_t Check(dds_return_t result, const std::string& what) {
+  if (result < 0) throw DdsError("DDS: " + what + " failed: " + dds_strretcode(result));
+  return result;
+}
+
+std::string RequireLoopbackConfig() {
+  const std::string shipped = std::string("file://") + RENDEZVOUS_SOURCE_DIR "/config/cyclonedds-loopback.xml";
+  const char* current = std::getenv("CYCLONEDDS_URI");
+  if (current && *current && shipped != current) {
+    throw DdsError(std::string("CYCLONEDDS_URI is '") + current + "', not the project's loopback config " + shipped +
+                   " (unset it, or set it to that file)");
+  }
+  setenv("CYCLONEDDS_URI", shipped.c_str(), 1);
+  return shipped;
+}
+
+Participant::Participant(dds_domainid_t domain) {
+  RequireLoopbackConfig();
+  participant_ = Entity(Check(dds_create_participant(domain, nullptr, nullptr), "create participant"));
+}
+
+dds_entity_t Participant::Topic(const std::string& name, const dds_topic_descriptor_t* descriptor) {
+  const auto it = topics_.find(name);
+  if (it != topics_.end()) return it->second;
+  const dds_entity_t topic = Check(dds_create_topic(get(), descriptor, name.c_str(), nullptr, nullptr), "create topic " + name);
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+dds_qos_t* MakePartitionQos(const std::string& partition) {
+  dds_qos_t* qos = dds_create_qos();
+  const char* names[] = {partition.c_str()};
+  dds_qset_partition(qos, 1, names);
+  return qos;
+}
+
+dds_qos_t* MakeEndpointQos(const QosSettings& settings) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, settings.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
+  dds_qset_durability(qos, settings.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, settings.depth);
+  return qos;
+}
+
+}  // namespace rendezvous::dds

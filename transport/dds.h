@@ -1,0 +1,156 @@
+// Thin RAII wrappers over the Cyclone DDS C API (0.10): a participant with
+// its topics, and typed writers and readers bound to one partition. Entities
+// are deleted with their owner; errors throw DdsError naming the call, the
+// topic and Cyclone's message. Nothing is created or deleted inside a
+// listener (there are none): callers poll or wait.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <dds/dds.h>
+
+namespace rendezvous::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws DdsError when `result` is a DDS error code.
+dds_return_t Check(dds_return_t result, const std::string& what);
+
+// One owned DDS entity, deleted (with its children) on destruction.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      Reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  ~Entity() { Reset(); }
+  dds_entity_t get() const { return handle_; }
+  void Reset() {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = 0;
+  }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+struct QosSettings {
+  bool reliable = true;
+  bool transient_local = false;  // Late joiners get the last `depth` samples.
+  int depth = 1;                 // Keep-last history per instance.
+};
+
+// The CYCLONEDDS_URI every process of this project runs with: the shipped
+// loopback-only config (config/cyclonedds-loopback.xml). Sets it in this
+// process's environment unless it already names that file; a URI naming any
+// other config is refused with an error (the project never runs DDS off
+// loopback).
+std::string RequireLoopbackConfig();
+
+class Participant {
+ public:
+  explicit Participant(dds_domainid_t domain);
+  dds_entity_t get() const { return participant_.get(); }
+  // The topic `name` of `descriptor`'s type, created once per participant.
+  dds_entity_t Topic(const std::string& name, const dds_topic_descriptor_t* descriptor);
+
+ private:
+  Entity participant_;
+  std::map<std::string, dds_entity_t> topics_;
+};
+
+// QoS of a publisher or subscriber in `partition`, and of a reader or
+// writer with `qos`; the caller deletes them.
+dds_qos_t* MakePartitionQos(const std::string& partition);
+dds_qos_t* MakeEndpointQos(const QosSettings& qos);
+
+// Writes samples of one topic in one partition.
+template <typename Sample>
+class Writer {
+ public:
+  Writer(Participant& participant, const std::string& topic, const dds_topic_descriptor_t* descriptor,
+         const std::string& partition, const QosSettings& qos)
+      : topic_(topic) {
+    dds_qos_t* group = MakePartitionQos(partition);
+    publisher_ = Entity(Check(dds_create_publisher(participant.get(), group, nullptr), "create publisher " + topic));
+    dds_delete_qos(group);
+    dds_qos_t* settings = MakeEndpointQos(qos);
+    writer_ = Entity(Check(dds_create_writer(publisher_.get(), participant.Topic(topic, descriptor), settings, nullptr),
+                           "create writer " + topic));
+    dds_delete_qos(settings);
+  }
+  // `payload_bytes` (the sample's size as the caller counts it) adds to bytes().
+  void Write(const Sample& sample, std::size_t payload_bytes) {
+    Check(dds_write(writer_.get(), &sample), "write " + topic_);
+    bytes_ += payload_bytes;
+    ++samples_;
+  }
+  std::uint64_t bytes() const { return bytes_; }
+  std::uint64_t samples() const { return samples_; }
+  dds_entity_t get() const { return writer_.get(); }
+
+ private:
+  std::string topic_;
+  Entity publisher_, writer_;
+  std::uint64_t bytes_ = 0, samples_ = 0;
+};
+
+// Reads samples of one topic from one partition.
+template <typename Sample>
+class Reader {
+ public:
+  Reader(Participant& participant, const std::string& topic, const dds_topic_descriptor_t* descriptor,
+         const std::string& partition, const QosSettings& qos)
+      : topic_(topic) {
+    dds_qos_t* group = MakePartitionQos(partition);
+    subscriber_ = Entity(Check(dds_create_subscriber(participant.get(), group, nullptr), "create subscriber " + topic));
+    dds_delete_qos(group);
+    dds_qos_t* settings = MakeEndpointQos(qos);
+    reader_ = Entity(Check(dds_create_reader(subscriber_.get(), participant.Topic(topic, descriptor), settings, nullptr),
+                           "create reader " + topic));
+    dds_delete_qos(settings);
+  }
+  // Takes every sample available and calls `handle(sample)` for each one
+  // with valid data, in arrival order; returns how many it handled.
+  template <typename Handle>
+  int TakeEach(Handle&& handle) {
+    constexpr int kBatch = 16;
+    int handled = 0;
+    for (;;) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t count = Check(dds_take(reader_.get(), samples, infos, kBatch, kBatch), "take " + topic_);
+      for (int index = 0; index < count; ++index) {
+        if (!infos[index].valid_data) continue;
+        handle(*static_cast<const Sample*>(samples[index]));
+        ++handled;
+      }
+      if (count > 0) dds_return_loan(reader_.get(), samples, count);
+      if (count < kBatch) return handled;
+    }
+  }
+  dds_entity_t get() const { return reader_.get(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::string topic_;
+  Entity subscriber_, reader_;
+};
+
+
+}  // namespace rendezvous::dds
