@@ -185,6 +185,7 @@ AgentStatus TeamAgent::Status(double time_s, std::uint64_t bytes_sent) const {
   status.term = election_.term();
   status.stats = explorer_->stats();
   status.bytes_sent = bytes_sent;
+  status.merges = merges_;
   return status;
 }
 

@@ -73,6 +73,7 @@ struct AgentStatus {
   std::uint64_t term = 0;
   ExplorerStats stats;
   std::uint64_t bytes_sent = 0;
+  int merges = 0;  // Teammates' snapshots merged so far.
 };
 
 }  // namespace rendezvous

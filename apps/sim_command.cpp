@@ -162,7 +162,9 @@ int SimCommand(const SimOptions& options) {
       if (agent.present && Seconds(now - agent.last_heard) > options.agent_timeout_s) {
         agent.present = false;
         agent.lost_time_s = world.time_s();
-        lost.push_back({{"robot", id}, {"time_s", world.time_s()}});
+        lost.push_back({{"robot", id},
+                        {"time_s", world.time_s()},
+                        {"last_heard_time_s", agent.last_status ? agent.last_status->time_s : 0.0}});
         std::fprintf(stderr, "sim: agent %d silent for %.1f s at t = %.1f s: lost\n", id, options.agent_timeout_s,
                      world.time_s());
       }
@@ -233,14 +235,14 @@ int SimCommand(const SimOptions& options) {
 
   RunOutcome outcome = world.Outcome(end_reason);
   outcome.wall_time_s = wall_s;
-  nlohmann::json bytes = nlohmann::json::array();
+  nlohmann::json traffic = nlohmann::json::array();
   for (int id = 0; id < robots; ++id) {
     const std::optional<AgentStatus>& status = agents[id].last_status;
     outcome.final_leaders.push_back(status && status->leader >= 0 ? std::optional<int>(status->leader) : std::nullopt);
     if (status) outcome.robots[id].stats = status->stats;
     const double sent = status ? static_cast<double>(status->bytes_sent) : 0.0;
     const double active_s = agents[id].lost_time_s.value_or(world.time_s());
-    bytes.push_back({{"robot", id}, {"bytes_sent", sent}, {"bytes_per_sim_s", active_s > 0 ? sent / active_s : 0.0},
+    traffic.push_back({{"robot", id}, {"bytes_sent", sent}, {"merges", status ? status->merges : 0}, {"bytes_per_sim_s", active_s > 0 ? sent / active_s : 0.0},
                      {"bytes_per_wall_s", wall_s > 0 ? sent / wall_s : 0.0}});
   }
   nlohmann::json result = ResultJson(config, map_path, outcome);
@@ -253,7 +255,7 @@ int SimCommand(const SimOptions& options) {
       {"max_lag_s", max_lag_s},
       {"lost_robots", lost},
       {"leader_events", leader_events},
-      {"agent_traffic", bytes},
+      {"agents", traffic},
   };
   const std::string result_path = (std::filesystem::path(options.output_directory) / "result.json").string();
   WriteTextAtomically(result_path, result.dump(1) + "\n");

@@ -4,8 +4,13 @@ target_link_libraries(rendezvous_tests PRIVATE rendezvous_visualizer rendezvous_
                                                yaml-cpp opencv)
 target_compile_definitions(rendezvous_tests PRIVATE
   RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  RENDEZVOUS_BINARY="$<TARGET_FILE:rendezvous>")
-add_dependencies(rendezvous_tests rendezvous)
+  RENDEZVOUS_BINARY="$<TARGET_FILE:rendezvous>"
+  RENDEZVOUS_DDS_PROBE="$<TARGET_FILE:dds_probe>")
+add_dependencies(rendezvous_tests rendezvous dds_probe)
+
+# An independent DDS participant for the deployment tests.
+add_executable(dds_probe dds_probe.cpp)
+target_link_libraries(dds_probe PRIVATE rendezvous_transport)
 
 include(doctest)
 doctest_discover_tests(rendezvous_tests)

@@ -17,10 +17,8 @@
 #include <system_error>
 #include <vector>
 
-#ifndef RENDEZVOUS_BINARY
-#error "RENDEZVOUS_BINARY must name the built rendezvous executable"
-#endif
 
+#include "tests/cli_runner.h"
 #include "tests/temp_dir.h"
 
 namespace rendezvous {
@@ -29,63 +27,13 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using testing::CheckInputError;
+using testing::CliResult;
+using testing::Contains;
+using testing::ReadFile;
+using testing::RunCli;
+using testing::ShellQuote;
 using testing::TempDir;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-}
-
-std::string ShellQuote(const std::string& text) {
-  std::string quoted = "'";
-  for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-struct CliResult {
-  int exit_code = -1;  // -1 when the process did not exit normally.
-  std::string out;
-  std::string err;
-};
-
-// Runs the rendezvous binary with `args` through /bin/sh, capturing both streams.
-CliResult RunCli(const std::vector<std::string>& args) {
-  char err_pattern[] = "/tmp/cli_test_stderr.XXXXXX";
-  const int err_fd = mkstemp(err_pattern);
-  REQUIRE(err_fd >= 0);
-  close(err_fd);
-  std::string command = ShellQuote(RENDEZVOUS_BINARY);
-  for (const std::string& arg : args) command += " " + ShellQuote(arg);
-  command += " 2>" + ShellQuote(err_pattern) + " </dev/null";
-  CliResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  size_t count = 0;
-  while ((count = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, count);
-  const int status = pclose(pipe);
-  if (status != -1 && WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-  result.err = ReadFile(err_pattern);
-  unlink(err_pattern);
-  return result;
-}
-
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-// Exit code 2 and exactly one stderr line, "rendezvous: error: ...", that
-// contains every one of `parts`.
-void CheckInputError(const CliResult& result, const std::vector<std::string>& parts) {
-  INFO("stderr: " << result.err);
-  INFO("stdout: " << result.out);
-  CHECK(result.exit_code == 2);
-  CHECK(result.err.rfind("rendezvous: error: ", 0) == 0);
-  CHECK(std::count(result.err.begin(), result.err.end(), '\n') == 1);
-  CHECK((!result.err.empty() && result.err.back() == '\n'));
-  for (const std::string& part : parts) {
-    CAPTURE(part);
-    CHECK(Contains(result.err, part));
-  }
-}
 
 // ROS map files for inline worlds: '#' wall, '.' free, anything else
 // unknown; 0.5 m per character at 0.05 m per cell.

@@ -424,6 +424,7 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.plans = status.stats.plans;
   sample.virtual_goals_selected = status.stats.virtual_goals_selected;
   sample.bytes_sent = status.bytes_sent;
+  sample.merges = status.merges;
   send(sample);
 }
 
@@ -445,6 +446,8 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   status.stats.plans = sample.plans;
   status.stats.virtual_goals_selected = sample.virtual_goals_selected;
   status.bytes_sent = sample.bytes_sent;
+  if (sample.merges < 0) throw WireError("merges " + Text(sample.merges) + " is negative");
+  status.merges = sample.merges;
   return status;
 }
 

@@ -1,0 +1,191 @@
+// A test tool that joins a running deployment as an independent DDS
+// participant (same loopback config, same domain and partition prefix):
+//
+//   dds_probe listen --domain D --prefix P --robots N --seconds S
+//     Reads the link state and every robot's election messages. A robot that
+//     names a leader, candidate or vote for a robot it has never shared a
+//     cluster with has heard it through the radio model's walls: printed as
+//     a violation. Prints one JSON line: samples, link states, violations.
+//     Exits 1 on a violation or when it saw no election traffic at all.
+//
+//   dds_probe rogue --domain D --prefix P --robot R --seconds S
+//     Writes malformed samples as robot R (bad zlib map, oversized map,
+//     unknown encoding, election from an impossible sender, NaN scan pose,
+//     status naming an impossible leader)
+//     and a link state naming robots that do not exist, every 0.1 s.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rendezvous.h"
+#include "transport/topics.h"
+#include "transport/wire.h"
+
+namespace {
+
+using namespace rendezvous;
+using Clock = std::chrono::steady_clock;
+
+struct Arguments {
+  std::string mode, prefix;
+  int domain = 0, robots = 0, robot = 0;
+  double seconds = 10.0;
+};
+
+Arguments Parse(int argc, char** argv) {
+  Arguments arguments;
+  if (argc < 2) throw std::runtime_error("usage: dds_probe listen|rogue --domain D --prefix P ...");
+  arguments.mode = argv[1];
+  for (int index = 2; index + 1 < argc; index += 2) {
+    const std::string key = argv[index], value = argv[index + 1];
+    if (key == "--domain") arguments.domain = std::stoi(value);
+    else if (key == "--prefix") arguments.prefix = value;
+    else if (key == "--robots") arguments.robots = std::stoi(value);
+    else if (key == "--robot") arguments.robot = std::stoi(value);
+    else if (key == "--seconds") arguments.seconds = std::stod(value);
+    else throw std::runtime_error("unknown option " + key);
+  }
+  if (arguments.prefix.empty()) throw std::runtime_error("--prefix is required");
+  return arguments;
+}
+
+int Listen(const Arguments& arguments) {
+  dds::Participant participant(arguments.domain);
+  const int robots = arguments.robots;
+  dds::Reader<rendezvous_msg_LinkState> links(participant, "link_state", &rendezvous_msg_LinkState_desc,
+                                              wire::SimPartition(arguments.prefix), dds::kLatchedQos);
+  std::vector<std::unique_ptr<dds::Reader<rendezvous_msg_Election>>> elections;
+  for (int robot = 0; robot < robots; ++robot) {
+    elections.push_back(std::make_unique<dds::Reader<rendezvous_msg_Election>>(
+        participant, wire::RobotTopic(robot, "election"), &rendezvous_msg_Election_desc,
+        wire::RobotPartition(arguments.prefix, robot), dds::kElectionQos));
+  }
+  // together[i][j]: i and j have shared a cluster in some link state seen.
+  std::vector<std::vector<bool>> together(robots, std::vector<bool>(robots, false));
+  for (int robot = 0; robot < robots; ++robot) together[robot][robot] = true;
+  long samples = 0, states = 0, violations = 0;
+  const Clock::time_point end = Clock::now() + std::chrono::milliseconds(static_cast<long>(arguments.seconds * 1000));
+  while (Clock::now() < end) {
+    links.TakeEach([&](const rendezvous_msg_LinkState& sample) {
+      const LinkState state = wire::FromWire(sample);
+      ++states;
+      for (int a = 0; a < robots && a < static_cast<int>(state.cluster_of.size()); ++a) {
+        for (int b = 0; b < robots && b < static_cast<int>(state.cluster_of.size()); ++b) {
+          if (state.cluster_of[a] == state.cluster_of[b]) together[a][b] = true;
+        }
+      }
+    });
+    for (int robot = 0; robot < robots; ++robot) {
+      elections[robot]->TakeEach([&](const rendezvous_msg_Election& sample) {
+        const ElectionMessage message = wire::FromWire(sample);
+        ++samples;
+        for (const int named : {message.leader, message.candidate}) {
+          if (named < 0 || named >= robots || together[robot][named]) continue;
+          ++violations;
+          std::fprintf(stderr, "dds_probe: robot %d names robot %d (term %llu) without ever sharing a cluster\n",
+                       robot, named, static_cast<unsigned long long>(message.term));
+        }
+      });
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::printf("{\"election_samples\": %ld, \"link_states\": %ld, \"violations\": %ld}\n", samples, states, violations);
+  return violations == 0 && samples > 0 && states > 0 ? 0 : 1;
+}
+
+int Rogue(const Arguments& arguments) {
+  dds::Participant participant(arguments.domain);
+  const int robot = arguments.robot;
+  const std::string partition = wire::RobotPartition(arguments.prefix, robot);
+  dds::Writer<rendezvous_msg_OccupancyGrid> maps(participant, wire::RobotTopic(robot, "map"),
+                                                 &rendezvous_msg_OccupancyGrid_desc, partition, dds::kLatchedQos);
+  dds::Writer<rendezvous_msg_Election> elections(participant, wire::RobotTopic(robot, "election"),
+                                                 &rendezvous_msg_Election_desc, partition, dds::kElectionQos);
+  dds::Writer<rendezvous_msg_LaserScan> scans(participant, wire::RobotTopic(robot, "scan"),
+                                              &rendezvous_msg_LaserScan_desc, partition, dds::kScanQos);
+  dds::Writer<rendezvous_msg_AgentStatus> statuses(participant, wire::RobotTopic(robot, "status"),
+                                                   &rendezvous_msg_AgentStatus_desc, partition, dds::kStreamQos);
+  dds::Writer<rendezvous_msg_LinkState> links(participant, "link_state", &rendezvous_msg_LinkState_desc,
+                                              wire::SimPartition(arguments.prefix), dds::kLatchedQos);
+  std::vector<std::uint8_t> garbage(4096, 0xAB);
+  char zlib[] = "zlib", png[] = "png", frame[] = "";
+  long written = 0;
+  const Clock::time_point end = Clock::now() + std::chrono::milliseconds(static_cast<long>(arguments.seconds * 1000));
+  while (Clock::now() < end) {
+    rendezvous_msg_OccupancyGrid grid{};
+    grid.robot_id = robot;
+    grid.header.frame_id = frame;
+    grid.info.resolution = 0.05f;
+    grid.info.width = 100;
+    grid.info.height = 100;
+    grid.info.origin.orientation.w = 1.0;
+    grid.epoch = 1000000;
+    grid.encoding = zlib;
+    grid.data = {static_cast<std::uint32_t>(garbage.size()), static_cast<std::uint32_t>(garbage.size()), garbage.data(), false};
+    maps.Write(grid, garbage.size());  // Not zlib data.
+    grid.info.width = grid.info.height = 100000;
+    maps.Write(grid, garbage.size());  // Claims 10^10 cells.
+    grid.info.width = grid.info.height = 64;
+    grid.encoding = png;
+    maps.Write(grid, garbage.size());  // Unknown encoding.
+
+    rendezvous_msg_Election election{};
+    // Cyclone refuses out-of-range enum values at write time, so the bad
+    // fields here are the ones only the receiver can judge.
+    election.sender = 4000;
+    election.header.frame_id = frame;
+    election.kind = rendezvous_msg_HEARTBEAT;
+    election.leader_age_s = -1.0;
+    elections.Write(election, sizeof(election));
+
+    std::vector<float> ranges(360, 1.0f);
+    rendezvous_msg_LaserScan scan{};
+    scan.robot_id = robot;
+    scan.header.frame_id = frame;
+    scan.range_max = 10.0f;
+    scan.angle_increment = 0.017f;
+    scan.ranges = {360, 360, ranges.data(), false};
+    scan.sensor_pose.position.x = std::nan("");
+    scan.following = 0;
+    scans.Write(scan, sizeof(scan));
+
+    rendezvous_msg_AgentStatus status{};
+    status.robot_id = robot;
+    status.header.frame_id = frame;
+    status.state = rendezvous_msg_EXPLORING;
+    status.leader = 5000;
+    statuses.Write(status, sizeof(status));
+
+    std::vector<std::int32_t> cluster_of = {0, 0, 0};
+    std::vector<rendezvous_msg_Link> bad_links = {{0, 17}};
+    rendezvous_msg_LinkState state{};
+    state.header.frame_id = frame;
+    state.epoch = 4000000000u;
+    state.cluster_of = {3, 3, cluster_of.data(), false};
+    state.links = {1, 1, bad_links.data(), false};
+    links.Write(state, sizeof(state));
+    written += 7;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::printf("{\"rogue_samples\": %ld}\n", written);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Arguments arguments = Parse(argc, argv);
+    if (arguments.mode == "listen") return Listen(arguments);
+    if (arguments.mode == "rogue") return Rogue(arguments);
+    throw std::runtime_error("unknown mode " + arguments.mode);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "dds_probe: %s\n", error.what());
+    return 2;
+  }
+}

@@ -1,0 +1,192 @@
+// End-to-end tests of the multi-process deployment: the real `rendezvous
+// launch`, simulator and agent processes over Cyclone DDS on loopback, with
+// an independent DDS participant (tests/dds_probe.cpp) listening in or
+// writing malformed samples. Each deployment gets its own partition prefix.
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "tests/cli_runner.h"
+#include "tests/temp_dir.h"
+
+#ifndef RENDEZVOUS_DDS_PROBE
+#error "RENDEZVOUS_DDS_PROBE must name the built dds_probe executable"
+#endif
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::CliResult;
+using testing::Contains;
+using testing::ReadFile;
+using testing::RunShell;
+using testing::ShellQuote;
+using testing::TempDir;
+
+std::string Config(const std::string& name) { return std::string(RENDEZVOUS_SOURCE_DIR) + "/tests/data/" + name; }
+
+std::string UniquePrefix(const std::string& name) { return "test-" + name + "-" + std::to_string(getpid()); }
+
+std::string Launch(const std::string& config, const std::string& out, const std::string& prefix,
+                   const std::string& extra = "") {
+  return ShellQuote(RENDEZVOUS_BINARY) + " launch --quiet --config " + ShellQuote(config) + " --out " +
+         ShellQuote(out) + " --prefix " + ShellQuote(prefix) + " " + extra;
+}
+
+std::string Probe(const std::string& mode, const std::string& prefix, const std::string& options) {
+  return ShellQuote(RENDEZVOUS_DDS_PROBE) + " " + mode + " --prefix " + ShellQuote(prefix) + " " + options;
+}
+
+json ReadJson(const std::string& path) {
+  const json parsed = json::parse(ReadFile(path), nullptr, false);
+  REQUIRE_FALSE(parsed.is_discarded());
+  return parsed;
+}
+
+void CheckProcessesOk(const json& result) {
+  for (const json& process : result.at("deployment").at("processes")) {
+    CAPTURE(process.dump());
+    if (process.at("killed_by_launch").get<bool>()) continue;
+    CHECK(process.at("exit_code").get<int>() == 0);
+    CHECK(process.at("signal").get<int>() == 0);
+  }
+}
+
+TEST_CASE("deployment: two agent processes meet over DDS and leave result.json and a PNG") {
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("meet");
+  const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 2 --seconds 6") + " > " +
+                                 ShellQuote(dir.File("probe.json")) + ") & " +
+                                 Launch(Config("dds_corridor.json"), out, prefix, "--rtf 10") + "; code=$?; wait; exit $code");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  const json result = ReadJson(out + "/result.json");
+  CHECK(result.at("rendezvous").get<bool>());
+  CHECK(result.at("time_s").get<double>() < 200.0);
+  CHECK(result.at("cluster_times_s").at(1).get<double>() == result.at("time_s").get<double>());
+  CHECK(result.at("deployment").at("transport") == "cyclonedds");
+  CHECK(result.at("deployment").at("partition_prefix") == prefix);
+  CHECK(result.at("deployment").at("requested_real_time_factor").get<double>() == 10.0);
+  CHECK(result.at("deployment").at("processes").size() == 3);
+  CheckProcessesOk(result);
+  for (const json& agent : result.at("deployment").at("agents")) CHECK(agent.at("bytes_sent").get<double>() > 0.0);
+  CHECK(fs::file_size(out + "/trajectories.png") > 10000);
+  // The independent listener heard elections, and nobody named a robot it
+  // had never shared a cluster with.
+  const json probe = ReadJson(dir.File("probe.json"));
+  CHECK(probe.at("violations").get<int>() == 0);
+  CHECK(probe.at("election_samples").get<int>() > 0);
+}
+
+TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself and goes on") {
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("crash");
+  const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 3 --seconds 10") + " > " +
+                                 ShellQuote(dir.File("probe.json")) + ") & " +
+                                 Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --kill 0@3") +
+                                 "; code=$?; wait; exit $code");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);  // A kill asked for is not a failure.
+  const json result = ReadJson(out + "/result.json");
+  CheckProcessesOk(result);
+  const json& deployment = result.at("deployment");
+  REQUIRE(deployment.at("lost_robots").size() == 1);
+  const json& lost = deployment.at("lost_robots").at(0);
+  CHECK(lost.at("robot") == 0);
+  const double last_heard = lost.at("last_heard_time_s").get<double>();
+  // Robot 1 followed robot 0 (lowest id) before the kill, and led itself
+  // within a few heartbeat periods (0.5 s; peers time out after 2 s) after.
+  bool followed_zero = false;
+  std::optional<double> reelected;
+  for (const json& event : deployment.at("leader_events")) {
+    if (event.at("robot") != 1) continue;
+    const double time = event.at("time_s").get<double>();
+    if (event.at("leader") == 0 && time <= last_heard) followed_zero = true;
+    if (event.at("leader") == 1 && time > last_heard && !reelected) reelected = time;
+  }
+  CHECK(followed_zero);
+  REQUIRE(reelected.has_value());
+  CHECK(*reelected - last_heard < 6.0);
+  // Robot 1 merged robot 0's map at their meeting, and kept exploring.
+  CHECK(deployment.at("agents").at(1).at("merges").get<int>() >= 1);
+  const json& trajectory = result.at("robot_results").at(1).at("trajectory");
+  double moved_after = 0.0;
+  for (size_t index = 1; index < trajectory.size(); ++index) {
+    if (trajectory[index].at(0).get<double>() < *reelected) continue;
+    moved_after += std::hypot(trajectory[index].at(1).get<double>() - trajectory[index - 1].at(1).get<double>(),
+                              trajectory[index].at(2).get<double>() - trajectory[index - 1].at(2).get<double>());
+  }
+  CHECK(moved_after > 5.0);
+  const json probe = ReadJson(dir.File("probe.json"));
+  CHECK(probe.at("violations").get<int>() == 0);
+}
+
+TEST_CASE("deployment: two deployments on one domain do not hear each other") {
+  TempDir dir;
+  const std::string a = UniquePrefix("pair-a");
+  const std::string b = UniquePrefix("pair-b");
+  const CliResult run = RunShell("(" + Launch(Config("dds_corridor.json"), dir.File("a"), a, "--rtf 10") +
+                                 " > /dev/null) & " +
+                                 Launch(Config("dds_corridor.json"), dir.File("b"), b, "--rtf 10 --set seed=2") +
+                                 "; code_b=$?; wait $!; code_a=$?; [ $code_a -eq 0 ] && [ $code_b -eq 0 ]");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  for (const auto& [name, prefix] : {std::pair{"a", a}, std::pair{"b", b}}) {
+    const json result = ReadJson(dir.File(std::string(name) + "/result.json"));
+    CAPTURE(name);
+    CHECK(result.at("rendezvous").get<bool>());
+    CHECK(result.at("deployment").at("partition_prefix") == prefix);
+    CHECK(result.at("deployment").at("lost_robots").empty());
+    CheckProcessesOk(result);
+  }
+}
+
+TEST_CASE("deployment: malformed samples from a rogue writer are dropped without a crash") {
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("rogue");
+  const CliResult run = RunShell("(sleep 1; " + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
+                                 Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=120") +
+                                 "; code=$?; wait; exit $code");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  const json result = ReadJson(out + "/result.json");
+  CheckProcessesOk(result);
+  CHECK(result.at("deployment").at("lost_robots").empty());
+  CHECK(Contains(run.err, "dropped a robot_0/map sample"));
+  CHECK(Contains(run.err, "dropped a robot_0/election sample"));
+  CHECK(Contains(run.err, "dropped a link_state sample"));
+  CHECK(Contains(run.err, "sim: dropped a robot_0/status sample"));
+}
+
+TEST_CASE("deployment: bad input gives one error line and a non-zero exit") {
+  TempDir dir;
+  const CliResult missing = testing::RunCli({"launch", "--config", dir.File("none.json"), "--out", dir.File("x")});
+  testing::CheckInputError(missing, {"none.json"});
+  CHECK_FALSE(fs::exists(dir.File("x")));
+  testing::CheckInputError(
+      testing::RunCli({"launch", "--config", Config("dds_corridor.json"), "--out", dir.File("x"), "--kill", "5@1"}),
+      {"--kill", "5@1"});
+  testing::CheckInputError(testing::RunCli({"agent", "--config", Config("dds_corridor.json"), "--id", "9"}),
+                           {"--id", "9"});
+  testing::CheckInputError(
+      testing::RunCli({"sim", "--config", Config("dds_corridor.json"), "--out", dir.File("y"), "--rtf", "0"}),
+      {"--rtf"});
+  // Never DDS off loopback: a foreign Cyclone config is refused.
+  const CliResult foreign = RunShell("CYCLONEDDS_URI=file:///etc/other.xml " + ShellQuote(RENDEZVOUS_BINARY) +
+                                     " agent --config " + ShellQuote(Config("dds_corridor.json")) + " --id 0");
+  CHECK(foreign.exit_code == 1);
+  CHECK(Contains(foreign.err, "loopback"));
+}
+
+}  // namespace
+}  // namespace rendezvous

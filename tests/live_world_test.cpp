@@ -1,0 +1,339 @@
+// Tests for the deployment simulator's world (simulator/live_world.h): starts
+// as a batch run places them, odometry in each robot's own map frame, motion
+// under commands, the radio (links, clusters, meetings, epochs), the sensor
+// and link schedules, and the lidar's contribution to coverage.
+#include "simulator/live_world.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "simulator/batch_run.h"
+#include "simulator/map_io.h"
+#include "simulator/run_config.h"
+#include "tests/test_worlds.h"
+
+namespace rendezvous {
+namespace {
+
+// Four rooms around a corridor, 20 x 16 m (1 m per character).
+GroundTruthMap Building() {
+  return testing::WorldFromText({"####################",
+                                 "#.......#..........#",
+                                 "#.......#..........#",
+                                 "#.......#..........#",
+                                 "#..................#",
+                                 "#.......#..........#",
+                                 "#.......#..........#",
+                                 "####.######.########",
+                                 "#..................#",
+                                 "#..................#",
+                                 "#######.######.#####",
+                                 "#.......#..........#",
+                                 "#.......#..........#",
+                                 "#..................#",
+                                 "#.......#..........#",
+                                 "####################"},
+                                1.0, 0.1);
+}
+
+// `robots` robots in ClosedRoom() at explicit starts, without actuation noise.
+RunConfig RoomConfig(const nlohmann::json& starts, const nlohmann::json& extra = nlohmann::json::object()) {
+  nlohmann::json json = {{"robots", starts.size()},
+                         {"method", "fbe"},
+                         {"starts", {{"poses", starts}}},
+                         {"robot", {{"speed_noise_fraction", 0.0}, {"turn_noise_fraction", 0.0}}}};
+  json.update(extra, /*merge_objects=*/true);
+  return ParseRunConfig(json, "test");
+}
+
+void CheckPose(const Pose2& actual, const Pose2& expected, double tolerance = 1e-9) {
+  CHECK(actual.x == doctest::Approx(expected.x).epsilon(tolerance));
+  CHECK(actual.y == doctest::Approx(expected.y).epsilon(tolerance));
+  CHECK(std::abs(NormalizeAngle(actual.theta - expected.theta)) <= tolerance);
+}
+
+TEST_CASE("live world: random starts are those of a batch run with the same seed") {
+  const GroundTruthMap map = Building();
+  for (const std::uint64_t seed : {1u, 7u}) {
+    CAPTURE(seed);
+    RunConfig config = ParseRunConfig({{"robots", 3}, {"seed", seed}, {"time_limit_s", 0.5}}, "test");
+    const LiveWorld world(config, map);
+    const RunOutcome live = world.Outcome("time_limit");
+    const RunOutcome batch = RunBatch(config, map);
+    REQUIRE(live.robots.size() == 3u);
+    REQUIRE(batch.robots.size() == 3u);
+    for (int robot = 0; robot < 3; ++robot) {
+      CAPTURE(robot);
+      CHECK(live.robots[robot].id == robot);
+      CHECK(live.robots[robot].start.x == batch.robots[robot].start.x);
+      CHECK(live.robots[robot].start.y == batch.robots[robot].start.y);
+      CHECK(live.robots[robot].start.theta == batch.robots[robot].start.theta);
+    }
+    // The oracle meeting is computed from the same starts.
+    REQUIRE(live.oracle_time_s);
+    REQUIRE(batch.oracle_time_s);
+    CHECK(*live.oracle_time_s == doctest::Approx(*batch.oracle_time_s));
+  }
+  // Another seed places them elsewhere.
+  const LiveWorld one(ParseRunConfig({{"robots", 3}, {"seed", 1}}, "test"), map);
+  const LiveWorld seven(ParseRunConfig({{"robots", 3}, {"seed", 7}}, "test"), map);
+  CHECK(one.Outcome("time_limit").robots[0].start.position() != seven.Outcome("time_limit").robots[0].start.position());
+}
+
+TEST_CASE("live world: on the shipped ring map a seed gives the batch run's starts") {
+  RunConfig config = ParseRunConfig({{"map", "ring"}, {"robots", 2}, {"seed", 3}, {"time_limit_s", 0.2}}, "test");
+  const GroundTruthMap map = LoadRosMap(ResolveMapPath(config));
+  const LiveWorld world(config, map);
+  const RunOutcome live = world.Outcome("time_limit");
+  const RunOutcome batch = RunBatch(config, map);
+  REQUIRE(live.robots.size() == 2u);
+  REQUIRE(batch.robots.size() == 2u);
+  for (int robot = 0; robot < 2; ++robot) {
+    CHECK(live.robots[robot].start.x == batch.robots[robot].start.x);
+    CHECK(live.robots[robot].start.y == batch.robots[robot].start.y);
+    CHECK(live.robots[robot].start.theta == batch.robots[robot].start.theta);
+  }
+}
+
+TEST_CASE("live world: odometry starts at the identity and follows the robot in its own frame") {
+  const GroundTruthMap map = testing::ClosedRoom();
+  const RunConfig config = RoomConfig({{2.0, 2.0, M_PI / 2}, {4.5, 4.5, 0.3}});
+  LiveWorld world(config, map);
+  CHECK(world.robot_count() == 2);
+  CHECK(world.step() == 0);
+  CHECK(world.time_s() == 0.0);
+  for (int robot = 0; robot < 2; ++robot) {
+    const StampedPose odometry = world.Odometry(robot);
+    CHECK(odometry.robot_id == robot);
+    CHECK(odometry.time_s == 0.0);
+    CheckPose(odometry.pose, Pose2{});
+  }
+
+  // Robot 0 drives forward for 1 s (10 steps of 0.1 s at 0.3 m/s); robot 1
+  // is commanded too but not moving.
+  const std::vector<VelocityCommand> commands = {{0.3, 0.0}, {0.3, 0.5}};
+  for (int step = 0; step < 10; ++step) world.Step(commands, {true, false});
+  CHECK(world.step() == 10);
+  CHECK(world.time_s() == doctest::Approx(1.0));
+  const StampedPose odometry = world.Odometry(0);
+  CHECK(odometry.time_s == doctest::Approx(1.0));
+  // Forward in its own frame (x), whatever its heading in the world.
+  CheckPose(odometry.pose, Pose2{0.3, 0.0, 0.0}, 1e-6);
+  CheckPose(world.Odometry(1).pose, Pose2{});
+
+  RunOutcome outcome = world.Outcome("time_limit");
+  CHECK(outcome.robots[0].distance_m == doctest::Approx(0.3).epsilon(1e-6));
+  CHECK(outcome.robots[1].distance_m == 0.0);
+  // World poses: robot 0 went up (+y) from its start.
+  REQUIRE_FALSE(outcome.robots[0].trajectory.empty());
+  CHECK(outcome.robots[0].trajectory.front().time_s == 0.0);
+  CHECK(outcome.robots[0].trajectory.back().time_s == doctest::Approx(1.0));
+  CheckPose(outcome.robots[0].trajectory.back().pose, Pose2{2.0, 2.3, M_PI / 2}, 1e-6);
+  CheckPose(outcome.robots[1].trajectory.back().pose, Pose2{4.5, 4.5, 0.3});
+
+  // Turning in place changes the heading, not the distance.
+  for (int step = 0; step < 10; ++step) world.Step({{0.0, 1.0}, {0.0, 0.0}}, {true, true});
+  CHECK(world.Odometry(0).pose.theta == doctest::Approx(1.0).epsilon(1e-6));
+  CHECK(world.Odometry(0).pose.x == doctest::Approx(0.3).epsilon(1e-6));
+  outcome = world.Outcome("time_limit");
+  CHECK(outcome.robots[0].distance_m == doctest::Approx(0.3).epsilon(1e-6));
+
+  // Driving on accumulates distance.
+  for (int step = 0; step < 5; ++step) world.Step({{0.2, 0.0}, {0.2, 0.0}}, {true, true});
+  outcome = world.Outcome("time_limit");
+  CHECK(outcome.robots[0].distance_m == doctest::Approx(0.4).epsilon(1e-6));
+  CHECK(outcome.robots[1].distance_m == doctest::Approx(0.1).epsilon(1e-6));
+  CHECK(world.Odometry(0).pose.x == doctest::Approx(0.3 + 0.1 * std::cos(1.0)).epsilon(1e-6));
+  CHECK(world.Odometry(0).pose.y == doctest::Approx(0.1 * std::sin(1.0)).epsilon(1e-6));
+}
+
+TEST_CASE("live world: robots in range and in sight link, meet once, and stay met") {
+  const GroundTruthMap map = testing::ClosedRoom();
+  // 0 and 1 are 2 m apart in sight; 2 is 3.8 m from 1 and 5 m from 0.
+  const RunConfig config = RoomConfig({{1.5, 1.5, 0.0}, {3.5, 1.5, 2.0}, {5.0, 5.0, -1.0}});
+  LiveWorld world(config, map);
+  const std::vector<bool> all(3, true);
+  for (int step = 0; step < 5; ++step) world.Step({{}, {}, {}}, {false, false, false});
+
+  const LinkState first = world.UpdateLinks(all);
+  CHECK(first.epoch == 1u);
+  CHECK(first.time_s == doctest::Approx(0.5));
+  CHECK(first.links == std::vector<std::pair<int, int>>{{0, 1}});
+  CHECK(first.cluster_of == std::vector<int>{0, 0, 2});
+  REQUIRE(first.meetings.size() == 1u);
+  const Meeting meeting = first.meetings[0];
+  CHECK(meeting.epoch == 1u);
+  CHECK(meeting.a == 0);
+  CHECK(meeting.b == 1);
+  // 1 seen from 0: 2 m ahead, heading 2 rad, within the measurement noise.
+  CHECK(std::abs(meeting.b_in_a_body.x - 2.0) < 0.3);
+  CHECK(std::abs(meeting.b_in_a_body.y) < 0.3);
+  CHECK(std::abs(NormalizeAngle(meeting.b_in_a_body.theta - 2.0)) < 0.1);
+  CheckPose(meeting.a_odom, Pose2{});
+  CheckPose(meeting.b_odom, Pose2{});
+  CHECK(world.AllPresentMet(all) == false);
+  CHECK(world.AllPresentMet({true, true, false}));
+  CHECK_FALSE(world.AllPresentMet({true, false, false}));  // One robot alone has met no one.
+  REQUIRE(world.clusters().cluster_times_s().size() == 3u);
+  REQUIRE(world.clusters().cluster_times_s()[1]);
+  CHECK(*world.clusters().cluster_times_s()[1] == doctest::Approx(0.5));
+  CHECK_FALSE(world.clusters().cluster_times_s()[2]);
+
+  // Still linked: no new meeting, the old one is still listed.
+  world.Step({{}, {}, {}}, {false, false, false});
+  const LinkState second = world.UpdateLinks(all);
+  CHECK(second.epoch == 2u);
+  CHECK(second.links == first.links);
+  REQUIRE(second.meetings.size() == 1u);
+  CHECK(second.meetings[0].epoch == 1u);
+  CHECK(second.meetings[0].b_in_a_body.x == meeting.b_in_a_body.x);
+
+  // Robot 1 crashed: no links, and 0 and 1 are no longer one cluster.
+  const LinkState third = world.UpdateLinks({true, false, true});
+  CHECK(third.epoch == 3u);
+  CHECK(third.links.empty());
+  CHECK(third.cluster_of == std::vector<int>{0, 1, 2});
+  CHECK(third.meetings.empty());
+  CHECK_FALSE(world.AllPresentMet({true, false, true}));
+
+  // Back: a new meeting, listed with the first.
+  const LinkState fourth = world.UpdateLinks(all);
+  CHECK(fourth.epoch == 4u);
+  CHECK(fourth.cluster_of == std::vector<int>{0, 0, 2});
+  REQUIRE(fourth.meetings.size() == 2u);
+  CHECK(fourth.meetings[0].epoch == 1u);
+  CHECK(fourth.meetings[1].epoch == 4u);
+  CHECK(fourth.meetings[1].a == 0);
+  CHECK(fourth.meetings[1].b == 1);
+  // t_2 keeps the first time.
+  CHECK(*world.clusters().cluster_times_s()[1] == doctest::Approx(0.5));
+
+  const RunOutcome outcome = world.Outcome("time_limit");
+  REQUIRE(outcome.cluster_times_s.size() == 3u);
+  REQUIRE(outcome.cluster_times_s[1]);
+  CHECK(*outcome.cluster_times_s[1] == doctest::Approx(0.5));
+  REQUIRE_FALSE(outcome.cluster_events.empty());
+  CHECK(outcome.cluster_events.front().kind == "merge");
+  CHECK(outcome.cluster_events.front().time_s == doctest::Approx(0.5));
+}
+
+// A room split by a wall half across it (x in [2.0, 2.5], y in [0.5, 2.0]).
+GroundTruthMap SplitRoom() {
+  return testing::WorldFromText({"##########",
+                                 "#........#",
+                                 "#........#",
+                                 "#...#....#",
+                                 "#...#....#",
+                                 "#...#....#",
+                                 "##########"},
+                                0.5);
+}
+
+TEST_CASE("live world: a wall between robots in range keeps them apart unless sight is not needed") {
+  const GroundTruthMap map = SplitRoom();
+  // 2.1 m apart, the wall between them.
+  const nlohmann::json starts = {{1.2, 1.0, 0.0}, {3.3, 1.0, 0.0}};
+  LiveWorld world(RoomConfig(starts), map);
+  const LinkState state = world.UpdateLinks({true, true});
+  CHECK(state.links.empty());
+  CHECK(state.cluster_of == std::vector<int>{0, 1});
+  CHECK(state.meetings.empty());
+  CHECK_FALSE(world.AllPresentMet({true, true}));
+  CHECK_FALSE(world.clusters().cluster_times_s()[1]);
+  CHECK_FALSE(world.Outcome("time_limit").cluster_times_s[1]);
+
+  LiveWorld radio_through_walls(RoomConfig(starts, {{"team", {{"line_of_sight", false}}}}), map);
+  const LinkState linked = radio_through_walls.UpdateLinks({true, true});
+  CHECK(linked.links == std::vector<std::pair<int, int>>{{0, 1}});
+  CHECK(linked.meetings.size() == 1u);
+  CHECK(radio_through_walls.AllPresentMet({true, true}));
+}
+
+TEST_CASE("live world: scans and link updates follow their rates") {
+  const GroundTruthMap map = testing::ClosedRoom();
+  const RunConfig config =
+      RoomConfig({{1.5, 1.5, 0.0}, {4.5, 4.5, 0.0}},
+                 {{"simulation", {{"scan_rate_hz", 5.0}}}, {"team", {{"link_period_s", 0.3}}}});
+  LiveWorld world(config, map);
+  std::vector<long> scans, links;
+  for (int step = 0; step <= 12; ++step) {
+    if (world.scan_due()) scans.push_back(world.step());
+    if (world.links_due()) links.push_back(world.step());
+    world.Step({{}, {}}, {false, false});
+  }
+  CHECK(scans == std::vector<long>{0, 2, 4, 6, 8, 10, 12});
+  CHECK(links == std::vector<long>{0, 3, 6, 9, 12});
+
+  // The defaults: 2 Hz scans and links every 0.5 s, at 0.1 s steps.
+  LiveWorld defaults(RoomConfig({{1.5, 1.5, 0.0}, {4.5, 4.5, 0.0}}), map);
+  std::vector<long> due;
+  for (int step = 0; step <= 10; ++step) {
+    if (defaults.scan_due() && defaults.links_due()) due.push_back(defaults.step());
+    defaults.Step({{}, {}}, {false, false});
+  }
+  CHECK(due == std::vector<long>{0, 5, 10});
+}
+
+TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
+  const GroundTruthMap map = testing::ClosedRoom();
+  const RunConfig config = RoomConfig({{1.5, 1.5, 0.5}, {4.5, 4.5, 0.0}});
+  LiveWorld world(config, map);
+  CHECK(world.Outcome("time_limit").coverage == 0.0);
+
+  for (int step = 0; step < 4; ++step) world.Step({{0.3, 0.0}, {}}, {true, false});
+  const StampedScan scan = world.Scan(0);
+  CHECK(scan.robot_id == 0);
+  CHECK(scan.time_s == doctest::Approx(0.4));
+  CHECK(scan.following == -1);
+  CheckPose(scan.pose, world.Odometry(0).pose);
+  CHECK(scan.pose.x == doctest::Approx(0.12).epsilon(1e-6));
+  CHECK(static_cast<int>(scan.scan.ranges.size()) == config.lidar.beam_count);
+  CHECK(scan.scan.range_max == config.lidar.range_m);
+  int returns = 0;
+  for (int beam = 0; beam < static_cast<int>(scan.scan.ranges.size()); ++beam) {
+    returns += scan.scan.IsReturn(beam);
+    // A closed 5 x 5 m room: every wall is within its diagonal.
+    CHECK(scan.scan.ranges[beam] < 7.2f);
+  }
+  CHECK(returns == config.lidar.beam_count);
+
+  const RunOutcome after_one = world.Outcome("time_limit");
+  CHECK(after_one.coverage > 0.5);
+  CHECK(after_one.coverage <= 1.0);
+  CHECK(after_one.known_free_area_m2 > 10.0);
+  CHECK(after_one.free_area_m2 == doctest::Approx(25.0).epsilon(0.05));
+  CHECK(after_one.explorable_coverage > 0.5);
+
+  world.Scan(1);
+  const RunOutcome after_two = world.Outcome("time_limit");
+  CHECK(after_two.coverage >= after_one.coverage);
+  CHECK(after_two.known_free_area_m2 >= after_one.known_free_area_m2);
+  // The coverage series ends at the current time.
+  REQUIRE_FALSE(after_two.coverage_series.empty());
+  CHECK(after_two.coverage_series.back().first == doctest::Approx(0.4));
+  CHECK(after_two.coverage_series.back().second == after_two.coverage);
+}
+
+TEST_CASE("live world: finishing and the end of the run are recorded") {
+  const GroundTruthMap map = testing::ClosedRoom();
+  LiveWorld world(RoomConfig({{1.5, 1.5, 0.0}, {3.5, 1.5, 0.0}}), map);
+  for (int step = 0; step < 3; ++step) world.Step({{}, {}}, {false, false});
+  world.MarkFinished(1);
+  for (int step = 0; step < 3; ++step) world.Step({{}, {}}, {false, false});
+  world.MarkFinished(1);  // Only the first time counts.
+  world.UpdateLinks({true, true});
+  const RunOutcome outcome = world.Outcome("rendezvous");
+  CHECK(outcome.end_reason == "rendezvous");
+  REQUIRE(outcome.rendezvous_time_s);
+  CHECK(*outcome.rendezvous_time_s == doctest::Approx(0.6));
+  CHECK(outcome.sim_time_s == doctest::Approx(0.6));
+  CHECK_FALSE(outcome.robots[0].finished_exploring);
+  CHECK(outcome.robots[1].finished_exploring);
+  CHECK(outcome.robots[1].finish_time_s == doctest::Approx(0.3));
+  CHECK_FALSE(world.Outcome("time_limit").rendezvous_time_s);
+}
+
+}  // namespace
+}  // namespace rendezvous
