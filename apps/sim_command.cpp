@@ -6,6 +6,7 @@
 // no links), and writes result.json when the run ends.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -150,6 +151,13 @@ int SimCommand(const SimOptions& options) {
   const Clock::time_point start = Clock::now();
   for (AgentView& agent : agents) agent.last_heard = start;
   nlohmann::json lost = nlohmann::json::array();
+  // Clusters formed by a meeting, until their members agree on a leader.
+  struct Agreement {
+    double merge_time_s;
+    std::vector<int> members;
+  };
+  std::vector<Agreement> awaiting_agreement;
+  nlohmann::json agreement_s = nlohmann::json::array();
   std::string end_reason = "time_limit";
   double max_lag_s = 0.0;
   Clock::time_point next_progress = start + std::chrono::seconds(10);
@@ -178,6 +186,34 @@ int SimCommand(const SimOptions& options) {
       wire::ToWire(state, [&](const rendezvous_msg_LinkState& sample) {
         link_writer.Write(sample, sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting));
       });
+      for (const Meeting& meeting : state.meetings) {
+        if (meeting.epoch == state.epoch) {
+          awaiting_agreement.push_back({world.time_s(), world.clusters().ClusterOf(meeting.a)});
+        }
+      }
+    }
+    // Link-up to agreed leader: every member reports the same leader, one of them.
+    for (auto it = awaiting_agreement.begin(); it != awaiting_agreement.end();) {
+      const std::vector<int>& members = it->members;
+      const std::vector<int>& now_together = world.clusters().ClusterOf(members.front());
+      if (now_together.size() < members.size() ||
+          !std::includes(now_together.begin(), now_together.end(), members.begin(), members.end())) {
+        it = awaiting_agreement.erase(it);  // Split (or a member lost) before agreeing.
+        continue;
+      }
+      const std::optional<AgentStatus>& first = agents[members.front()].last_status;
+      const int leader = first ? first->leader : -1;
+      bool agreed = leader >= 0 && std::binary_search(members.begin(), members.end(), leader);
+      for (const int member : members) {
+        agreed &= agents[member].last_status && agents[member].last_status->leader == leader &&
+                  agents[member].last_status->time_s >= it->merge_time_s;
+      }
+      if (!agreed) {
+        ++it;
+        continue;
+      }
+      agreement_s.push_back(world.time_s() - it->merge_time_s);
+      it = awaiting_agreement.erase(it);
     }
     if (robots > 1 && world.AllPresentMet(present)) {
       end_reason = "rendezvous";
@@ -255,6 +291,7 @@ int SimCommand(const SimOptions& options) {
       {"max_lag_s", max_lag_s},
       {"lost_robots", lost},
       {"leader_events", leader_events},
+      {"leader_agreement_s", agreement_s},
       {"agents", traffic},
   };
   const std::string result_path = (std::filesystem::path(options.output_directory) / "result.json").string();
