@@ -185,7 +185,7 @@ int AgentCommand(const AgentOptions& options) {
             trace_writer->Write(trace, size);
           });
         }
-      } catch (const wire::WireError& error) {
+      } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
         warn("link_state", error.what());
       }
     });
@@ -197,7 +197,7 @@ int AgentCommand(const AgentOptions& options) {
         try {
           const ElectionMessage message = wire::FromWire(sample);
           if (message.sender == id) agent.OnElection(message, time_s);
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           warn(readers.election->topic(), error.what());
         }
       });
@@ -205,7 +205,7 @@ int AgentCommand(const AgentOptions& options) {
         try {
           const StampedPose pose = wire::FromWire(sample);
           if (pose.robot_id == id) agent.OnPeerPose(pose);
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           warn(readers.pose->topic(), error.what());
         }
       });
@@ -213,7 +213,7 @@ int AgentCommand(const AgentOptions& options) {
         try {
           const StampedScan scan = wire::FromWire(sample);
           if (scan.robot_id == id) agent.OnPeerScan(scan);
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           warn(readers.scan->topic(), error.what());
         }
       });
@@ -221,7 +221,7 @@ int AgentCommand(const AgentOptions& options) {
         try {
           const AgentStatus status = wire::FromWire(sample);
           if (status.robot_id == id) agent.OnPeerStatus(status);
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           warn(readers.status->topic(), error.what());
         }
       });
@@ -232,7 +232,7 @@ int AgentCommand(const AgentOptions& options) {
             readers.received_map.reset();
             readers.received_map.emplace(std::move(received));
           }
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           warn(readers.map->topic(), error.what());
         }
       });
@@ -243,7 +243,7 @@ int AgentCommand(const AgentOptions& options) {
             readers.received_trace.reset();
             readers.received_trace.emplace(std::move(received));
           }
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           warn(readers.trace->topic(), error.what());
         }
       });
@@ -270,7 +270,7 @@ int AgentCommand(const AgentOptions& options) {
             scan_writer->Write(out, sizeof(out) + out.ranges._length * sizeof(float));
           });
         }
-      } catch (const wire::WireError& error) {
+      } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
         warn(sensor_scan->topic(), error.what());
       }
     });
@@ -279,7 +279,7 @@ int AgentCommand(const AgentOptions& options) {
       try {
         const StampedPose received = wire::FromWire(sample);
         if (received.robot_id == self && received.time_s >= time_s) pose = received;
-      } catch (const wire::WireError& error) {
+      } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
         warn(odometry->topic(), error.what());
       }
     });

@@ -106,7 +106,7 @@ int SimCommand(const SimOptions& options) {
         try {
           const wire::StampedCommand command = wire::FromWire(sample);
           if (command.robot_id == id) agent.last_command = command.command;
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           std::fprintf(stderr, "sim: dropped a %s sample: %s\n", agent.command->topic().c_str(), error.what());
         }
       });
@@ -120,7 +120,7 @@ int SimCommand(const SimOptions& options) {
           }
           agent.last_status = status;
           agent.last_heard = now;
-        } catch (const wire::WireError& error) {
+        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           std::fprintf(stderr, "sim: dropped a %s sample: %s\n", agent.status->topic().c_str(), error.what());
         }
       });

@@ -391,14 +391,16 @@ TEST_CASE("team agent: election messages from robots outside the cluster are ign
 }
 
 // Two robots in ClosedRoom, one cluster, maps exchanged, election settled.
+// FBR: one scan shows the whole room, and an FBE robot out of frontiers
+// would be finished for good; an FBR one waits for virtual frontiers.
 struct SettledPair {
   GroundTruthMap world = testing::ClosedRoom();
   std::vector<Body> bodies = {{{1.5, 1.5, 0.0}, {1.5, 1.5, 0.0}}, {{4.5, 4.5, M_PI}, {4.5, 4.5, M_PI}}};
   std::vector<TeamAgent> agents;
   double time_s = 0.0;
 
-  SettledPair() {
-    for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2));
+  explicit SettledPair(const std::string& method = "fbr") {
+    for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2, method));
     for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 5 + agent.id());
     const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, bodies)});
     std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
@@ -473,6 +475,24 @@ TEST_CASE("team agent: a follower whose leader finished finishes with it") {
   CHECK(result.command.linear_mps == 0.0);
   CHECK(result.command.angular_rps == 0.0);
   CHECK(follower.Status(pair.time_s, 0).state == AgentState::kFinished);
+}
+
+TEST_CASE("team agent: an FBE robot that ran out of frontiers stays finished in a cluster") {
+  // One scan shows all of ClosedRoom: both FBE explorers finish while the
+  // election runs, and a robot that is done does not follow (as in batch mode).
+  SettledPair pair("fbe");
+  CHECK(pair.agents[0].explorer().finished());
+  CHECK(pair.agents[1].explorer().finished());
+  CHECK(pair.agents[1].FollowedLeader() == std::optional<int>(0));
+  pair.agents[1].OnPeerPose({0, pair.time_s, pair.bodies[0].Odometry()});
+  const TeamAgent::StepResult result = pair.agents[1].Step(pair.time_s + kStep, pair.bodies[1].Odometry());
+  CHECK(pair.agents[1].state() == AgentState::kFinished);
+  CHECK(pair.agents[0].state() == AgentState::kFinished);
+  CHECK(result.command.linear_mps == 0.0);
+  CHECK(result.command.angular_rps == 0.0);
+  // It still heartbeats.
+  const TeamAgent::StepResult later = pair.agents[1].Step(pair.time_s + 0.7, pair.bodies[1].Odometry());
+  CHECK(result.election.size() + later.election.size() > 0u);
 }
 
 TEST_CASE("team agent: a leader integrates its follower's scans, others' are ignored") {

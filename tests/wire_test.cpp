@@ -119,6 +119,28 @@ TEST_CASE("wire: a stamped pose round-trips, headings near +-pi included") {
   }
 }
 
+TEST_CASE("wire: a path is a list of stamped poses in the robot's map frame") {
+  const std::vector<Point2> points = {{1.0, 2.0}, {3.5, -4.25}, {0.0, 0.0}};
+  int calls = 0;
+  wire::PathToWire(2, 3.5, points, [&](const rendezvous_msg_Path& path) {
+    ++calls;
+    CHECK(path.robot_id == 2);
+    CHECK(std::string(path.header.frame_id) == "robot_2/map");
+    CHECK(wire::FromTime(path.header.stamp) == doctest::Approx(3.5));
+    REQUIRE(path.poses._length == 3u);
+    for (std::uint32_t index = 0; index < path.poses._length; ++index) {
+      const StampedPose pose = wire::FromWire(path.poses._buffer[index]);
+      CHECK(pose.robot_id == 2);
+      CHECK(pose.pose.x == points[index].x());
+      CHECK(pose.pose.y == points[index].y());
+      CHECK(pose.pose.theta == 0.0);
+      CHECK(std::string(path.poses._buffer[index].header.frame_id) == "robot_2/map");
+    }
+  });
+  CHECK(calls == 1);
+  wire::PathToWire(0, 0.0, {}, [&](const rendezvous_msg_Path& path) { CHECK(path.poses._length == 0u); });
+}
+
 TEST_CASE("wire: a stamped command round-trips") {
   wire::StampedCommand command;
   command.robot_id = 2;
@@ -338,9 +360,9 @@ TEST_CASE("wire: a map snapshot round-trips every cell's class, compressed") {
     CHECK(grid.info.resolution == doctest::Approx(0.05));
     CHECK(grid.info.origin.position.x == doctest::Approx(box.min.x * 0.05));
     CHECK(grid.info.origin.position.y == doctest::Approx(box.min.y * 0.05));
-    // A mostly free map compresses well.
+    // Even a map of few, noisy scans (varied percent values) compresses.
     CHECK(grid.data._length > 0u);
-    CHECK(grid.data._length * 10u < grid.info.width * grid.info.height);
+    CHECK(grid.data._length * 2u < grid.info.width * grid.info.height);
 
     const wire::ReceivedMap received = wire::MapFromWire(grid, mapping);
     CHECK(received.robot_id == 3);
@@ -398,6 +420,36 @@ TEST_CASE("wire: map cells built from known values come back at their percent") 
     // -2 is 12 %, whose log-odds is within 0.01 of -2; 0 stays 0 (free).
     CHECK(received.map.LogOddsOf(box.Unflat(0)) == doctest::Approx(-2.0f).epsilon(0.01));
     CHECK(received.map.LogOddsOf(box.Unflat(5)) == 0.0f);
+  });
+}
+
+TEST_CASE("wire: a mostly free map compresses to a small fraction of its cells") {
+  const OccupancyMapOptions mapping;
+  // 300 x 200 cells of saturated free space with a wall row and unknown corner.
+  const CellBox box{{-150, -100}, 300, 200};
+  std::vector<float> log_odds(box.CellCount(), mapping.log_odds_min);
+  std::vector<CellClass> classes(box.CellCount(), CellClass::kFree);
+  for (int flat = 0; flat < box.CellCount(); ++flat) {
+    const CellIndex cell = box.Unflat(flat);
+    if (cell.y == 20) {
+      log_odds[flat] = mapping.log_odds_max;
+      classes[flat] = CellClass::kOccupied;
+    } else if (cell.x > 100 && cell.y > 50) {
+      log_odds[flat] = 0.0f;
+      classes[flat] = CellClass::kUnknown;
+    }
+  }
+  const OccupancyMap map = OccupancyMap::FromCells(mapping, box, log_odds, classes);
+  wire::MapToWire(SnapshotOf(0, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+    CHECK(std::string(grid.encoding) == "zlib");
+    CHECK(grid.info.width * grid.info.height == 60000u);
+    CHECK(grid.data._length * 50u < grid.info.width * grid.info.height);
+    const wire::ReceivedMap received = wire::MapFromWire(grid, mapping);
+    CHECK(received.map.KnownBox() == box);
+    CHECK(received.map.known_cell_count() == map.known_cell_count());
+    CHECK(received.map.ClassOf({0, 20}) == CellClass::kOccupied);
+    CHECK(received.map.ClassOf({0, 19}) == CellClass::kFree);
+    CHECK(received.map.ClassOf({120, 60}) == CellClass::kUnknown);
   });
 }
 
@@ -719,6 +771,34 @@ TEST_CASE("wire: malformed traces are rejected naming the field") {
     bad.virtual_frontiers = ViewOf<dds_sequence_rendezvous_msg_Frontier>(frontiers);
     CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options),
                          doctest::Contains("virtual frontier cells has no buffer"), WireError);
+
+    // Poses far apart would make the receiver allocate a grid spanning them.
+    std::vector<rendezvous_msg_TracePose> far_apart = {{1.0, 0.0, 0.0}, {2.0, 2000.0, 2000.0}};
+    bad = sample;
+    bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(far_apart);
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("trace poses span"),
+                         WireError);
+    std::vector<rendezvous_msg_TracePose> far_off = {{1.0, 1e6, 0.0}};
+    bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(far_off);
+    CHECK_THROWS_AS(wire::TraceFromWire(bad, mapping, trace_options), WireError);
+  });
+}
+
+TEST_CASE("wire: an occupied cell barely above even odds stays occupied, and a far-off origin is refused") {
+  const OccupancyMapOptions mapping;
+  const CellBox box{{0, 0}, 2, 1};
+  // From -2: four hits and seven misses leave a tiny positive log-odds (occupied).
+  const OccupancyMap map = OccupancyMap::FromCells(mapping, box, {2.98e-8f, -1e-8f},
+                                                   {CellClass::kOccupied, CellClass::kFree});
+  wire::MapToWire(SnapshotOf(0, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+    const wire::ReceivedMap received = wire::MapFromWire(grid, mapping);
+    CHECK(received.map.ClassOf({0, 0}) == CellClass::kOccupied);
+    CHECK(received.map.ClassOf({1, 0}) == CellClass::kFree);
+    rendezvous_msg_OccupancyGrid bad = grid;
+    bad.info.origin.position.x = 2147483600 * 0.05;
+    CHECK_THROWS_AS(wire::MapFromWire(bad, mapping), WireError);
+    bad.info.origin.position.x = 5e7;  // Beyond 2^30 cells of 5 cm.
+    CHECK_THROWS_WITH_AS(wire::MapFromWire(bad, mapping), doctest::Contains("info.origin"), WireError);
   });
 }
 

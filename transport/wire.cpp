@@ -59,6 +59,9 @@ rendezvous_msg_Pose ToPose(const Pose2& pose) {
 Pose2 FromPose(const rendezvous_msg_Pose& pose, const char* field) {
   const rendezvous_msg_Quaternion& q = pose.orientation;
   const double x = Finite(pose.position.x, field), y = Finite(pose.position.y, field);
+  if (std::abs(x) > kMaxCoordinate_m || std::abs(y) > kMaxCoordinate_m) {
+    throw WireError(std::string(field) + " (" + Text(x) + ", " + Text(y) + ") is beyond " + Text(kMaxCoordinate_m) + " m");
+  }
   Finite(q.x, field), Finite(q.y, field), Finite(q.z, field), Finite(q.w, field);
   // Yaw of the quaternion (planar robots: x and y are zero).
   const double theta = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
@@ -67,8 +70,30 @@ Pose2 FromPose(const rendezvous_msg_Pose& pose, const char* field) {
 
 rendezvous_msg_Pose2D ToPose2D(const Pose2& pose) { return {pose.x, pose.y, pose.theta}; }
 Pose2 FromPose2D(const rendezvous_msg_Pose2D& pose, const char* field) {
-  return {Finite(pose.x, field), Finite(pose.y, field), Finite(pose.theta, field)};
+  const Pose2 out{Finite(pose.x, field), Finite(pose.y, field), Finite(pose.theta, field)};
+  if (std::abs(out.x) > kMaxCoordinate_m || std::abs(out.y) > kMaxCoordinate_m) {
+    throw WireError(std::string(field) + " (" + Text(out.x) + ", " + Text(out.y) + ") is beyond " +
+                    Text(kMaxCoordinate_m) + " m");
+  }
+  return out;
 }
+
+// The box around cells a trace names must fit a map: a far-off pose would
+// make the receiver allocate a grid spanning it.
+struct CellExtent {
+  double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+  void Add(const Point2& cell, const char* field) {
+    min_x = std::min(min_x, cell.x());
+    min_y = std::min(min_y, cell.y());
+    max_x = std::max(max_x, cell.x());
+    max_y = std::max(max_y, cell.y());
+    const double side = std::sqrt(static_cast<double>(kMaxMapCells));
+    if (max_x - min_x > side || max_y - min_y > side || std::abs(cell.x()) > kMaxCellIndex ||
+        std::abs(cell.y()) > kMaxCellIndex) {
+      throw WireError(std::string(field) + " span more than " + Text(side) + " cells");
+    }
+  }
+};
 
 rendezvous_msg_Header Header(double time_s, std::string& frame_id) {
   rendezvous_msg_Header header{};
@@ -206,7 +231,13 @@ void MapToWire(const MapSnapshot& snapshot, const std::function<void(const rende
   std::vector<std::uint8_t> cells(static_cast<size_t>(box.CellCount()));
   for (int flat = 0; flat < box.CellCount(); ++flat) {
     const CellIndex cell = box.Unflat(flat);
-    cells[flat] = static_cast<std::uint8_t>(map.IsKnown(cell) ? Percent(map.LogOddsOf(cell)) : std::int8_t{-1});
+    std::int8_t value = -1;
+    if (map.IsKnown(cell)) {
+      // Keep the class through the rounding: occupied is above 50 %, free at most 50 %.
+      value = Percent(map.LogOddsOf(cell));
+      value = map.ClassOf(cell) == CellClass::kOccupied ? std::max<std::int8_t>(value, 51) : std::min<std::int8_t>(value, 50);
+    }
+    cells[flat] = static_cast<std::uint8_t>(value);
   }
   uLongf compressed_size = compressBound(cells.size());
   std::vector<std::uint8_t> compressed(compressed_size);
@@ -283,6 +314,11 @@ ReceivedMap MapFromWire(const rendezvous_msg_OccupancyGrid& grid, const Occupanc
     throw WireError("encoding '" + encoding + "' is neither 'zlib' nor 'raw'");
   }
   const Pose2 origin = FromPose(grid.info.origin, "info.origin");
+  if (std::abs(origin.x / resolution) + grid.info.width > kMaxCellIndex ||
+      std::abs(origin.y / resolution) + grid.info.height > kMaxCellIndex) {
+    throw WireError("info.origin (" + Text(origin.x) + ", " + Text(origin.y) + ") m lies beyond " +
+                    Text(kMaxCellIndex) + " cells");
+  }
   const CellIndex min{static_cast<int>(std::lround(origin.x / resolution)), static_cast<int>(std::lround(origin.y / resolution))};
   const CellBox box{min, static_cast<int>(grid.info.width), static_cast<int>(grid.info.height)};
   std::vector<float> log_odds(cell_count, 0.0f);
@@ -307,10 +343,12 @@ ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const 
     CheckLength(trace.poses, kMaxTracePoses, "trace poses");
     CheckLength(trace.virtual_frontiers, kMaxMapCells, "trace virtual_frontiers");
     std::vector<TracePose> poses;
+    CellExtent extent;
     for (std::uint32_t index = 0; index < trace.poses._length; ++index) {
       const rendezvous_msg_TracePose& pose = trace.poses._buffer[index];
       if (!poses.empty() && pose.time_s < poses.back().time_s) throw WireError("trace poses are not in time order");
       poses.push_back({Finite(pose.time_s, "trace pose time_s"), {Finite(pose.x, "trace pose x"), Finite(pose.y, "trace pose y")}});
+      extent.Add(poses.back().position / mapping.resolution_m, "trace poses");
     }
     std::vector<Frontier> frontiers;
     std::uint64_t total_cells = 0;
@@ -322,7 +360,10 @@ ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const 
       Frontier frontier;
       frontier.length_m = Finite(in.length_m, "frontier length_m");
       frontier.centroid = {Finite(in.centroid_x, "frontier centroid_x"), Finite(in.centroid_y, "frontier centroid_y")};
-      for (std::uint32_t cell = 0; cell < in.cells._length; ++cell) frontier.cells.push_back({in.cells._buffer[cell].x, in.cells._buffer[cell].y});
+      for (std::uint32_t cell = 0; cell < in.cells._length; ++cell) {
+        frontier.cells.push_back({in.cells._buffer[cell].x, in.cells._buffer[cell].y});
+        extent.Add(Point2(frontier.cells.back().x, frontier.cells.back().y), "virtual frontier cells");
+      }
       frontiers.push_back(std::move(frontier));
     }
     received.trace.emplace(ExplorationTrace::FromParts(mapping.resolution_m, trace_options, poses, std::move(frontiers)));

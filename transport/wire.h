@@ -39,6 +39,8 @@ constexpr std::uint64_t kMaxMapCells = 64ull << 20;  // 8192 x 8192.
 constexpr std::uint32_t kMaxBeams = 1u << 16;
 constexpr std::uint32_t kMaxTracePoses = 1u << 20;
 constexpr std::uint32_t kMaxRobots = 1024;
+constexpr double kMaxCoordinate_m = 1e5;      // Any pose, from the frame's origin.
+constexpr double kMaxCellIndex = 1 << 30;     // Any cell index, from cell (0, 0).
 
 void ToWire(const StampedPose& pose, const std::function<void(const rendezvous_msg_PoseStamped&)>& send);
 StampedPose FromWire(const rendezvous_msg_PoseStamped& sample);
