@@ -318,13 +318,23 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
 }
 
 void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this) {
+  std::vector<CellClassChange> changes;
   {
     ScopedTimer timer(timing_, "map_merge");
-    const std::vector<CellClassChange> changes = map_.MergeFrom(map, other_in_this);
+    changes = map_.MergeFrom(map, other_in_this);
+  }
+  {
+    ScopedTimer timer(timing_, "map_merge_costmap");
     costmap_.Update(changes);
+  }
+  {
+    ScopedTimer timer(timing_, "map_merge_frontiers");
     frontier_detector_.Update(changes);
   }
-  if (trace_ && trace) trace_->MergeFrom(*trace, other_in_this);
+  if (trace_ && trace) {
+    ScopedTimer timer(timing_, "trace_merge");
+    trace_->MergeFrom(*trace, other_in_this);
+  }
   path_needs_check_ = true;
   next_reselect_time_s_ = 0.0;  // The goal may now be known: re-rank at once.
 }

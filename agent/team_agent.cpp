@@ -32,9 +32,12 @@ std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
   const std::set<int> old_cluster(cluster_.begin(), cluster_.end());
   const std::uint32_t last_epoch = epoch_.value_or(0);
   epoch_ = state.epoch;
-  cluster_.clear();
-  for (int robot = 0; robot < static_cast<int>(state.cluster_of.size()); ++robot) {
-    if (state.cluster_of[robot] == state.cluster_of[self_id_]) cluster_.push_back(robot);
+  {
+    std::lock_guard<std::mutex> lock(radio_mutex_);
+    cluster_.clear();
+    for (int robot = 0; robot < static_cast<int>(state.cluster_of.size()); ++robot) {
+      if (state.cluster_of[robot] == state.cluster_of[self_id_]) cluster_.push_back(robot);
+    }
   }
   UpdateFrames(state);
 
@@ -120,9 +123,27 @@ void TeamAgent::TryMerges() {
   }
 }
 
+bool TeamAgent::InCluster(int robot) const { return std::binary_search(cluster_.begin(), cluster_.end(), robot); }
+
 void TeamAgent::OnElection(const ElectionMessage& message, double time_s) {
-  if (!std::binary_search(cluster_.begin(), cluster_.end(), message.sender)) return;
+  std::lock_guard<std::mutex> lock(radio_mutex_);
+  if (!InCluster(message.sender)) return;
   election_.Receive(message, time_s);
+}
+
+std::vector<ElectionMessage> TeamAgent::TickElection(double time_s) {
+  std::lock_guard<std::mutex> lock(radio_mutex_);
+  return election_.Tick(time_s);
+}
+
+std::optional<int> TeamAgent::leader() const {
+  std::lock_guard<std::mutex> lock(radio_mutex_);
+  return election_.leader();
+}
+
+std::uint64_t TeamAgent::term() const {
+  std::lock_guard<std::mutex> lock(radio_mutex_);
+  return election_.term();
 }
 
 void TeamAgent::OnPeerPose(const StampedPose& pose) { peer_poses_[pose.robot_id] = pose; }
@@ -137,7 +158,7 @@ void TeamAgent::OnPeerScan(const StampedScan& scan) {
 }
 
 std::optional<int> TeamAgent::FollowedLeader() const {
-  const std::optional<int> leader = election_.leader();
+  const std::optional<int> leader = this->leader();
   if (!leader || *leader == self_id_ || !std::binary_search(cluster_.begin(), cluster_.end(), *leader) ||
       !FrameOf(*leader)) {
     return std::nullopt;
@@ -153,27 +174,23 @@ std::vector<int> TeamAgent::ClusterMates() const {
   return mates;
 }
 
-TeamAgent::StepResult TeamAgent::Step(double time_s, const Pose2& pose) {
-  StepResult result;
-  result.election = election_.Tick(time_s);
+VelocityCommand TeamAgent::Step(double time_s, const Pose2& pose) {
   const std::optional<int> leader = FollowedLeader();
   const auto leader_state = leader ? peer_states_.find(*leader) : peer_states_.end();
   if (explorer_->finished() || (leader_state != peer_states_.end() && leader_state->second == AgentState::kFinished)) {
     state_ = AgentState::kFinished;
-    return result;
+    return {};
   }
   if (!leader) {
     state_ = AgentState::kExploring;
-    result.command = explorer_->Step(time_s, pose);
-    return result;
+    return explorer_->Step(time_s, pose);
   }
   state_ = AgentState::kFollowing;
   const auto leader_pose = peer_poses_.find(*leader);
-  if (leader_pose == peer_poses_.end()) return result;  // Wait for where it is.
+  if (leader_pose == peer_poses_.end()) return {};  // Wait for where it is.
   const Point2 target = *FrameOf(*leader) * leader_pose->second.pose.position();
   const double distance = options_.follow_distance_m * (FollowRank(cluster_, *leader, self_id_) + 1);
-  result.command = explorer_->Follow(time_s, pose, target, distance);
-  return result;
+  return explorer_->Follow(time_s, pose, target, distance);
 }
 
 AgentStatus TeamAgent::Status(double time_s, std::uint64_t bytes_sent) const {
@@ -181,8 +198,11 @@ AgentStatus TeamAgent::Status(double time_s, std::uint64_t bytes_sent) const {
   status.robot_id = self_id_;
   status.time_s = time_s;
   status.state = state_;
-  status.leader = election_.leader().value_or(-1);
-  status.term = election_.term();
+  {
+    std::lock_guard<std::mutex> lock(radio_mutex_);
+    status.leader = election_.leader().value_or(-1);
+    status.term = election_.term();
+  }
   status.stats = explorer_->stats();
   status.bytes_sent = bytes_sent;
   status.merges = merges_;

@@ -16,10 +16,15 @@
 //  - The elected leader explores; followers line up behind it by id
 //    (follow_distance_m apart), and their scans go into the leader's map.
 //  - A robot stops when it or its leader has run out of frontiers.
+//
+// Threads: the election (OnElection, TickElection) may run in a thread of
+// its own, so heartbeats go on while the explorer is busy (a map merge takes
+// a fraction of a wall second); everything else is called from one thread.
 #pragma once
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -59,12 +64,11 @@ class TeamAgent {
   void OnPeerStatus(const AgentStatus& status);
   void OnPeerSnapshot(MapSnapshot snapshot);
 
-  struct StepResult {
-    VelocityCommand command;
-    std::vector<ElectionMessage> election;  // To broadcast to the cluster.
-  };
+  // Advances the election to `time_s`; returns the messages to broadcast to
+  // the cluster. Times passed to OnElection and TickElection must not decrease.
+  std::vector<ElectionMessage> TickElection(double time_s);
   // One control step at `time_s` with the robot at `pose` (its map frame).
-  StepResult Step(double time_s, const Pose2& pose);
+  VelocityCommand Step(double time_s, const Pose2& pose);
 
   // The other members of the robot's cluster: the robots it listens to.
   std::vector<int> ClusterMates() const;
@@ -75,6 +79,9 @@ class TeamAgent {
   AgentState state() const { return state_; }
   AgentStatus Status(double time_s, std::uint64_t bytes_sent) const;
   const Explorer& explorer() const { return *explorer_; }
+  std::optional<int> leader() const;  // The elected leader, nullopt while electing.
+  std::uint64_t term() const;
+  // For inspection when no election thread runs (tests).
   const LeaderElection& election() const { return election_; }
   // Meetings whose snapshot has not arrived yet.
   int pending_merges() const { return static_cast<int>(pending_.size()); }
@@ -83,10 +90,13 @@ class TeamAgent {
  private:
   void UpdateFrames(const LinkState& state);
   void TryMerges();
+  bool InCluster(int robot) const;  // Call with radio_mutex_ held.
 
   const int self_id_;
   const TeamAgentOptions options_;
   std::unique_ptr<Explorer> explorer_;
+  // Guards election_ and cluster_, which the election thread reads too.
+  mutable std::mutex radio_mutex_;
   LeaderElection election_;
   AgentState state_ = AgentState::kStarting;
 

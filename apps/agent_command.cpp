@@ -9,12 +9,18 @@
 //    partition, created and deleted as the link state changes (partitions
 //    cannot change in place in Cyclone 0.10), so nothing is heard from a
 //    robot outside the cluster.
+// The election runs in a thread of its own, timed by the simulator's clock,
+// so heartbeats and votes go on while the explorer merges a map (which can
+// take a good part of a wall second on a large map).
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include "agent/team_agent.h"
 #include "apps/commands.h"
@@ -88,6 +94,7 @@ int AgentCommand(const AgentOptions& options) {
                                                          dds::kLatchedQos);
   auto run_status = MakeReader<rendezvous_msg_RunStatus>(participant, "run_status", &rendezvous_msg_RunStatus_desc, sim,
                                                          dds::kLatchedQos);
+  auto clock = MakeReader<rendezvous_msg_Clock>(participant, "clock", &rendezvous_msg_Clock_desc, sim, dds::kStreamQos);
   auto command_writer = MakeWriter<rendezvous_msg_TwistStamped>(participant, wire::RobotTopic(self, "cmd_vel"),
                                                                 &rendezvous_msg_TwistStamped_desc, sim, dds::kStreamQos);
   auto pose_writer = MakeWriter<rendezvous_msg_PoseStamped>(participant, wire::RobotTopic(self, "pose"),
@@ -117,7 +124,9 @@ int AgentCommand(const AgentOptions& options) {
   dds::Check(dds_waitset_attach(waitset.get(), odometry->get(), 0), "attach waitset");
 
   std::map<int, PeerReaders> peers;
+  std::mutex peers_mutex;  // The election thread takes from peers' election readers.
   const auto sync_peers = [&]() {
+    std::lock_guard<std::mutex> lock(peers_mutex);
     const std::vector<int> mates = agent.ClusterMates();
     for (auto it = peers.begin(); it != peers.end();) {
       it = std::find(mates.begin(), mates.end(), it->first) == mates.end() ? peers.erase(it) : ++it;
@@ -142,11 +151,77 @@ int AgentCommand(const AgentOptions& options) {
     }
   };
 
+  // The election thread. It also sends the status twice a simulated second
+  // (the simulator takes silence for a crash), from the explorer's side as
+  // last published into `status` and the election's side as it is now.
+  std::atomic<bool> stop_radio{false}, radio_failed{false};
+  std::mutex status_mutex;
+  AgentStatus status = agent.Status(0.0, 0);
+  std::thread radio([&]() {
+    try {
+      double clock_s = -1.0, next_status_s = 0.0;
+      while (!stop_radio) {
+        clock->TakeEach([&](const rendezvous_msg_Clock& sample) {
+          try {
+            clock_s = std::max(clock_s, wire::FromTime(sample.sim_time));
+          } catch (const std::exception& error) {
+            warn(clock->topic(), error.what());
+          }
+        });
+        if (clock_s >= 0.0) {
+          {
+            std::lock_guard<std::mutex> lock(peers_mutex);
+            for (auto& [peer, readers] : peers) {
+              const int id = peer;
+              readers.election->TakeEach([&](const rendezvous_msg_Election& sample) {
+                try {
+                  const ElectionMessage message = wire::FromWire(sample);
+                  if (message.sender == id) agent.OnElection(message, clock_s);
+                } catch (const std::exception& error) {
+                  warn(readers.election->topic(), error.what());
+                }
+              });
+            }
+          }
+          for (const ElectionMessage& message : agent.TickElection(clock_s)) {
+            wire::ToWire(message, clock_s, [&](const rendezvous_msg_Election& sample) {
+              election_writer->Write(sample, sizeof(sample));
+            });
+          }
+          if (clock_s >= next_status_s) {
+            next_status_s = clock_s + 0.5;
+            AgentStatus now;
+            {
+              std::lock_guard<std::mutex> lock(status_mutex);
+              now = status;
+            }
+            now.time_s = clock_s;
+            now.leader = agent.leader().value_or(-1);
+            now.term = agent.term();
+            now.bytes_sent = bytes_sent();
+            wire::ToWire(now, [&](const rendezvous_msg_AgentStatus& sample) { status_writer->Write(sample, sizeof(sample)); });
+          }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "%s: election thread: %s\n", name.c_str(), error.what());
+      radio_failed = true;
+    }
+  });
+  struct JoinOnExit {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~JoinOnExit() {
+      stop = true;
+      thread.join();
+    }
+  } join_radio{stop_radio, radio};
+
   double time_s = 0.0;
   bool running = false;
   std::optional<Clock::time_point> last_odometry;
   Clock::time_point next_starting_status = Clock::now();
-  double next_status_s = 0.0;
   std::optional<Point2> published_goal;
   for (;;) {
     dds::Check(dds_waitset_wait(waitset.get(), nullptr, 0, DDS_MSECS(100)), "wait");
@@ -156,6 +231,7 @@ int AgentCommand(const AgentOptions& options) {
       ended |= sample.state == rendezvous_msg_ENDED;
     });
     if (ended) return 0;
+    if (radio_failed) return 1;
     if (getppid() != parent) {
       std::fprintf(stderr, "%s: the launcher is gone; stopping\n", name.c_str());
       return 1;
@@ -191,70 +267,68 @@ int AgentCommand(const AgentOptions& options) {
     });
     sync_peers();
 
-    for (auto& [peer, readers] : peers) {
-      const int id = peer;
-      readers.election->TakeEach([&](const rendezvous_msg_Election& sample) {
-        try {
-          const ElectionMessage message = wire::FromWire(sample);
-          if (message.sender == id) agent.OnElection(message, time_s);
-        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          warn(readers.election->topic(), error.what());
-        }
-      });
-      readers.pose->TakeEach([&](const rendezvous_msg_PoseStamped& sample) {
-        try {
-          const StampedPose pose = wire::FromWire(sample);
-          if (pose.robot_id == id) agent.OnPeerPose(pose);
-        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          warn(readers.pose->topic(), error.what());
-        }
-      });
-      readers.scan->TakeEach([&](const rendezvous_msg_LaserScan& sample) {
-        try {
-          const StampedScan scan = wire::FromWire(sample);
-          if (scan.robot_id == id) agent.OnPeerScan(scan);
-        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          warn(readers.scan->topic(), error.what());
-        }
-      });
-      readers.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
-        try {
-          const AgentStatus status = wire::FromWire(sample);
-          if (status.robot_id == id) agent.OnPeerStatus(status);
-        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          warn(readers.status->topic(), error.what());
-        }
-      });
-      readers.map->TakeEach([&](const rendezvous_msg_OccupancyGrid& sample) {
-        try {
-          wire::ReceivedMap received = wire::MapFromWire(sample, config.exploration.mapping);
-          if (received.robot_id == id) {
-            readers.received_map.reset();
-            readers.received_map.emplace(std::move(received));
+    // What the cluster said, taken under the lock and handled after it.
+    std::vector<MapSnapshot> snapshots;
+    {
+      std::lock_guard<std::mutex> lock(peers_mutex);
+      for (auto& [peer, readers] : peers) {
+        const int id = peer;
+        readers.pose->TakeEach([&](const rendezvous_msg_PoseStamped& sample) {
+          try {
+            const StampedPose pose = wire::FromWire(sample);
+            if (pose.robot_id == id) agent.OnPeerPose(pose);
+          } catch (const std::exception& error) {
+            warn(readers.pose->topic(), error.what());
           }
-        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          warn(readers.map->topic(), error.what());
-        }
-      });
-      readers.trace->TakeEach([&](const rendezvous_msg_ExplorationTrace& sample) {
-        try {
-          wire::ReceivedTrace received = wire::TraceFromWire(sample, config.exploration.mapping, config.exploration.trace);
-          if (received.robot_id == id) {
-            readers.received_trace.reset();
-            readers.received_trace.emplace(std::move(received));
+        });
+        readers.scan->TakeEach([&](const rendezvous_msg_LaserScan& sample) {
+          try {
+            const StampedScan scan = wire::FromWire(sample);
+            if (scan.robot_id == id) agent.OnPeerScan(scan);
+          } catch (const std::exception& error) {
+            warn(readers.scan->topic(), error.what());
           }
-        } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          warn(readers.trace->topic(), error.what());
+        });
+        readers.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
+          try {
+            const AgentStatus status = wire::FromWire(sample);
+            if (status.robot_id == id) agent.OnPeerStatus(status);
+          } catch (const std::exception& error) {
+            warn(readers.status->topic(), error.what());
+          }
+        });
+        readers.map->TakeEach([&](const rendezvous_msg_OccupancyGrid& sample) {
+          try {
+            wire::ReceivedMap received = wire::MapFromWire(sample, config.exploration.mapping);
+            if (received.robot_id == id) {
+              readers.received_map.reset();
+              readers.received_map.emplace(std::move(received));
+            }
+          } catch (const std::exception& error) {
+            warn(readers.map->topic(), error.what());
+          }
+        });
+        readers.trace->TakeEach([&](const rendezvous_msg_ExplorationTrace& sample) {
+          try {
+            wire::ReceivedTrace received =
+                wire::TraceFromWire(sample, config.exploration.mapping, config.exploration.trace);
+            if (received.robot_id == id) {
+              readers.received_trace.reset();
+              readers.received_trace.emplace(std::move(received));
+            }
+          } catch (const std::exception& error) {
+            warn(readers.trace->topic(), error.what());
+          }
+        });
+        // A snapshot is whole once map and trace of one epoch are here.
+        if (readers.received_map && readers.received_trace &&
+            readers.received_map->epoch == readers.received_trace->epoch) {
+          snapshots.push_back(MapSnapshot{id, readers.received_map->time_s, readers.received_map->epoch,
+                                          std::move(readers.received_map->map),
+                                          std::move(readers.received_trace->trace)});
+          readers.received_map.reset();
+          readers.received_trace.reset();
         }
-      });
-      // A snapshot is whole once map and trace of one epoch are here.
-      if (readers.received_map && readers.received_trace &&
-          readers.received_map->epoch == readers.received_trace->epoch) {
-        agent.OnPeerSnapshot(MapSnapshot{id, readers.received_map->time_s, readers.received_map->epoch,
-                                         std::move(readers.received_map->map),
-                                         std::move(readers.received_trace->trace)});
-        readers.received_map.reset();
-        readers.received_trace.reset();
       }
     }
 
@@ -291,20 +365,16 @@ int AgentCommand(const AgentOptions& options) {
           status_writer->Write(sample, sizeof(sample));
         });
       }
+      for (MapSnapshot& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));
       continue;
     }
     last_odometry = Clock::now();
     time_s = pose->time_s;
 
-    const TeamAgent::StepResult step = agent.Step(time_s, pose->pose);
-    wire::ToWire(wire::StampedCommand{self, time_s, step.command}, [&](const rendezvous_msg_TwistStamped& sample) {
+    const VelocityCommand command = agent.Step(time_s, pose->pose);
+    wire::ToWire(wire::StampedCommand{self, time_s, command}, [&](const rendezvous_msg_TwistStamped& sample) {
       command_writer->Write(sample, sizeof(sample));
     });
-    for (const ElectionMessage& message : step.election) {
-      wire::ToWire(message, time_s, [&](const rendezvous_msg_Election& sample) {
-        election_writer->Write(sample, sizeof(sample));
-      });
-    }
     wire::ToWire(StampedPose{self, time_s, pose->pose}, [&](const rendezvous_msg_PoseStamped& sample) {
       pose_writer->Write(sample, sizeof(sample));
     });
@@ -315,12 +385,12 @@ int AgentCommand(const AgentOptions& options) {
         plan_writer->Write(sample, sizeof(sample) + sample.poses._length * sizeof(rendezvous_msg_PoseStamped));
       });
     }
-    if (time_s >= next_status_s) {
-      next_status_s = time_s + 0.5;
-      wire::ToWire(agent.Status(time_s, bytes_sent()), [&](const rendezvous_msg_AgentStatus& sample) {
-        status_writer->Write(sample, sizeof(sample));
-      });
+    {
+      std::lock_guard<std::mutex> lock(status_mutex);
+      status = agent.Status(time_s, 0);
     }
+    // Last, after this step's command went out: merges are the slow part.
+    for (MapSnapshot& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <doctest/doctest.h>
 
+#include <deque>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -63,13 +64,13 @@ void ScanFrom(TeamAgent& agent, const Body& body, const GroundTruthMap& world, s
 
 // One control step of every agent; each one's election messages reach all
 // the others (each agent's OnElection keeps what its cluster may hear).
-std::vector<VelocityCommand> StepAll(std::vector<TeamAgent>& agents, const std::vector<Body>& bodies, double time_s) {
+std::vector<VelocityCommand> StepAll(std::deque<TeamAgent>& agents, const std::vector<Body>& bodies, double time_s) {
   std::vector<VelocityCommand> commands;
   std::vector<ElectionMessage> sent;
   for (TeamAgent& agent : agents) {
-    TeamAgent::StepResult result = agent.Step(time_s, bodies[agent.id()].Odometry());
-    commands.push_back(result.command);
-    sent.insert(sent.end(), result.election.begin(), result.election.end());
+    const std::vector<ElectionMessage> election = agent.TickElection(time_s);
+    commands.push_back(agent.Step(time_s, bodies[agent.id()].Odometry()));
+    sent.insert(sent.end(), election.begin(), election.end());
   }
   for (const ElectionMessage& message : sent) {
     for (TeamAgent& agent : agents) {
@@ -100,11 +101,12 @@ TEST_CASE("team agent: alone before any link state it explores and elects itself
 
   int messages = 0, heartbeats = 0;
   for (int step = 0; step <= 40; ++step) {
-    const TeamAgent::StepResult result = agent.Step(step * kStep, Pose2{});
+    const std::vector<ElectionMessage> election = agent.TickElection(step * kStep);
+    const VelocityCommand command = agent.Step(step * kStep, Pose2{});
     // Without a scan the explorer has nothing to drive to yet.
-    CHECK(result.command.linear_mps == 0.0);
-    CHECK(result.command.angular_rps == 0.0);
-    for (const ElectionMessage& message : result.election) {
+    CHECK(command.linear_mps == 0.0);
+    CHECK(command.angular_rps == 0.0);
+    for (const ElectionMessage& message : election) {
       CHECK(message.sender == 1);
       ++messages;
       heartbeats += message.kind == ElectionMessage::Kind::kHeartbeat;
@@ -156,7 +158,7 @@ TEST_CASE("team agent: a chain of meetings composes frames across the cluster") 
   const Pose2 one_in_zero = MapFrameTransform(first.a_odom, first.b_in_a_body, first.b_odom);
   const Pose2 two_in_one = MapFrameTransform(second.a_odom, second.b_in_a_body, second.b_odom);
 
-  std::vector<TeamAgent> agents;
+  std::deque<TeamAgent> agents;
   for (int id = 0; id < 3; ++id) agents.emplace_back(id, Options(3));
   for (TeamAgent& agent : agents) agent.OnLinkState(Links(1, {0, 0, 2}, {first}));
   CHECK_FALSE(agents[0].FrameOf(2));
@@ -196,7 +198,7 @@ struct TwoRooms {
 
 TEST_CASE("team agent: robots that meet send their snapshots and merge each other's") {
   TwoRooms rooms;
-  std::vector<TeamAgent> agents;
+  std::deque<TeamAgent> agents;
   for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2));
   for (TeamAgent& agent : agents) ScanFrom(agent, rooms.bodies[agent.id()], rooms.world, 10 + agent.id());
   const OccupancyMap& map0 = agents[0].explorer().map();
@@ -264,7 +266,7 @@ TEST_CASE("team agent: the old cluster of a robot that met merges the other side
   const std::vector<Body> bodies = {{{2.0, 2.0, 0.0}, {2.0, 2.0, 0.0}},
                                     {{4.5, 4.0, 1.0}, {4.5, 4.0, 1.0}},
                                     {{9.0, 3.0, -0.5}, {9.0, 3.0, -0.5}}};
-  std::vector<TeamAgent> agents;
+  std::deque<TeamAgent> agents;
   for (int id = 0; id < 3; ++id) agents.emplace_back(id, Options(3));
   for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 20 + agent.id());
 
@@ -370,6 +372,7 @@ TEST_CASE("team agent: election messages from robots outside the cluster are ign
   for (int step = 0; step <= 8; ++step) {
     const double time_s = step * kStep;
     agent.OnElection(claim, time_s);
+    agent.TickElection(time_s);
     agent.Step(time_s, Pose2{});
   }
   CHECK_FALSE(agent.election().leader());
@@ -381,6 +384,7 @@ TEST_CASE("team agent: election messages from robots outside the cluster are ign
   for (int step = 9; step <= 20; ++step) {
     const double time_s = step * kStep;
     agent.OnElection(claim, time_s);
+    agent.TickElection(time_s);
     agent.Step(time_s, Pose2{});
   }
   REQUIRE(agent.election().leader());
@@ -396,7 +400,7 @@ TEST_CASE("team agent: election messages from robots outside the cluster are ign
 struct SettledPair {
   GroundTruthMap world = testing::ClosedRoom();
   std::vector<Body> bodies = {{{1.5, 1.5, 0.0}, {1.5, 1.5, 0.0}}, {{4.5, 4.5, M_PI}, {4.5, 4.5, M_PI}}};
-  std::vector<TeamAgent> agents;
+  std::deque<TeamAgent> agents;
   double time_s = 0.0;
 
   explicit SettledPair(const std::string& method = "fbr") {
@@ -425,9 +429,9 @@ TEST_CASE("team agent: after the election the higher robot follows the lower one
   CHECK(follower.Status(pair.time_s, 0).leader == 0);
 
   // Without the leader's pose the follower waits.
-  const TeamAgent::StepResult waiting = follower.Step(pair.time_s, pair.bodies[1].Odometry());
-  CHECK(waiting.command.linear_mps == 0.0);
-  CHECK(waiting.command.angular_rps == 0.0);
+  const VelocityCommand waiting = follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  CHECK(waiting.linear_mps == 0.0);
+  CHECK(waiting.angular_rps == 0.0);
 
   // With it, the follower drives toward the leader (4.2 m away, beyond the
   // 1 m follow distance) and stops near it. Unicycle kinematics, exact.
@@ -463,17 +467,17 @@ TEST_CASE("team agent: a follower whose leader finished finishes with it") {
   AgentStatus status = pair.agents[0].Status(pair.time_s, 0);
   status.state = AgentState::kExploring;
   follower.OnPeerStatus(status);
-  const TeamAgent::StepResult driving = follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  const VelocityCommand driving = follower.Step(pair.time_s, pair.bodies[1].Odometry());
   CHECK(follower.state() == AgentState::kFollowing);
-  CHECK((driving.command.linear_mps != 0.0 || driving.command.angular_rps != 0.0));
+  CHECK((driving.linear_mps != 0.0 || driving.angular_rps != 0.0));
 
   status.state = AgentState::kFinished;
   follower.OnPeerStatus(status);
   pair.time_s += kStep;
-  const TeamAgent::StepResult result = follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  const VelocityCommand result = follower.Step(pair.time_s, pair.bodies[1].Odometry());
   CHECK(follower.state() == AgentState::kFinished);
-  CHECK(result.command.linear_mps == 0.0);
-  CHECK(result.command.angular_rps == 0.0);
+  CHECK(result.linear_mps == 0.0);
+  CHECK(result.angular_rps == 0.0);
   CHECK(follower.Status(pair.time_s, 0).state == AgentState::kFinished);
 }
 
@@ -485,14 +489,13 @@ TEST_CASE("team agent: an FBE robot that ran out of frontiers stays finished in 
   CHECK(pair.agents[1].explorer().finished());
   CHECK(pair.agents[1].FollowedLeader() == std::optional<int>(0));
   pair.agents[1].OnPeerPose({0, pair.time_s, pair.bodies[0].Odometry()});
-  const TeamAgent::StepResult result = pair.agents[1].Step(pair.time_s + kStep, pair.bodies[1].Odometry());
+  const VelocityCommand result = pair.agents[1].Step(pair.time_s + kStep, pair.bodies[1].Odometry());
   CHECK(pair.agents[1].state() == AgentState::kFinished);
   CHECK(pair.agents[0].state() == AgentState::kFinished);
-  CHECK(result.command.linear_mps == 0.0);
-  CHECK(result.command.angular_rps == 0.0);
+  CHECK(result.linear_mps == 0.0);
+  CHECK(result.angular_rps == 0.0);
   // It still heartbeats.
-  const TeamAgent::StepResult later = pair.agents[1].Step(pair.time_s + 0.7, pair.bodies[1].Odometry());
-  CHECK(result.election.size() + later.election.size() > 0u);
+  CHECK_FALSE(pair.agents[1].TickElection(pair.time_s + 0.7).empty());
 }
 
 TEST_CASE("team agent: a leader integrates its follower's scans, others' are ignored") {

@@ -5,6 +5,7 @@
 // listener (there are none): callers poll or wait.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -79,7 +80,8 @@ class Participant {
 dds_qos_t* MakePartitionQos(const std::string& partition);
 dds_qos_t* MakeEndpointQos(const QosSettings& qos);
 
-// Writes samples of one topic in one partition.
+// Writes samples of one topic in one partition. Write may be called from
+// one thread while others read bytes() and samples().
 template <typename Sample>
 class Writer {
  public:
@@ -107,7 +109,7 @@ class Writer {
  private:
   std::string topic_;
   Entity publisher_, writer_;
-  std::uint64_t bytes_ = 0, samples_ = 0;
+  std::atomic<std::uint64_t> bytes_{0}, samples_{0};  // Read from other threads.
 };
 
 // Reads samples of one topic from one partition.
