@@ -96,6 +96,8 @@ class Explorer {
   const ExplorerStats& stats() const { return stats_; }
   const OccupancyMap& map() const { return map_; }
   const FrontierDetector& frontiers() const { return frontier_detector_; }
+  // The real frontiers at least min_frontier_length_m long, as ranking sees them.
+  std::vector<Frontier> RealFrontiers() { return frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m); }
   // The exploration trace, when the strategy uses virtual frontiers.
   const std::optional<ExplorationTrace>& trace() const { return trace_; }
 

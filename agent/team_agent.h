@@ -79,6 +79,7 @@ class TeamAgent {
   AgentState state() const { return state_; }
   AgentStatus Status(double time_s, std::uint64_t bytes_sent) const;
   const Explorer& explorer() const { return *explorer_; }
+  std::vector<Frontier> RealFrontiers() { return explorer_->RealFrontiers(); }
   std::optional<int> leader() const;  // The elected leader, nullopt while electing.
   std::uint64_t term() const;
   // For inspection when no election thread runs (tests).

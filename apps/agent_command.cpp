@@ -111,9 +111,12 @@ int AgentCommand(const AgentOptions& options) {
                                                               &rendezvous_msg_AgentStatus_desc, own, dds::kStreamQos);
   auto plan_writer = MakeWriter<rendezvous_msg_Path>(participant, wire::RobotTopic(self, "plan"),
                                                      &rendezvous_msg_Path_desc, own, dds::kLatchedQos);
+  auto frontier_writer = MakeWriter<rendezvous_msg_FrontierArray>(
+      participant, wire::RobotTopic(self, "frontiers"), &rendezvous_msg_FrontierArray_desc, own, dds::kLatchedQos);
   const auto bytes_sent = [&]() {
     return command_writer->bytes() + pose_writer->bytes() + scan_writer->bytes() + election_writer->bytes() +
-           map_writer->bytes() + trace_writer->bytes() + status_writer->bytes() + plan_writer->bytes();
+           map_writer->bytes() + trace_writer->bytes() + status_writer->bytes() + plan_writer->bytes() +
+           frontier_writer->bytes();
   };
   const auto warn = [&name](const std::string& topic, const char* what) {
     std::fprintf(stderr, "%s: dropped a %s sample: %s\n", name.c_str(), topic.c_str(), what);
@@ -383,6 +386,16 @@ int AgentCommand(const AgentOptions& options) {
       published_goal = goal;
       wire::PathToWire(self, time_s, agent.explorer().path(), [&](const rendezvous_msg_Path& sample) {
         plan_writer->Write(sample, sizeof(sample) + sample.poses._length * sizeof(rendezvous_msg_PoseStamped));
+      });
+      // What it chose from, for tools (the extraction is the explorer's own, about 0.5 ms).
+      wire::FrontierSet frontiers{self, time_s, agent.RealFrontiers(), {}};
+      if (agent.explorer().trace()) frontiers.virtual_frontiers = agent.explorer().trace()->virtual_frontiers();
+      wire::ToWire(frontiers, [&](const rendezvous_msg_FrontierArray& sample) {
+        std::size_t size = sizeof(sample);
+        for (std::uint32_t i = 0; i < sample.frontiers._length; ++i) {
+          size += sample.frontiers._buffer[i].cells._length * sizeof(rendezvous_msg_Cell);
+        }
+        frontier_writer->Write(sample, size);
       });
     }
     {

@@ -877,5 +877,27 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
   });
 }
 
+TEST_CASE("wire: a frontier array keeps real and virtual frontiers apart") {
+  const double resolution = 0.05;
+  wire::FrontierSet frontiers{3, 12.5, {MakeFrontier({{1, 1}, {2, 1}, {3, 2}}, resolution)},
+                              {MakeFrontier({{-5, 4}, {-5, 5}}, resolution), MakeFrontier({{9, 9}}, resolution)}};
+  wire::ToWire(frontiers, [&](const rendezvous_msg_FrontierArray& sample) {
+    CHECK(sample.frontiers._length == 3u);
+    CHECK_FALSE(sample.frontiers._buffer[0].is_virtual);
+    CHECK(sample.frontiers._buffer[1].is_virtual);
+    const wire::FrontierSet back = wire::FromWire(sample);
+    CHECK(back.robot_id == 3);
+    CHECK(back.time_s == doctest::Approx(12.5));
+    REQUIRE(back.real.size() == 1u);
+    REQUIRE(back.virtual_frontiers.size() == 2u);
+    CHECK(back.real[0].cells == frontiers.real[0].cells);
+    CHECK(back.virtual_frontiers[1].cells == frontiers.virtual_frontiers[1].cells);
+    CHECK(back.virtual_frontiers[0].length_m == doctest::Approx(frontiers.virtual_frontiers[0].length_m));
+    rendezvous_msg_FrontierArray bad = sample;
+    bad.robot_id = 2000;
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("robot_id 2000"), wire::WireError);
+  });
+}
+
 }  // namespace
 }  // namespace rendezvous

@@ -492,6 +492,41 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   return status;
 }
 
+void ToWire(const FrontierSet& frontiers, const std::function<void(const rendezvous_msg_FrontierArray&)>& send) {
+  std::string frame = MapFrame(frontiers.robot_id);
+  std::vector<std::vector<rendezvous_msg_Cell>> real_cells, virtual_cells;
+  std::vector<rendezvous_msg_Frontier> out;
+  FrontiersToWire(frontiers.real, false, real_cells, out);
+  FrontiersToWire(frontiers.virtual_frontiers, true, virtual_cells, out);
+  rendezvous_msg_FrontierArray sample{};
+  sample.robot_id = frontiers.robot_id;
+  sample.header = Header(frontiers.time_s, frame);
+  sample.frontiers = View<dds_sequence_rendezvous_msg_Frontier>(out);
+  send(sample);
+}
+
+FrontierSet FromWire(const rendezvous_msg_FrontierArray& sample) {
+  FrontierSet frontiers;
+  frontiers.robot_id = RobotId(sample.robot_id, "robot_id");
+  frontiers.time_s = StampOf(sample.header);
+  CheckLength(sample.frontiers, kMaxMapCells, "frontiers");
+  std::uint64_t total_cells = 0;
+  for (std::uint32_t index = 0; index < sample.frontiers._length; ++index) {
+    const rendezvous_msg_Frontier& in = sample.frontiers._buffer[index];
+    CheckLength(in.cells, kMaxMapCells, "frontier cells");
+    total_cells += in.cells._length;
+    if (total_cells > kMaxMapCells) throw WireError("frontiers hold more than " + Text(kMaxMapCells) + " cells");
+    Frontier frontier;
+    frontier.length_m = Finite(in.length_m, "frontier length_m");
+    frontier.centroid = {Finite(in.centroid_x, "frontier centroid_x"), Finite(in.centroid_y, "frontier centroid_y")};
+    for (std::uint32_t cell = 0; cell < in.cells._length; ++cell) {
+      frontier.cells.push_back({in.cells._buffer[cell].x, in.cells._buffer[cell].y});
+    }
+    (in.is_virtual ? frontiers.virtual_frontiers : frontiers.real).push_back(std::move(frontier));
+  }
+  return frontiers;
+}
+
 void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
                 const std::function<void(const rendezvous_msg_Path&)>& send) {
   std::string frame = MapFrame(robot);

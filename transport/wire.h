@@ -89,6 +89,16 @@ LinkState FromWire(const rendezvous_msg_LinkState& sample);
 void ToWire(const AgentStatus& status, const std::function<void(const rendezvous_msg_AgentStatus&)>& send);
 AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample);
 
+// The frontiers a robot ranks: `real` then `virtual_frontiers` (is_virtual set).
+struct FrontierSet {
+  int robot_id = -1;
+  double time_s = 0.0;
+  std::vector<Frontier> real;
+  std::vector<Frontier> virtual_frontiers;
+};
+void ToWire(const FrontierSet& frontiers, const std::function<void(const rendezvous_msg_FrontierArray&)>& send);
+FrontierSet FromWire(const rendezvous_msg_FrontierArray& sample);
+
 // nav_msgs/Path of `points` (map frame of `robot`).
 void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
                 const std::function<void(const rendezvous_msg_Path&)>& send);
