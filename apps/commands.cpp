@@ -60,6 +60,12 @@ int RunCommand(const RunCommandOptions& options) {
     throw InputError("--frames-every: value " + std::to_string(options.frames_every_s) +
                      " must be > 0 and give at most 10000 frames over time_limit_s");
   }
+  if (options.layers_at_s != -1.0 && !(options.layers_at_s >= 0.0 && options.layers_at_s <= config.time_limit_s)) {
+    throw InputError("--layers-at: value " + std::to_string(options.layers_at_s) + " must be in [0, time_limit_s = " +
+                     std::to_string(config.time_limit_s) + "]");
+  }
+  const std::optional<double> layers_at =
+      options.layers_at_s >= 0.0 ? std::optional<double>(options.layers_at_s) : std::nullopt;
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   const bool created = PrepareOutputDirectory(options.output_directory);
@@ -76,7 +82,7 @@ int RunCommand(const RunCommandOptions& options) {
   };
   RunOutcome outcome;
   try {
-    outcome = RunBatch(config, map, nullptr, progress, 10.0);
+    outcome = RunBatch(config, map, nullptr, progress, 10.0, layers_at);
   } catch (...) {
     if (created) fs::remove(options.output_directory);
     throw;
@@ -85,10 +91,21 @@ int RunCommand(const RunCommandOptions& options) {
   const std::string result_path = (fs::path(options.output_directory) / "result.json").string();
   WriteTextAtomically(result_path, ResultJson(config, map_path, outcome).dump(1) + "\n");
   std::string png_note;
+  std::optional<LayerSnapshot> layers = std::move(outcome.layers);
+  outcome.layers.reset();
   if (config.write_png) {
     const std::string png_path = (fs::path(options.output_directory) / "trajectories.png").string();
     WriteTrajectoryReport(map, outcome, report, png_path);
     png_note = ", " + png_path;
+  }
+  if (layers) {
+    RunOutcome at = OutcomeAt(outcome, layers->time_s);
+    at.layers = std::move(layers);
+    TrajectoryReportOptions layer_report = report;
+    layer_report.method = report.method + " layers";
+    const std::string png_path = (fs::path(options.output_directory) / "layers.png").string();
+    WriteTrajectoryReport(map, at, layer_report, png_path);
+    png_note += ", " + png_path;
   }
   if (options.frames_every_s > 0.0) {
     const std::string frames = (fs::path(options.output_directory) / "frames").string();

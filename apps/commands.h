@@ -21,6 +21,9 @@ struct RunCommandOptions {
   std::string output_directory;
   std::string render_backend = "auto";  // For trajectories.png: auto, osmesa or egl.
   double frames_every_s = 0.0;  // > 0: also an animation, frames/frame_NNNN.png this often.
+  // >= 0: also layers.png, what the exploring robots knew at this simulated
+  // time (cluster maps, traces, real and virtual frontiers).
+  double layers_at_s = -1.0;
   bool quiet = false;
 };
 int RunCommand(const RunCommandOptions& options);

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   run_command->add_option("--render-backend", run.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   run_command->add_option("--frames-every", run.frames_every_s,
                           "Also write an animation: frames/frame_NNNN.png every this many simulated seconds");
+  run_command->add_option("--layers-at", run.layers_at_s,
+                          "Also write layers.png: cluster maps, traces, real and virtual frontiers at this simulated time");
   run_command->add_flag("--quiet", run.quiet, "No progress output");
 
   CLI::App* map_command = app.add_subcommand("map", "Generate or describe building maps");

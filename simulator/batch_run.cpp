@@ -31,8 +31,48 @@ long StepsPer(double period_s, double step_s) {
 
 }  // namespace
 
+namespace {
+
+LayerSnapshot TakeLayers(double time_s, const RunConfig& config, std::vector<SimulatedRobot>& robots,
+                         const Team& team) {
+  LayerSnapshot layers;
+  layers.time_s = time_s;
+  layers.cell_m = config.exploration.mapping.resolution_m;
+  layers.trace_radius_m = config.exploration.trace.footprint_radius_m;
+  for (int id = 0; id < static_cast<int>(robots.size()); ++id) {
+    if (robots.size() > 1 && team.FollowedLeader(id)) continue;
+    SimulatedRobot& robot = robots[id];
+    Explorer& explorer = *robot.explorer;
+    const OccupancyMap& map = explorer.map();
+    ClusterLayer layer;
+    layer.leader = id;
+    const CellBox box = map.KnownBox();
+    for (int flat = 0; flat < box.CellCount(); ++flat) {
+      const CellIndex cell = box.Unflat(flat);
+      if (map.IsFree(cell)) layer.known_free_cells.push_back(robot.map_frame * map.CenterOf(cell));
+    }
+    for (const Frontier& frontier : explorer.RealFrontiers()) {
+      for (const CellIndex& cell : frontier.cells) layer.frontier_cells.push_back(robot.map_frame * map.CenterOf(cell));
+    }
+    if (explorer.trace()) {
+      for (const Frontier& frontier : explorer.trace()->virtual_frontiers()) {
+        for (const CellIndex& cell : frontier.cells) {
+          layer.virtual_frontier_cells.push_back(robot.map_frame * map.CenterOf(cell));
+        }
+      }
+      for (const TracePose& pose : explorer.trace()->remembered_poses()) {
+        layer.trace_poses.push_back(robot.map_frame * pose.position);
+      }
+    }
+    layers.clusters.push_back(std::move(layer));
+  }
+  return layers;
+}
+
+}  // namespace
+
 RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing,
-                    const ProgressCallback& progress, double progress_period_s) {
+                    const ProgressCallback& progress, double progress_period_s, std::optional<double> layers_at_s) {
   const auto wall_start = std::chrono::steady_clock::now();
   // Independent streams: placing robots must not shift the noise sequence.
   std::mt19937_64 start_rng(config.seed);
@@ -91,6 +131,9 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
       if (step % link_every == 0) team.UpdateLinks(time_s, map, members);
       team.TickElections(time_s);
     }
+    if (layers_at_s && !outcome.layers && time_s >= *layers_at_s - 1e-9) {
+      outcome.layers = TakeLayers(time_s, config, robots, team);
+    }
     if (config.robots > 1 && team.largest_cluster_size() == config.robots) {
       outcome.end_reason = "rendezvous";
       outcome.rendezvous_time_s = time_s;
@@ -143,6 +186,8 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
     }
     if (step >= last_step) break;
   }
+  // A run that ended before the asked time shows its end.
+  if (layers_at_s && !outcome.layers) outcome.layers = TakeLayers(step * step_s, config, robots, team);
   if (oracle) outcome.oracle_time_s = oracle->time_s;
   outcome.cluster_times_s = team.cluster_times_s();
   outcome.cluster_events = team.events();

@@ -32,6 +32,24 @@ struct RobotOutcome {
   ExplorerStats stats;
 };
 
+// What the exploring robots knew at one moment, for pictures, in the world
+// frame: per robot that explores itself (a cluster's leader, or a robot on
+// its own), its map's known free cells, its real and virtual frontiers and
+// its exploration trace. Not part of result.json.
+struct ClusterLayer {
+  int leader = -1;
+  std::vector<Point2> known_free_cells;  // Cell centres.
+  std::vector<Point2> frontier_cells;
+  std::vector<Point2> virtual_frontier_cells;
+  std::vector<Point2> trace_poses;
+};
+struct LayerSnapshot {
+  double time_s = 0.0;
+  double cell_m = 0.05;            // The robots' map resolution.
+  double trace_radius_m = 1.5;     // Footprint of a trace pose.
+  std::vector<ClusterLayer> clusters;
+};
+
 struct RunOutcome {
   // "rendezvous" (all robots in one cluster), "exploration_complete" (every
   // cluster's leader ran out of frontiers) or "time_limit".
@@ -52,6 +70,7 @@ struct RunOutcome {
   double explorable_area_m2 = 0.0;
   std::vector<std::pair<double, double>> coverage_series;  // (time_s, coverage).
   std::vector<RobotOutcome> robots;
+  std::optional<LayerSnapshot> layers;  // When RunBatch was asked for one.
 };
 
 // Called every `progress_period_s` of simulated time with the time and coverage.
@@ -59,8 +78,11 @@ using ProgressCallback = std::function<void(double time_s, double coverage)>;
 
 // Runs `config` on `map`. `timing` (nullable) receives component times.
 // Throws InputError when the robots cannot be placed.
+// With `layers_at_s`, the outcome also holds a LayerSnapshot taken at the
+// first step at or after that simulated time (at the end if it ends before).
 RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing = nullptr,
-                    const ProgressCallback& progress = nullptr, double progress_period_s = 60.0);
+                    const ProgressCallback& progress = nullptr, double progress_period_s = 60.0,
+                    std::optional<double> layers_at_s = std::nullopt);
 
 // result.json: the outcome with the config, map and seed that produced it.
 nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,

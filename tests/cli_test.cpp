@@ -412,6 +412,21 @@ TEST_CASE("cli: a tiny run explores two rooms and writes result.json and traject
   CHECK(dir.Entries(dir.File("out")) == std::vector<std::string>{"result.json", "trajectories.png"});
 }
 
+TEST_CASE("cli: --layers-at also writes layers.png; out of range it is a one-line error") {
+  TempDir dir;
+  WriteMap(dir, "two_rooms", kTwoRooms);
+  const std::string config = dir.Write(
+      "config.json", R"({"map": "two_rooms.yaml", "robots": 1, "method": "fbr", "time_limit_s": 600})");
+  const CliResult run = RunCli({"run", "--config", config, "--out", dir.File("out"), "--quiet", "--layers-at", "20"});
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(dir.Entries(dir.File("out")) == std::vector<std::string>{"layers.png", "result.json", "trajectories.png"});
+  CHECK(ReadFile(dir.File("out/layers.png")).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
+  CheckInputError(RunCli({"run", "--config", config, "--out", dir.File("bad"), "--layers-at", "601"}),
+                  {"--layers-at", "601"});
+  CHECK_FALSE(fs::exists(dir.File("bad")));
+}
+
 TEST_CASE("cli: the same seed gives the same result.json, another seed another start pose") {
   TempDir dir;
   json first = RunTwoRooms(dir, "first", 11);

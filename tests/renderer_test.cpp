@@ -256,6 +256,50 @@ TEST_CASE("trajectory report: paths, start circles, the join cross, legend and s
         200);
 }
 
+TEST_CASE("trajectory report: layers tint what the explorer knew, its trace more, and dot its frontiers") {
+  const GroundTruthMap map = testing::ClosedRoom();
+  RunOutcome outcome = OutcomeAt(TwoRobotsJoiningAtHalfTime(), 40.0);
+  LayerSnapshot layers;
+  layers.time_s = 40.0;
+  layers.cell_m = 0.05;
+  layers.trace_radius_m = 0.5;
+  ClusterLayer layer;
+  layer.leader = 0;
+  // Robot 0 knows the left half of the room (x < 3); its trace is one pose at
+  // (1, 1); a real frontier runs up x = 3, a virtual one along y = 5.
+  for (double x = 0.525; x < 3.0; x += 0.05) {
+    for (double y = 0.525; y < 5.5; y += 0.05) layer.known_free_cells.push_back({x, y});
+  }
+  layer.trace_poses.push_back({1.0, 1.0});
+  for (double y = 0.6; y < 1.6; y += 0.05) layer.frontier_cells.push_back({3.0, y});
+  for (double x = 0.6; x < 1.6; x += 0.05) layer.virtual_frontier_cells.push_back({x, 5.0});
+  layers.clusters.push_back(layer);
+  outcome.layers = layers;
+  TrajectoryReportOptions options;
+  options.backend = RenderBackend::kOsMesa;
+  options.width_px = 1200;
+  const ReportImage report = RenderReport(map, {outcome}, {"FBR layers"}, options);
+  const View& view = report.panels[0];
+  const cv::Mat& image = report.image;
+  const cv::Vec3b known = PixelAt(image, view.PixelOf({2.0, 0.8}));
+  const cv::Vec3b traced = PixelAt(image, view.PixelOf({1.2, 1.0}));
+  const cv::Vec3b unknown = PixelAt(image, view.PixelOf({4.5, 1.0}));
+  CHECK(Near(unknown, kWhite, 4));  // Right half: nobody knew it; plain map.
+  CHECK_FALSE(Near(known, kWhite, 10));
+  const Colour leader = PaletteColour(0);
+  // Tinted toward the leader's colour, the trace more than the rest.
+  const auto distance = [&](const cv::Vec3b& pixel) {
+    return std::abs(pixel[0] - leader.b) + std::abs(pixel[1] - leader.g) + std::abs(pixel[2] - leader.r);
+  };
+  CHECK(distance(traced) < distance(known));
+  CHECK(distance(known) < distance(unknown));
+  CHECK(NearAt(image, view.PixelOf({3.0, 1.0}), leader));
+  CHECK(NearAt(image, view.PixelOf({1.0, 5.0}), {110, 30, 150}));
+  // Without layers, the same place is plain free space.
+  const ReportImage plain = RenderReport(map, {OutcomeAt(TwoRobotsJoiningAtHalfTime(), 40.0)}, {"FBR"}, options);
+  CHECK(NearAt(plain.image, plain.panels[0].PixelOf({2.0, 0.8}), kWhite));
+}
+
 TEST_CASE("trajectory report: written as PNG; comparison panels side by side") {
   const TempDir directory;
   const GroundTruthMap map = testing::TwoClosedRooms();

@@ -8,6 +8,8 @@
 #include <optional>
 #include <utility>
 
+#include <opencv2/imgproc.hpp>
+
 #include "common/input_error.h"
 
 namespace rendezvous {
@@ -88,7 +90,7 @@ std::string LengthText(double metres) {
 
 // One legend entry: a symbol and its text.
 struct LegendEntry {
-  enum class Symbol { kLine, kStart, kJoin } symbol;
+  enum class Symbol { kLine, kStart, kJoin, kDot, kPatch } symbol;
   Colour colour;
   std::string text;
 };
@@ -113,6 +115,7 @@ struct Metrics {
   const double symbol_line_width = Scaled(3.0, 2.0);
   const double cross_half_size = Scaled(10.0, 5.0);
   const double scale_bar_width = Scaled(4.0, 2.0);
+  const double frontier_dot_radius = Scaled(2.0, 1.5);
 };
 
 void DrawLegendSymbol(Canvas& canvas, const LegendEntry& entry, const Point2& left,
@@ -129,7 +132,73 @@ void DrawLegendSymbol(Canvas& canvas, const LegendEntry& entry, const Point2& le
     case LegendEntry::Symbol::kJoin:
       canvas.DrawCross(middle, metrics.cross_half_size, metrics.symbol_line_width, entry.colour);
       break;
+    case LegendEntry::Symbol::kDot:
+      canvas.FillCircle(middle, metrics.frontier_dot_radius * 1.6, entry.colour);
+      break;
+    case LegendEntry::Symbol::kPatch: {
+      const double half = 0.35 * metrics.legend_symbol_width;
+      canvas.FillRect({middle - Point2(half, half), middle + Point2(half, half)}, entry.colour);
+      break;
+    }
   }
+}
+
+constexpr Colour kVirtualFrontier{110, 30, 150};  // Dark purple: no robot has it.
+constexpr double kKnownTint = 0.22, kTraceTint = 0.45;
+
+std::uint8_t Blend(std::uint8_t base, std::uint8_t over, double amount) {
+  return static_cast<std::uint8_t>(std::lround(base + amount * (over - base)));
+}
+
+// The map image with each exploring robot's knowledge at the snapshot tinted
+// in its colour: known free cells lightly, cells its trace covers more.
+cv::Mat LayeredMapImage(const GroundTruthMap& map, const cv::Mat& grey, const LayerSnapshot& layers) {
+  const GridLimits& limits = map.limits();
+  cv::Mat image;
+  cv::cvtColor(grey, image, cv::COLOR_GRAY2BGR);
+  const auto pixel_of = [&](const Point2& point, int* column, int* row) {
+    const int x = static_cast<int>(std::floor((point.x() - limits.origin.x()) / limits.resolution));
+    const int y = static_cast<int>(std::floor((point.y() - limits.origin.y()) / limits.resolution));
+    if (x < 0 || y < 0 || x >= limits.width || y >= limits.height) return false;
+    *column = x;
+    *row = limits.height - 1 - y;
+    return true;
+  };
+  const auto tint = [&](int column, int row, const Colour& colour, double amount) {
+    cv::Vec3b& pixel = image.at<cv::Vec3b>(row, column);
+    pixel = {Blend(pixel[0], colour.b, amount), Blend(pixel[1], colour.g, amount), Blend(pixel[2], colour.r, amount)};
+  };
+  for (const ClusterLayer& layer : layers.clusters) {
+    const Colour colour = PaletteColour(layer.leader);
+    // Robot cells may be finer or coarser than the map's: cover each robot cell's extent.
+    const int reach = std::max(0, static_cast<int>(std::ceil(0.5 * layers.cell_m / limits.resolution)) - 1);
+    cv::Mat known(image.size(), CV_8UC1, cv::Scalar(0));
+    for (const Point2& cell : layer.known_free_cells) {
+      int column = 0, row = 0;
+      if (!pixel_of(cell, &column, &row)) continue;
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const int c = column + dx, r = row + dy;
+          if (c >= 0 && r >= 0 && c < known.cols && r < known.rows) known.at<std::uint8_t>(r, c) = 1;
+        }
+      }
+    }
+    // Cells of a rotated robot map sample the world grid with gaps: close them.
+    cv::dilate(known, known, cv::Mat::ones(3, 3, CV_8UC1));
+    cv::Mat traced(image.size(), CV_8UC1, cv::Scalar(0));
+    const int radius = static_cast<int>(std::lround(layers.trace_radius_m / limits.resolution));
+    for (const Point2& pose : layer.trace_poses) {
+      int column = 0, row = 0;
+      if (pixel_of(pose, &column, &row)) cv::circle(traced, {column, row}, radius, cv::Scalar(1), cv::FILLED);
+    }
+    for (int row = 0; row < image.rows; ++row) {
+      for (int column = 0; column < image.cols; ++column) {
+        if (known.at<std::uint8_t>(row, column) == 0) continue;
+        tint(column, row, colour, traced.at<std::uint8_t>(row, column) ? kTraceTint : kKnownTint);
+      }
+    }
+  }
+  return image;
 }
 
 }  // namespace
@@ -206,6 +275,18 @@ ReportImage RenderReport(const GroundTruthMap& map, const std::vector<RunOutcome
   }
   entries.push_back({LegendEntry::Symbol::kStart, kInk, "start"});
   if (robot_count > 1) entries.push_back({LegendEntry::Symbol::kJoin, kInk, "joins a cluster"});
+  const bool any_layers = std::any_of(outcomes.begin(), outcomes.end(),
+                                      [](const RunOutcome& outcome) { return outcome.layers.has_value(); });
+  if (any_layers) {
+    const Colour first = PaletteColour(0), white{255, 255, 255};
+    const auto tinted = [&](double amount) {
+      return Colour{Blend(white.r, first.r, amount), Blend(white.g, first.g, amount), Blend(white.b, first.b, amount)};
+    };
+    entries.push_back({LegendEntry::Symbol::kPatch, tinted(kKnownTint), "known to the explorer"});
+    entries.push_back({LegendEntry::Symbol::kPatch, tinted(kTraceTint), "its trace"});
+    entries.push_back({LegendEntry::Symbol::kDot, first, "real frontier"});
+    entries.push_back({LegendEntry::Symbol::kDot, kVirtualFrontier, "virtual frontier"});
+  }
 
   const double bar_metres = RoundLength(0.2 * world_size.x());
   const std::string bar_text = LengthText(bar_metres);
@@ -240,8 +321,18 @@ ReportImage RenderReport(const GroundTruthMap& map, const std::vector<RunOutcome
     const View view(world, cv::Rect2d(left, panel_top, panel_width, panel_height));
     report.panels.push_back(view);
     canvas.SetView(view);
-    canvas.DrawImage(map_image, world);
     const RunOutcome& outcome = outcomes[panel];
+    canvas.DrawImage(outcome.layers ? LayeredMapImage(map, map_image, *outcome.layers) : map_image, world);
+    if (outcome.layers) {
+      for (const ClusterLayer& layer : outcome.layers->clusters) {
+        for (const Point2& cell : layer.frontier_cells) {
+          canvas.FillCircle(cell, metrics.frontier_dot_radius, PaletteColour(layer.leader));
+        }
+        for (const Point2& cell : layer.virtual_frontier_cells) {
+          canvas.FillCircle(cell, metrics.frontier_dot_radius, kVirtualFrontier);
+        }
+      }
+    }
     const std::vector<ReportedPath> paths = ReportedPaths(outcome);
     for (size_t robot = 0; robot < paths.size(); ++robot) {
       for (const std::vector<Point2>& piece : paths[robot].pieces) {
