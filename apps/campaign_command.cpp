@@ -108,6 +108,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     LinePlot plot;
     plot.title = cell.cell->environment + ", " + std::to_string(cell.cell->robots) + " robots";
     plot.x_label = "largest cluster size i";
+    plot.whole_x = true;
     plot.y_label = "t_i (s)";
     for (size_t m = 0; m < plan.methods.size(); ++m) {
       PlotSeries series{UpperCase(plan.methods[m]), {}};
@@ -125,6 +126,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     LinePlot plot;
     plot.title = environment + ": time to rendezvous";
     plot.x_label = "robots m";
+    plot.whole_x = true;
     plot.y_label = "t (s)";
     for (size_t m = 0; m < plan.methods.size(); ++m) {
       PlotSeries series{UpperCase(plan.methods[m]), {}};

@@ -381,6 +381,19 @@ TEST_CASE("nice ticks: round steps of 1, 2 or 5 inside the range") {
   CHECK(NiceTicks(0.0, 1.0, 0) == std::vector<double>{0, 1});
 }
 
+TEST_CASE("line plot: an axis of counts gets whole-number ticks only") {
+  LinePlot plot;
+  plot.series = {{"FBR", {{1.0, 10.0, 1.0}, {2.0, 20.0, 2.0}, {3.0, 30.0, 3.0}}}};
+  LinePlotOptions options;
+  options.backend = RenderBackend::kOsMesa;
+  const PlotImage fractional = RenderLinePlot(plot, options);
+  CHECK(std::any_of(fractional.x_ticks.begin(), fractional.x_ticks.end(),
+                    [](double tick) { return tick != std::round(tick); }));
+  plot.whole_x = true;
+  const PlotImage whole = RenderLinePlot(plot, options);
+  CHECK(whole.x_ticks == std::vector<double>{1.0, 2.0, 3.0});
+}
+
 // Finds the plot frame: the longest run of dark grey pixels along a row (the
 // x axis) starting at the longest such run along a column (the y axis).
 struct Frame {

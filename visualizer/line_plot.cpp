@@ -35,7 +35,8 @@ std::vector<double> MultiplesIn(double lo, double hi, double step) {
 
 // An axis: the data range widened to multiples of a round step.
 struct Axis {
-  Axis(double data_lo, double data_hi, int target_count) {
+  // `whole` keeps the step at 1 or more (counts: no tick at 2.5 robots).
+  Axis(double data_lo, double data_hi, int target_count, bool whole = false) {
     if (!(data_lo <= data_hi)) {  // No data.
       data_lo = 0.0;
       data_hi = 1.0;
@@ -46,6 +47,7 @@ struct Axis {
       data_hi += pad;
     }
     step = NiceStep(data_hi - data_lo, target_count);
+    if (whole) step = std::max(step, 1.0);
     lo = std::floor(data_lo / step + 1e-9) * step;  // Slack as in MultiplesIn.
     hi = std::ceil(data_hi / step - 1e-9) * step;
     ticks = MultiplesIn(lo, hi, step);
@@ -143,8 +145,8 @@ PlotImage RenderLinePlot(const LinePlot& plot, const LinePlotOptions& options) {
     throw InputError("plot size " + std::to_string(options.width_px) + "x" +
                      std::to_string(options.height_px) + " px leaves no room for the axes");
   }
-  const Axis x_axis(x_lo, x_hi,
-                    std::max(2, static_cast<int>((right - left) / scaled(110.0, 60.0))));
+  const Axis x_axis(x_lo, x_hi, std::max(2, static_cast<int>((right - left) / scaled(110.0, 60.0))),
+                    plot.whole_x);
   const View axes(WorldRect{{x_axis.lo, y_axis.lo}, {x_axis.hi, y_axis.hi}},
                   cv::Rect2d(left, top, right - left, bottom - top));
 
@@ -206,7 +208,7 @@ PlotImage RenderLinePlot(const LinePlot& plot, const LinePlotOptions& options) {
     canvas.DrawText(start + Point2(legend_symbol_width + gap, 0.0), SeriesLabel(plot, index),
                     label_height, kInk);
   }
-  return {canvas.Finish(), axes};
+  return {canvas.Finish(), axes, x_axis.ticks, y_axis.ticks};
 }
 
 void WriteLinePlot(const LinePlot& plot, const LinePlotOptions& options,

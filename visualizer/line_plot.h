@@ -30,6 +30,7 @@ struct LinePlot {
   std::string x_label;
   std::string y_label;
   std::vector<PlotSeries> series;
+  bool whole_x = false;  // x counts things (robots): ticks only at whole numbers.
 };
 
 struct LinePlotOptions {
@@ -47,6 +48,7 @@ std::vector<double> NiceTicks(double lo, double hi, int target_count);
 struct PlotImage {
   cv::Mat image;  // 8-bit BGR.
   View axes;      // Data (x, y) to image pixels.
+  std::vector<double> x_ticks, y_ticks;
 };
 
 // Throws InputError for a size out of range or an unavailable backend.
