@@ -139,6 +139,28 @@ TEST_CASE("team: robots that link merge maps, elect the lowest id, and the other
   CHECK(command.linear_mps + std::abs(command.angular_rps) > 0.0);
 }
 
+TEST_CASE("team: a follower left behind (stuck) becomes its own cluster, leads itself and explores") {
+  MetPair pair;
+  pair.team.UpdateLinks(0.0, pair.world, pair.members);
+  double time_s = 0.0;
+  for (; time_s < 5.0; time_s += 0.1) pair.team.TickElections(time_s);
+  REQUIRE(pair.team.FollowedLeader(1) == std::optional<int>(0));
+  // The follower does not move (stuck) while the leader drives on round the
+  // block, out of sight: the link breaks at the next link update.
+  pair.members[0].world_pose = {18.5, 7.0, 0.0};
+  pair.team.UpdateLinks(time_s, pair.world, pair.members);
+  CHECK(pair.team.clusters() == std::vector<std::vector<int>>{{0}, {1}});
+  CHECK_FALSE(pair.team.FollowedLeader(1));  // At once: its leader is not in its cluster.
+  // Once the leader times out, the follower elects itself.
+  for (const double end = time_s + 5.0; time_s < end; time_s += 0.1) pair.team.TickElections(time_s);
+  CHECK(pair.team.leader_of(1) == 1);
+  CHECK(pair.team.leader_of(0) == 0);
+  // It explores on its own map again: its explorer selects goals itself.
+  const int goals_before = pair.second.stats().goals_selected;
+  for (int step = 0; step < 30; ++step, time_s += 0.1) pair.team.Command(1, time_s, pair.members);
+  CHECK(pair.second.stats().goals_selected > goals_before);
+}
+
 TEST_CASE("team: robots out of range or sight stay apart, and a split is recorded") {
   MetPair pair;
   pair.team.UpdateLinks(0.0, pair.world, pair.members);
