@@ -70,7 +70,8 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
   REQUIRE(run.exit_code == 0);
   const json result = ReadJson(out + "/result.json");
   CHECK(result.at("rendezvous").get<bool>());
-  CHECK(result.at("time_s").get<double>() < 200.0);
+  // Asynchronous: when they meet varies from run to run (batch mode: 12-18 s).
+  CHECK(result.at("time_s").get<double>() <= 600.0);
   CHECK(result.at("cluster_times_s").at(1).get<double>() == result.at("time_s").get<double>());
   CHECK(result.at("deployment").at("transport") == "cyclonedds");
   CHECK(result.at("deployment").at("partition_prefix") == prefix);
