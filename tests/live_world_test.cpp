@@ -17,26 +17,7 @@
 namespace rendezvous {
 namespace {
 
-// Four rooms around a corridor, 20 x 16 m (1 m per character).
-GroundTruthMap Building() {
-  return testing::WorldFromText({"####################",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "#..................#",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "####.######.########",
-                                 "#..................#",
-                                 "#..................#",
-                                 "#######.######.#####",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "#..................#",
-                                 "#.......#..........#",
-                                 "####################"},
-                                1.0, 0.1);
-}
+GroundTruthMap Building() { return testing::FourRoomBuilding(); }
 
 // `robots` robots in ClosedRoom() at explicit starts, without actuation noise.
 RunConfig RoomConfig(const nlohmann::json& starts, const nlohmann::json& extra = nlohmann::json::object()) {

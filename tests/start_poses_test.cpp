@@ -20,26 +20,7 @@ namespace {
 
 constexpr double kRobotRadius = 0.105;
 
-// Four rooms around a corridor, 20 x 16 m (1 m per character).
-GroundTruthMap Building() {
-  return testing::WorldFromText({"####################",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "#..................#",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "####.######.########",
-                                 "#..................#",
-                                 "#..................#",
-                                 "#######.######.#####",
-                                 "#.......#..........#",
-                                 "#.......#..........#",
-                                 "#..................#",
-                                 "#.......#..........#",
-                                 "####################"},
-                                1.0, 0.1);
-}
+GroundTruthMap Building() { return testing::FourRoomBuilding(); }
 
 // A 7 x 3 m room and, sealed off beside it, a 3 x 3 m pocket (x in [9, 12]).
 GroundTruthMap RoomWithPocket() {

@@ -95,6 +95,29 @@ struct CellExtent {
   }
 };
 
+// Frontiers from the wire, cells bounded in number (and, with `extent`, in span).
+std::vector<std::pair<Frontier, bool>> FrontiersFromWire(const dds_sequence_rendezvous_msg_Frontier& sequence,
+                                                         const char* field, CellExtent* extent) {
+  CheckLength(sequence, kMaxMapCells, field);
+  std::vector<std::pair<Frontier, bool>> frontiers;
+  std::uint64_t total_cells = 0;
+  for (std::uint32_t index = 0; index < sequence._length; ++index) {
+    const rendezvous_msg_Frontier& in = sequence._buffer[index];
+    CheckLength(in.cells, kMaxMapCells, field);
+    total_cells += in.cells._length;
+    if (total_cells > kMaxMapCells) throw WireError(std::string(field) + " hold more than " + Text(kMaxMapCells) + " cells");
+    Frontier frontier;
+    frontier.length_m = Finite(in.length_m, "frontier length_m");
+    frontier.centroid = {Finite(in.centroid_x, "frontier centroid_x"), Finite(in.centroid_y, "frontier centroid_y")};
+    for (std::uint32_t cell = 0; cell < in.cells._length; ++cell) {
+      frontier.cells.push_back({in.cells._buffer[cell].x, in.cells._buffer[cell].y});
+      if (extent) extent->Add(Point2(frontier.cells.back().x, frontier.cells.back().y), field);
+    }
+    frontiers.emplace_back(std::move(frontier), in.is_virtual);
+  }
+  return frontiers;
+}
+
 rendezvous_msg_Header Header(double time_s, std::string& frame_id) {
   rendezvous_msg_Header header{};
   header.stamp = ToTime(time_s);
@@ -351,19 +374,7 @@ ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const 
       extent.Add(poses.back().position / mapping.resolution_m, "trace poses");
     }
     std::vector<Frontier> frontiers;
-    std::uint64_t total_cells = 0;
-    for (std::uint32_t index = 0; index < trace.virtual_frontiers._length; ++index) {
-      const rendezvous_msg_Frontier& in = trace.virtual_frontiers._buffer[index];
-      CheckLength(in.cells, kMaxMapCells, "virtual frontier cells");
-      total_cells += in.cells._length;
-      if (total_cells > kMaxMapCells) throw WireError("virtual frontiers hold more than " + Text(kMaxMapCells) + " cells");
-      Frontier frontier;
-      frontier.length_m = Finite(in.length_m, "frontier length_m");
-      frontier.centroid = {Finite(in.centroid_x, "frontier centroid_x"), Finite(in.centroid_y, "frontier centroid_y")};
-      for (std::uint32_t cell = 0; cell < in.cells._length; ++cell) {
-        frontier.cells.push_back({in.cells._buffer[cell].x, in.cells._buffer[cell].y});
-        extent.Add(Point2(frontier.cells.back().x, frontier.cells.back().y), "virtual frontier cells");
-      }
+    for (auto& [frontier, is_virtual] : FrontiersFromWire(trace.virtual_frontiers, "virtual frontier cells", &extent)) {
       frontiers.push_back(std::move(frontier));
     }
     received.trace.emplace(ExplorationTrace::FromParts(mapping.resolution_m, trace_options, poses, std::move(frontiers)));
@@ -509,20 +520,8 @@ FrontierSet FromWire(const rendezvous_msg_FrontierArray& sample) {
   FrontierSet frontiers;
   frontiers.robot_id = RobotId(sample.robot_id, "robot_id");
   frontiers.time_s = StampOf(sample.header);
-  CheckLength(sample.frontiers, kMaxMapCells, "frontiers");
-  std::uint64_t total_cells = 0;
-  for (std::uint32_t index = 0; index < sample.frontiers._length; ++index) {
-    const rendezvous_msg_Frontier& in = sample.frontiers._buffer[index];
-    CheckLength(in.cells, kMaxMapCells, "frontier cells");
-    total_cells += in.cells._length;
-    if (total_cells > kMaxMapCells) throw WireError("frontiers hold more than " + Text(kMaxMapCells) + " cells");
-    Frontier frontier;
-    frontier.length_m = Finite(in.length_m, "frontier length_m");
-    frontier.centroid = {Finite(in.centroid_x, "frontier centroid_x"), Finite(in.centroid_y, "frontier centroid_y")};
-    for (std::uint32_t cell = 0; cell < in.cells._length; ++cell) {
-      frontier.cells.push_back({in.cells._buffer[cell].x, in.cells._buffer[cell].y});
-    }
-    (in.is_virtual ? frontiers.virtual_frontiers : frontiers.real).push_back(std::move(frontier));
+  for (auto& [frontier, is_virtual] : FrontiersFromWire(sample.frontiers, "frontiers", nullptr)) {
+    (is_virtual ? frontiers.virtual_frontiers : frontiers.real).push_back(std::move(frontier));
   }
   return frontiers;
 }
