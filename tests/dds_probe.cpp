@@ -5,7 +5,9 @@
 //     Reads the link state and every robot's election messages. A robot that
 //     names a leader, candidate or vote for a robot it has never shared a
 //     cluster with has heard it through the radio model's walls: printed as
-//     a violation. Prints one JSON line: samples, link states, violations.
+//     a violation. So is a link state whose epoch does not follow the last
+//     one heard (two simulators in one partition). Prints one JSON line:
+//     samples, link states, violations.
 //     Exits 1 on a violation or when it saw no election traffic at all.
 //
 //   dds_probe rogue --domain D --prefix P --robot R --seconds S
@@ -69,11 +71,18 @@ int Listen(const Arguments& arguments) {
   std::vector<std::vector<bool>> together(robots, std::vector<bool>(robots, false));
   for (int robot = 0; robot < robots; ++robot) together[robot][robot] = true;
   long samples = 0, states = 0, violations = 0;
+  std::uint32_t last_epoch = 0;
   const Clock::time_point end = Clock::now() + std::chrono::milliseconds(static_cast<long>(arguments.seconds * 1000));
   while (Clock::now() < end) {
     links.TakeEach([&](const rendezvous_msg_LinkState& sample) {
       const LinkState state = wire::FromWire(sample);
       ++states;
+      if (state.epoch <= last_epoch) {
+        ++violations;
+        std::fprintf(stderr, "dds_probe: link state epoch %u after %u: another simulator in this partition\n",
+                     state.epoch, last_epoch);
+      }
+      last_epoch = state.epoch;
       for (int a = 0; a < robots && a < static_cast<int>(state.cluster_of.size()); ++a) {
         for (int b = 0; b < robots && b < static_cast<int>(state.cluster_of.size()); ++b) {
           if (state.cluster_of[a] == state.cluster_of[b]) together[a][b] = true;

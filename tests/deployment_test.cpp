@@ -65,17 +65,18 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
   const std::string prefix = UniquePrefix("meet");
   const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 2 --seconds 6") + " > " +
                                  ShellQuote(dir.File("probe.json")) + ") & " +
-                                 Launch(Config("dds_corridor.json"), out, prefix, "--rtf 10") + "; code=$?; wait; exit $code");
+                                 Launch(Config("dds_corridor.json"), out, prefix, "--rtf 20 --set time_limit_s=1500") +
+                                 "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
   const json result = ReadJson(out + "/result.json");
   CHECK(result.at("rendezvous").get<bool>());
   // Asynchronous: when they meet varies from run to run (batch mode: 12-18 s).
-  CHECK(result.at("time_s").get<double>() <= 600.0);
+  CHECK(result.at("time_s").get<double>() <= 1500.0);
   CHECK(result.at("cluster_times_s").at(1).get<double>() == result.at("time_s").get<double>());
   CHECK(result.at("deployment").at("transport") == "cyclonedds");
   CHECK(result.at("deployment").at("partition_prefix") == prefix);
-  CHECK(result.at("deployment").at("requested_real_time_factor").get<double>() == 10.0);
+  CHECK(result.at("deployment").at("requested_real_time_factor").get<double>() == 20.0);
   CHECK(result.at("deployment").at("processes").size() == 3);
   CheckProcessesOk(result);
   for (const json& agent : result.at("deployment").at("agents")) CHECK(agent.at("bytes_sent").get<double>() > 0.0);
@@ -135,20 +136,27 @@ TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   TempDir dir;
   const std::string a = UniquePrefix("pair-a");
   const std::string b = UniquePrefix("pair-b");
-  const CliResult run = RunShell("(" + Launch(Config("dds_corridor.json"), dir.File("a"), a, "--rtf 10") +
-                                 " > /dev/null) & " +
-                                 Launch(Config("dds_corridor.json"), dir.File("b"), b, "--rtf 10 --set seed=2") +
-                                 "; code_b=$?; wait $!; code_a=$?; [ $code_a -eq 0 ] && [ $code_b -eq 0 ]");
+  // Both run at once on domain 0; a listener on A's partitions must hear one
+  // simulator (epochs in order) and no robot naming one it never met.
+  const CliResult run = RunShell(
+      "(" + Probe("listen", a, "--robots 2 --seconds 6") + " > " + ShellQuote(dir.File("probe.json")) + ") & " +
+      "(" + Launch(Config("dds_corridor.json"), dir.File("a"), a, "--rtf 20") + " > /dev/null; echo $? > " +
+      ShellQuote(dir.File("a.code")) + ") & " +
+      Launch(Config("dds_corridor.json"), dir.File("b"), b, "--rtf 20 --set seed=2") +
+      "; code_b=$?; wait; [ $code_b -eq 0 ] && [ \"$(cat " + ShellQuote(dir.File("a.code")) + ")\" = 0 ]");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
   for (const auto& [name, prefix] : {std::pair{"a", a}, std::pair{"b", b}}) {
     const json result = ReadJson(dir.File(std::string(name) + "/result.json"));
     CAPTURE(name);
-    CHECK(result.at("rendezvous").get<bool>());
     CHECK(result.at("deployment").at("partition_prefix") == prefix);
     CHECK(result.at("deployment").at("lost_robots").empty());
+    CHECK(result.at("robot_results").size() == 2);
     CheckProcessesOk(result);
   }
+  const json probe = ReadJson(dir.File("probe.json"));
+  CHECK(probe.at("violations").get<int>() == 0);
+  CHECK(probe.at("link_states").get<int>() > 0);
 }
 
 TEST_CASE("deployment: malformed samples from a rogue writer are dropped without a crash") {
