@@ -142,27 +142,49 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
     }
   }
   const CellIndex first = CellOf(low), last = CellOf(high);
-  const CellBox target{first, last.x - first.x + 1, last.y - first.y + 1};
-  EnsureContains(target);
+  const CellBox bound{first, last.x - first.x + 1, last.y - first.y + 1};
 
   // One step along this map's x axis moves the sample point by a constant
   // vector in other's frame.
   const Pose2 this_to_other = other_in_this.inverse();
   const Point2 step =
       options_.resolution_m * Point2(std::cos(this_to_other.theta), std::sin(this_to_other.theta));
-  std::vector<CellClassChange> changes;
-  for (int y = target.min.y; y < target.min.y + target.height; ++y) {
-    const Point2 row_start = this_to_other * CenterOf({target.min.x, y});
-    for (int i = 0; i < target.width; ++i) {
-      const Point2 sample = row_start + i * step;
-      const int source_x = static_cast<int>(std::floor(sample.x() / source_resolution));
-      const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
-      if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) continue;
-      const int source_flat = source.Flat({source_x, source_y});
-      if (other.classes_[source_flat] == CellClass::kUnknown) continue;
-      Update({target.min.x + i, y}, other.log_odds_[source_flat], &changes);
+  // Calls visit(cell of this map, source flat index) for every cell of `box`
+  // whose sample falls on a known cell of other.
+  const auto for_each_known_sample = [&](const CellBox& box, const auto& visit) {
+    for (int y = box.min.y; y < box.min.y + box.height; ++y) {
+      const Point2 row_start = this_to_other * CenterOf({box.min.x, y});
+      for (int i = 0; i < box.width; ++i) {
+        const Point2 sample = row_start + i * step;
+        const int source_x = static_cast<int>(std::floor(sample.x() / source_resolution));
+        const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
+        if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) continue;
+        const int source_flat = source.Flat({source_x, source_y});
+        if (other.classes_[source_flat] == CellClass::kUnknown) continue;
+        visit(CellIndex{box.min.x + i, y}, source_flat);
+      }
     }
-  }
+  };
+  // The rotated corners bound a box up to twice the known region's area, and
+  // growing storage to it at every merge (each growth adds a quarter) would
+  // compound over repeated merges: grow only to the cells that get evidence,
+  // plus a cell for the planner's look at unknown neighbours.
+  int low_x = std::numeric_limits<int>::max(), low_y = low_x;
+  int high_x = std::numeric_limits<int>::min(), high_y = high_x;
+  for_each_known_sample(bound, [&](const CellIndex& cell, int) {
+    low_x = std::min(low_x, cell.x);
+    high_x = std::max(high_x, cell.x);
+    low_y = std::min(low_y, cell.y);
+    high_y = std::max(high_y, cell.y);
+  });
+  if (high_x < low_x) return {};
+  EnsureContains({{low_x - 1, low_y - 1}, high_x - low_x + 3, high_y - low_y + 3});
+
+  // The same samples again (same arithmetic, so the same cells), now written.
+  std::vector<CellClassChange> changes;
+  for_each_known_sample(bound, [&](const CellIndex& cell, int source_flat) {
+    Update(cell, other.log_odds_[source_flat], &changes);
+  });
   return changes;
 }
 
