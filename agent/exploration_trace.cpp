@@ -106,17 +106,27 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   // a cell next to one held (within 2 cells) is that cell.
   std::vector<CellIndex> cells;
   for (const Frontier& frontier : virtual_frontiers_) cells.insert(cells.end(), frontier.cells.begin(), frontier.cells.end());
-  std::vector<std::int64_t> held_cells;
-  held_cells.reserve(cells.size());
-  for (const CellIndex& cell : cells) held_cells.push_back(Key(cell));
-  std::sort(held_cells.begin(), held_cells.end());
-  const auto near_held = [&held_cells](const CellIndex& cell) {
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dx = -2; dx <= 2; ++dx) {
-        if (std::binary_search(held_cells.begin(), held_cells.end(), Key({cell.x + dx, cell.y + dy}))) return true;
-      }
+  // Cells within 2 of a held one, as a grid over the held cells' box: one
+  // look-up per teammate cell.
+  CellBox near_box;
+  if (!cells.empty()) {
+    int min_x = cells.front().x, max_x = min_x, min_y = cells.front().y, max_y = min_y;
+    for (const CellIndex& cell : cells) {
+      min_x = std::min(min_x, cell.x);
+      max_x = std::max(max_x, cell.x);
+      min_y = std::min(min_y, cell.y);
+      max_y = std::max(max_y, cell.y);
     }
-    return false;
+    near_box = {{min_x - 2, min_y - 2}, max_x - min_x + 5, max_y - min_y + 5};
+  }
+  std::vector<std::uint8_t> near(static_cast<size_t>(near_box.CellCount()), 0);
+  for (const CellIndex& cell : cells) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) near[near_box.Flat({cell.x + dx, cell.y + dy})] = 1;
+    }
+  }
+  const auto near_held = [&near, &near_box](const CellIndex& cell) {
+    return near_box.Contains(cell) && near[near_box.Flat(cell)] != 0;
   };
   for (const Frontier& frontier : other.virtual_frontiers_) {
     for (const CellIndex& cell : frontier.cells) {
