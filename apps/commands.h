@@ -74,6 +74,7 @@ struct SimOptions {
   double real_time_factor = 10.0;
   double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
   double startup_timeout_s = 60.0; // Wall seconds to wait for every agent.
+  int ready_fd = -1;  // >= 0: write one byte to this descriptor when the run starts.
   bool quiet = false;
 };
 // The simulator process: steps the world at the real-time factor, publishes
@@ -97,7 +98,7 @@ struct LaunchOptions {
   int domain = 0;
   std::string prefix;  // Empty: unique per launch.
   // Fault injection: "ID@S" kills agent ID with SIGKILL S wall seconds after
-  // the run starts.
+  // the run starts (every agent reported and the simulator's clock runs).
   std::vector<std::string> kills;
   std::string render_backend = "auto";
   bool quiet = false;

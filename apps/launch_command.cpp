@@ -11,7 +11,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -57,12 +61,18 @@ std::string SelfExecutable() {
   return path.string();
 }
 
-pid_t Spawn(const std::vector<std::string>& arguments) {
+// Starts `arguments`; with `pass_fd` >= 0, the child gets that descriptor as
+// its fd 3 (every other descriptor of ours is close-on-exec or inherited as is).
+pid_t Spawn(const std::vector<std::string>& arguments, int pass_fd = -1) {
   std::vector<char*> argv;
   for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (pass_fd >= 0) posix_spawn_file_actions_adddup2(&actions, pass_fd, 3);
   pid_t pid = -1;
-  const int status = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  const int status = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
   if (status != 0) throw InputError("launch: cannot start " + arguments[0] + ": " + std::strerror(status));
   return pid;
 }
@@ -154,16 +164,27 @@ int LaunchCommand(const LaunchOptions& options) {
     wait_all(5.0);
   };
 
+  // The simulator writes a byte here when the run starts; --kill counts from then.
+  int ready[2] = {-1, -1};
+  if (pipe2(ready, O_CLOEXEC | O_NONBLOCK) != 0) throw InputError(std::string("launch: pipe: ") + std::strerror(errno));
   try {
     std::vector<std::string> sim = {executable, "sim", "--out", options.output_directory, "--rtf",
-                                    std::to_string(options.real_time_factor)};
+                                    std::to_string(options.real_time_factor), "--ready-fd", "3"};
     sim.insert(sim.end(), common.begin(), common.end());
     if (options.quiet) sim.push_back("--quiet");
-    children.push_back({"sim", Spawn(sim), true});
+    Child simulator;
+    simulator.name = "sim";
+    simulator.pid = Spawn(sim, ready[1]);
+    simulator.running = true;
+    children.push_back(simulator);
+    close(ready[1]);
     for (int id = 0; id < config.robots; ++id) {
       std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id)};
       agent.insert(agent.end(), common.begin(), common.end());
-      Child child{"agent " + std::to_string(id), Spawn(agent), true};
+      Child child;
+      child.name = "agent " + std::to_string(id);
+      child.pid = Spawn(agent);
+      child.running = true;
       if (kills.count(id)) child.kill_after_s = kills[id];
       children.push_back(child);
     }
@@ -176,19 +197,23 @@ int LaunchCommand(const LaunchOptions& options) {
                  options.domain, prefix.c_str());
   }
 
-  const Clock::time_point start = Clock::now();
+  std::optional<Clock::time_point> run_start;
   for (;;) {
     reap();
+    char byte = 0;
+    if (!run_start && read(ready[0], &byte, 1) == 1) run_start = Clock::now();
     if (interrupted) {
       std::fprintf(stderr, "launch: interrupted; stopping the deployment\n");
       shut_down();
       if (created && !fs::exists(result_path)) fs::remove_all(options.output_directory, ignored);
       return 130;
     }
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    const double elapsed = run_start ? std::chrono::duration<double>(Clock::now() - *run_start).count() : -1.0;
     for (Child& child : children) {
-      if (child.running && child.kill_after_s && elapsed >= *child.kill_after_s && !child.killed_on_purpose) {
-        std::fprintf(stderr, "launch: --kill: SIGKILL to %s (pid %d) at %.1f s\n", child.name.c_str(), child.pid, elapsed);
+      if (run_start && child.running && child.kill_after_s && elapsed >= *child.kill_after_s &&
+          !child.killed_on_purpose) {
+        std::fprintf(stderr, "launch: --kill: SIGKILL to %s (pid %d) %.1f s into the run\n", child.name.c_str(),
+                     child.pid, elapsed);
         kill(child.pid, SIGKILL);
         child.killed_on_purpose = true;
       }
@@ -196,6 +221,7 @@ int LaunchCommand(const LaunchOptions& options) {
     if (!children.front().running) break;  // The simulator ended the run (or failed).
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  close(ready[0]);
   // Agents leave by themselves once they see the run end.
   wait_all(10.0);
   shut_down();

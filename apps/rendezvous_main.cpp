@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
   sim_command->add_option("--prefix", sim.address.prefix, "Partition prefix of this deployment");
   sim_command->add_option("--rtf", sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
   sim_command->add_option("--agent-timeout", sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
+  sim_command->add_option("--ready-fd", sim.ready_fd, "Write one byte to this file descriptor when the run starts");
   sim_command->add_flag("--quiet", sim.quiet, "No progress output");
 
   AgentOptions agent;
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
   launch_command->add_option("--rtf", launch.real_time_factor, "Real-time factor (default 10)");
   launch_command->add_option("--domain", launch.domain, "DDS domain id (default 0)");
   launch_command->add_option("--prefix", launch.prefix, "Partition prefix (default: unique per launch)");
-  launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds in");
+  launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
   launch_command->add_option("--render-backend", launch.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   launch_command->add_flag("--quiet", launch.quiet, "No progress output");
 

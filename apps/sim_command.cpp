@@ -145,6 +145,11 @@ int SimCommand(const SimOptions& options) {
   }
   if (!options.quiet) std::fprintf(stderr, "sim: %d agents ready, running at %.0fx real time\n", robots, options.real_time_factor);
   publish_run(rendezvous_msg_RUNNING, "");
+  if (options.ready_fd >= 0) {  // Tell the launcher (it times fault injection from here).
+    const char byte = 1;
+    if (write(options.ready_fd, &byte, 1) != 1) std::fprintf(stderr, "sim: could not signal --ready-fd\n");
+    close(options.ready_fd);
+  }
 
   const double step_s = config.simulation.step_s;
   const double wall_per_step = step_s / options.real_time_factor;
