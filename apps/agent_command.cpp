@@ -52,6 +52,22 @@ WriterPtr<Sample> MakeWriter(dds::Participant& participant, const std::string& t
   return std::make_unique<dds::Writer<Sample>>(participant, topic, descriptor, partition, qos);
 }
 
+// Takes every sample of `reader`, decodes it and hands the value to
+// `handle`; a sample that does not decode (WireError, or too large to hold)
+// is dropped with one line from `warn`.
+template <typename Sample, typename Decode, typename Handle, typename Warn>
+void TakeDecoded(dds::Reader<Sample>& reader, const Decode& decode, const Handle& handle, const Warn& warn) {
+  reader.TakeEach([&](const Sample& sample) {
+    try {
+      handle(decode(sample));
+    } catch (const std::exception& error) {
+      warn(reader.topic(), error.what());
+    }
+  });
+}
+
+const auto kFromWire = [](const auto& sample) { return wire::FromWire(sample); };
+
 // Readers on one teammate's partition, alive while it is in the cluster.
 struct PeerReaders {
   ReaderPtr<rendezvous_msg_Election> election;
@@ -176,14 +192,9 @@ int AgentCommand(const AgentOptions& options) {
             std::lock_guard<std::mutex> lock(peers_mutex);
             for (auto& [peer, readers] : peers) {
               const int id = peer;
-              readers.election->TakeEach([&](const rendezvous_msg_Election& sample) {
-                try {
-                  const ElectionMessage message = wire::FromWire(sample);
-                  if (message.sender == id) agent.OnElection(message, clock_s);
-                } catch (const std::exception& error) {
-                  warn(readers.election->topic(), error.what());
-                }
-              });
+              TakeDecoded(*readers.election, kFromWire, [&](const ElectionMessage& message) {
+                if (message.sender == id) agent.OnElection(message, clock_s);
+              }, warn);
             }
           }
           for (const ElectionMessage& message : agent.TickElection(clock_s)) {
@@ -276,53 +287,35 @@ int AgentCommand(const AgentOptions& options) {
       std::lock_guard<std::mutex> lock(peers_mutex);
       for (auto& [peer, readers] : peers) {
         const int id = peer;
-        readers.pose->TakeEach([&](const rendezvous_msg_PoseStamped& sample) {
-          try {
-            const StampedPose pose = wire::FromWire(sample);
-            if (pose.robot_id == id) agent.OnPeerPose(pose);
-          } catch (const std::exception& error) {
-            warn(readers.pose->topic(), error.what());
-          }
-        });
-        readers.scan->TakeEach([&](const rendezvous_msg_LaserScan& sample) {
-          try {
-            const StampedScan scan = wire::FromWire(sample);
-            if (scan.robot_id == id) agent.OnPeerScan(scan);
-          } catch (const std::exception& error) {
-            warn(readers.scan->topic(), error.what());
-          }
-        });
-        readers.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
-          try {
-            const AgentStatus status = wire::FromWire(sample);
-            if (status.robot_id == id) agent.OnPeerStatus(status);
-          } catch (const std::exception& error) {
-            warn(readers.status->topic(), error.what());
-          }
-        });
-        readers.map->TakeEach([&](const rendezvous_msg_OccupancyGrid& sample) {
-          try {
-            wire::ReceivedMap received = wire::MapFromWire(sample, config.exploration.mapping);
-            if (received.robot_id == id) {
-              readers.received_map.reset();
-              readers.received_map.emplace(std::move(received));
-            }
-          } catch (const std::exception& error) {
-            warn(readers.map->topic(), error.what());
-          }
-        });
-        readers.trace->TakeEach([&](const rendezvous_msg_ExplorationTrace& sample) {
-          try {
-            wire::ReceivedTrace received =
-                wire::TraceFromWire(sample, config.exploration.mapping, config.exploration.trace);
-            if (received.robot_id == id) {
-              readers.received_trace.reset();
-              readers.received_trace.emplace(std::move(received));
-            }
-          } catch (const std::exception& error) {
-            warn(readers.trace->topic(), error.what());
-          }
-        });
+        TakeDecoded(*readers.pose, kFromWire, [&](const StampedPose& pose) {
+          if (pose.robot_id == id) agent.OnPeerPose(pose);
+        }, warn);
+        TakeDecoded(*readers.scan, kFromWire, [&](const StampedScan& scan) {
+          if (scan.robot_id == id) agent.OnPeerScan(scan);
+        }, warn);
+        TakeDecoded(*readers.status, kFromWire, [&](const AgentStatus& status) {
+          if (status.robot_id == id) agent.OnPeerStatus(status);
+        }, warn);
+        TakeDecoded(*readers.map,
+                    [&](const rendezvous_msg_OccupancyGrid& sample) {
+                      return wire::MapFromWire(sample, config.exploration.mapping);
+                    },
+                    [&](wire::ReceivedMap received) {
+                      if (received.robot_id != id) return;
+                      readers.received_map.reset();
+                      readers.received_map.emplace(std::move(received));
+                    },
+                    warn);
+        TakeDecoded(*readers.trace,
+                    [&](const rendezvous_msg_ExplorationTrace& sample) {
+                      return wire::TraceFromWire(sample, config.exploration.mapping, config.exploration.trace);
+                    },
+                    [&](wire::ReceivedTrace received) {
+                      if (received.robot_id != id) return;
+                      readers.received_trace.reset();
+                      readers.received_trace.emplace(std::move(received));
+                    },
+                    warn);
         // A snapshot is whole once map and trace of one epoch are here.
         if (readers.received_map && readers.received_trace &&
             readers.received_map->epoch == readers.received_trace->epoch) {

@@ -81,7 +81,7 @@ dds_qos_t* MakePartitionQos(const std::string& partition);
 dds_qos_t* MakeEndpointQos(const QosSettings& qos);
 
 // Writes samples of one topic in one partition. Write may be called from
-// one thread while others read bytes() and samples().
+// one thread while others read bytes().
 template <typename Sample>
 class Writer {
  public:
@@ -100,16 +100,14 @@ class Writer {
   void Write(const Sample& sample, std::size_t payload_bytes) {
     Check(dds_write(writer_.get(), &sample), "write " + topic_);
     bytes_ += payload_bytes;
-    ++samples_;
   }
   std::uint64_t bytes() const { return bytes_; }
-  std::uint64_t samples() const { return samples_; }
   dds_entity_t get() const { return writer_.get(); }
 
  private:
   std::string topic_;
   Entity publisher_, writer_;
-  std::atomic<std::uint64_t> bytes_{0}, samples_{0};  // Read from other threads.
+  std::atomic<std::uint64_t> bytes_{0};  // Read from other threads.
 };
 
 // Reads samples of one topic from one partition.
