@@ -24,7 +24,9 @@ TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* 
   frames_[self_id] = Pose2{};
 }
 
-void TeamAgent::OnScan(const StampedScan& scan) { explorer_->IntegrateScan(scan.pose, scan.scan); }
+std::vector<CellClassChange> TeamAgent::OnScan(const StampedScan& scan) {
+  return explorer_->IntegrateScan(scan.pose, scan.scan);
+}
 
 std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
   if (epoch_ && state.epoch <= *epoch_) return std::nullopt;
@@ -98,13 +100,12 @@ std::optional<Pose2> TeamAgent::FrameOf(int peer) const {
   return it->second;
 }
 
-void TeamAgent::OnPeerSnapshot(MapSnapshot snapshot) {
-  const int peer = snapshot.robot_id;
+void TeamAgent::OnPeerSnapshot(std::shared_ptr<const MapSnapshot> snapshot) {
+  const int peer = snapshot->robot_id;
   if (peer == self_id_ || !std::binary_search(cluster_.begin(), cluster_.end(), peer)) return;
-  const auto it = snapshots_.find(peer);
-  if (it != snapshots_.end() && it->second.epoch > snapshot.epoch) return;
-  if (it != snapshots_.end()) snapshots_.erase(it);  // Maps are not assignable.
-  snapshots_.emplace(peer, std::move(snapshot));
+  std::shared_ptr<const MapSnapshot>& held = snapshots_[peer];
+  if (held && held->epoch > snapshot->epoch) return;
+  held = std::move(snapshot);
   TryMerges();
 }
 
@@ -112,11 +113,11 @@ void TeamAgent::TryMerges() {
   for (auto pending = pending_.begin(); pending != pending_.end();) {
     const auto snapshot = snapshots_.find(pending->peer);
     const std::optional<Pose2> frame = FrameOf(pending->peer);
-    if (snapshot == snapshots_.end() || snapshot->second.epoch < pending->epoch || !frame) {
+    if (snapshot == snapshots_.end() || snapshot->second->epoch < pending->epoch || !frame) {
       ++pending;
       continue;
     }
-    const MapSnapshot& received = snapshot->second;
+    const MapSnapshot& received = *snapshot->second;
     explorer_->MergeTeammate(received.map, received.trace ? &*received.trace : nullptr, *frame);
     ++merges_;
     pending = pending_.erase(pending);

@@ -1,10 +1,11 @@
-// One robot of a team as a deployment runs it, one process per robot: the
-// robot's explorer and leader election plus what it learns over the radio
-// (the simulator's link state, teammates' poses, scans, map snapshots and
-// status). Transport-free: the DDS node (apps/agent_command.cpp) feeds it
-// what arrives and sends what it returns, in the robot's own loop.
+// One robot of a team: the robot's explorer and leader election plus what
+// it learns over the radio (the simulator's link state, teammates' poses,
+// scans, map snapshots and status). Transport-free: the deployment's DDS
+// node (apps/agent_command.cpp, one process per robot) and batch mode's
+// in-process bus (simulator/team.h) feed it what arrives and send what it
+// returns, each in the robot's own loop.
 //
-// Team mechanics, the same as batch mode's (simulator/team.h):
+// Team mechanics:
 //  - A robot hears only the robots of its current cluster.
 //  - Frames: every meeting's measurement links two robots' map frames; a
 //    robot knows a teammate's frame when a chain of meetings inside its
@@ -53,8 +54,8 @@ class TeamAgent {
   TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* timing = nullptr);
 
   int id() const { return self_id_; }
-  // The robot's own lidar.
-  void OnScan(const StampedScan& scan);
+  // The robot's own lidar; returns its map's class changes.
+  std::vector<CellClassChange> OnScan(const StampedScan& scan);
   // A new link state (older or repeated ones are ignored). Returns this
   // robot's snapshot when it took part in a new meeting: send it now.
   std::optional<MapSnapshot> OnLinkState(const LinkState& state);
@@ -62,7 +63,8 @@ class TeamAgent {
   void OnPeerPose(const StampedPose& pose);
   void OnPeerScan(const StampedScan& scan);
   void OnPeerStatus(const AgentStatus& status);
-  void OnPeerSnapshot(MapSnapshot snapshot);
+  // Shared, not copied: in batch mode one snapshot reaches the whole cluster.
+  void OnPeerSnapshot(std::shared_ptr<const MapSnapshot> snapshot);
 
   // Advances the election to `time_s`; returns the messages to broadcast to
   // the cluster. Times passed to OnElection and TickElection must not decrease.
@@ -109,7 +111,7 @@ class TeamAgent {
     std::uint32_t epoch;
   };
   std::vector<PendingMerge> pending_;
-  std::map<int, MapSnapshot> snapshots_;  // Latest received per peer, until merged.
+  std::map<int, std::shared_ptr<const MapSnapshot>> snapshots_;  // Latest received per peer, until merged.
   std::map<int, StampedPose> peer_poses_;
   std::map<int, AgentState> peer_states_;
   int merges_ = 0;

@@ -63,6 +63,9 @@ struct MapSnapshot {
   std::optional<ExplorationTrace> trace;
 };
 
+// How often an agent tells its cluster (and the simulator) its status.
+inline constexpr double kStatusPeriod_s = 0.5;
+
 enum class AgentState : std::uint8_t { kStarting, kExploring, kFollowing, kFinished };
 
 struct AgentStatus {

@@ -27,6 +27,7 @@
 #include "common/input_error.h"
 #include "rendezvous.h"
 #include "simulator/run_config.h"
+#include "simulator/team.h"
 #include "transport/topics.h"
 #include "transport/wire.h"
 
@@ -90,13 +91,7 @@ int AgentCommand(const AgentOptions& options) {
   }
   const int self = options.id;
   const std::string& prefix = options.address.prefix;
-  TeamAgentOptions team;
-  team.robot_count = config.robots;
-  team.method = config.method;
-  team.exploration = config.exploration;
-  team.election = config.team.election;
-  team.follow_distance_m = config.team.follow_distance_m;
-  TeamAgent agent(self, team);
+  TeamAgent agent(self, TeamAgentOptionsFor(config));
   const pid_t parent = getppid();
   const std::string name = "agent " + std::to_string(self);
 
@@ -203,7 +198,7 @@ int AgentCommand(const AgentOptions& options) {
             });
           }
           if (clock_s >= next_status_s) {
-            next_status_s = clock_s + 0.5;
+            next_status_s = clock_s + kStatusPeriod_s;
             AgentStatus now;
             {
               std::lock_guard<std::mutex> lock(status_mutex);
@@ -282,7 +277,7 @@ int AgentCommand(const AgentOptions& options) {
     sync_peers();
 
     // What the cluster said, taken under the lock and handled after it.
-    std::vector<MapSnapshot> snapshots;
+    std::vector<std::shared_ptr<const MapSnapshot>> snapshots;
     {
       std::lock_guard<std::mutex> lock(peers_mutex);
       for (auto& [peer, readers] : peers) {
@@ -319,9 +314,9 @@ int AgentCommand(const AgentOptions& options) {
         // A snapshot is whole once map and trace of one epoch are here.
         if (readers.received_map && readers.received_trace &&
             readers.received_map->epoch == readers.received_trace->epoch) {
-          snapshots.push_back(MapSnapshot{id, readers.received_map->time_s, readers.received_map->epoch,
-                                          std::move(readers.received_map->map),
-                                          std::move(readers.received_trace->trace)});
+          snapshots.push_back(std::make_shared<const MapSnapshot>(
+              MapSnapshot{id, readers.received_map->time_s, readers.received_map->epoch,
+                          std::move(readers.received_map->map), std::move(readers.received_trace->trace)}));
           readers.received_map.reset();
           readers.received_trace.reset();
         }
@@ -361,7 +356,7 @@ int AgentCommand(const AgentOptions& options) {
           status_writer->Write(sample, sizeof(sample));
         });
       }
-      for (MapSnapshot& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));
+      for (auto& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));
       continue;
     }
     last_odometry = Clock::now();
@@ -396,7 +391,7 @@ int AgentCommand(const AgentOptions& options) {
       status = agent.Status(time_s, 0);
     }
     // Last, after this step's command went out: merges are the slow part.
-    for (MapSnapshot& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));
+    for (auto& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));
   }
 }
 

@@ -13,7 +13,7 @@
 #include "common/timing_stats.h"
 #include "simulator/ground_truth_map.h"
 #include "simulator/run_config.h"
-#include "simulator/team.h"
+#include "simulator/cluster_tracker.h"
 
 namespace rendezvous {
 

@@ -1,6 +1,6 @@
 // The simulator's view of who can talk: links and clusters over time, the
-// meetings that join clusters, cluster events and t_i. Batch mode
-// (simulator/team.h) and the deployment's simulator process share it.
+// meetings that join clusters, cluster events and t_i. The simulated world
+// (simulator/live_world.h) keeps one.
 #pragma once
 
 #include <optional>

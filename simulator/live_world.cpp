@@ -14,9 +14,12 @@ long StepsPer(double period_s, double step_s) { return std::max(1L, std::lround(
 
 }  // namespace
 
-LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map)
+LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map, CoverageSource coverage,
+                     TimingStats* timing)
     : config_(config),
       map_(map),
+      coverage_source_(coverage),
+      timing_(timing),
       noise_rng_(config.seed ^ 0x9e3779b97f4a7c15ULL),
       meeting_rng_(config.seed ^ 0x2545f4914f6cdd1dULL),
       motion_(map, config.robot),
@@ -33,7 +36,10 @@ LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map)
   ExplorableAreaOptions explorable;
   explorable.robot_radius_m = config.robot.radius_m;
   explorable.lidar = config.lidar;
-  coverage_.emplace(map, ExplorableCells(map, starts.front().position(), explorable));
+  {
+    ScopedTimer timer(timing_, "explorable_area");
+    coverage_.emplace(map, ExplorableCells(map, starts.front().position(), explorable));
+  }
   std::vector<Point2> positions;
   for (int id = 0; id < config.robots; ++id) {
     Robot robot;
@@ -45,6 +51,7 @@ LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map)
     positions.push_back(starts[id].position());
   }
   if (config.robots > 1) {
+    ScopedTimer timer(timing_, "oracle_meeting");
     oracle_ = ComputeOracleMeeting(map, positions, config.robot.radius_m, config.robot.max_speed_mps);
   }
 }
@@ -58,9 +65,21 @@ StampedScan LiveWorld::Scan(int robot) {
   scan.robot_id = robot;
   scan.time_s = time_s();
   scan.pose = Odometry(robot).pose;
-  scan.scan = SimulateScan(map_, robots_[robot].world_pose, config_.lidar, noise_rng_);
-  coverage_->Update(sensed_, Pose2{}, sensed_.IntegrateScan(robots_[robot].world_pose, scan.scan));
+  {
+    ScopedTimer timer(timing_, "scan");
+    scan.scan = SimulateScan(map_, robots_[robot].world_pose, config_.lidar, noise_rng_);
+  }
+  if (coverage_source_ == CoverageSource::kScans) {
+    const std::vector<CellClassChange> changes = sensed_.IntegrateScan(robots_[robot].world_pose, scan.scan);
+    ScopedTimer timer(timing_, "coverage");
+    coverage_->Update(sensed_, Pose2{}, changes);
+  }
   return scan;
+}
+
+void LiveWorld::RecordAgentMap(int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {
+  ScopedTimer timer(timing_, "coverage");
+  coverage_->Update(map, start(robot), changes);
 }
 
 LinkState LiveWorld::UpdateLinks(const std::vector<bool>& present) {

@@ -1,10 +1,11 @@
-// The world of a multi-process deployment, stepped by the simulator process
-// (apps/sim_command.cpp) at a chosen real-time factor: ground truth, robot
-// motion under the agents' commands, lidar, the radio (links, clusters, the
-// relative-pose measurement at each meeting) and the run's metrics. The
-// agents are other processes; what they would see and what they command
-// pass through the values here. Transport-free and deterministic given the
-// commands.
+// The simulated world: ground truth, robot motion under the agents'
+// commands, lidar, the radio (links, clusters, the relative-pose measurement
+// at each meeting) and the run's metrics. The deployment's simulator process
+// (apps/sim_command.cpp) steps it at a chosen real-time factor for agents in
+// other processes; batch mode (simulator/batch_run.cpp) steps it as fast as
+// it can for agents in-process (simulator/team.h). What the agents see and
+// command passes through the values here. Transport-free and deterministic
+// given the commands.
 #pragma once
 
 #include <cstdint>
@@ -20,14 +21,23 @@
 #include "simulator/oracle_meeting.h"
 #include "simulator/robot_motion.h"
 #include "simulator/run_config.h"
+#include "common/timing_stats.h"
 
 namespace rendezvous {
 
+// Where coverage (the known area) comes from: every scan, integrated into a
+// world-frame map here (agents in other processes), or the agents' own maps
+// as they integrate their scans (agents in-process: RecordAgentMap, which
+// saves a second integration of every scan).
+enum class CoverageSource { kScans, kAgentMaps };
+
 class LiveWorld {
  public:
-  // Places the robots as a batch run of `config` would (same seed, same
-  // starts). Throws InputError when they cannot be placed.
-  LiveWorld(const RunConfig& config, const GroundTruthMap& map);
+  // Places the robots for `config`'s seed (the same starts in batch mode and
+  // a deployment). Throws InputError when they cannot be placed. `timing`
+  // (optional) gets the lidar, coverage and one-off analyses.
+  LiveWorld(const RunConfig& config, const GroundTruthMap& map, CoverageSource coverage = CoverageSource::kScans,
+            TimingStats* timing = nullptr);
 
   int robot_count() const { return static_cast<int>(robots_.size()); }
   double time_s() const { return step_ * config_.simulation.step_s; }
@@ -38,8 +48,14 @@ class LiveWorld {
   // Robot `robot`'s odometry: its pose in its own map frame (its start).
   StampedPose Odometry(int robot) const;
   // A lidar scan from robot `robot`'s true pose, with its odometry pose;
-  // also recorded for the run's coverage.
+  // recorded for the run's coverage with CoverageSource::kScans.
   StampedScan Scan(int robot);
+  // With CoverageSource::kAgentMaps: `robot`'s own map (in its start frame)
+  // changed by `changes` when it integrated its scan.
+  void RecordAgentMap(int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes);
+  // Robot `robot`'s start: the origin of its map frame, in the world.
+  const Pose2& start(int robot) const { return robots_[robot].outcome.start; }
+  double coverage() const { return coverage_->coverage(); }
   // Recomputes links and clusters (robots with present[i] false, e.g.
   // crashed, have no links) and measures each new meeting.
   LinkState UpdateLinks(const std::vector<bool>& present);
@@ -60,6 +76,8 @@ class LiveWorld {
   };
   const RunConfig config_;
   const GroundTruthMap& map_;
+  const CoverageSource coverage_source_;
+  TimingStats* const timing_;
   std::mt19937_64 noise_rng_;
   std::mt19937_64 meeting_rng_;
   RobotMotion motion_;

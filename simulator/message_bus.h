@@ -1,8 +1,9 @@
-// The in-process message bus of batch runs: what one robot broadcasts reaches
-// the robots of its cluster after a latency, unless lost. Clusters are the
-// simulator's (it alone knows true poses and walls); a message is delivered
-// only if sender and recipient are still in one cluster when it arrives.
-// Deterministic for a seed.
+// The in-process message bus of batch runs: what one robot sends reaches the
+// robots of its cluster after a latency; a best-effort message may be lost,
+// a reliable one (a map snapshot, as DDS's reliable latched topics deliver
+// it) is not. Clusters are the simulator's (it alone knows true poses and
+// walls); a message is delivered only if sender and recipient are still in
+// one cluster when it arrives. Deterministic for a seed.
 #pragma once
 
 #include <cstdint>
@@ -29,13 +30,23 @@ class InProcessBus {
   void SetClusters(std::vector<int> cluster_of) { cluster_of_ = std::move(cluster_of); }
   bool SameCluster(int a, int b) const { return cluster_of_[a] == cluster_of_[b]; }
 
-  void Broadcast(int sender, double time_s, const Message& message) {
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  enum class Delivery { kBestEffort, kReliable };
+
+  // To every other robot of the sender's cluster.
+  void Broadcast(int sender, double time_s, const Message& message, Delivery delivery = Delivery::kBestEffort) {
     for (int recipient = 0; recipient < static_cast<int>(inboxes_.size()); ++recipient) {
-      if (recipient == sender || !SameCluster(sender, recipient)) continue;
-      if (uniform(rng_) < options_.loss_probability) continue;
-      inboxes_[recipient].push_back({time_s + options_.latency_s, sender, message});
+      if (recipient != sender) Send(sender, recipient, time_s, message, delivery);
     }
+  }
+  // To one robot, if it is in the sender's cluster.
+  void Send(int sender, int recipient, double time_s, const Message& message,
+            Delivery delivery = Delivery::kBestEffort) {
+    if (!SameCluster(sender, recipient)) return;
+    if (delivery == Delivery::kBestEffort && options_.loss_probability > 0.0 &&
+        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < options_.loss_probability) {
+      return;
+    }
+    inboxes_[recipient].push_back({time_s + options_.latency_s, sender, message});
   }
 
   // The messages for `recipient` due by `time_s`, in sending order.

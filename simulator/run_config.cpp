@@ -210,6 +210,8 @@ class OptionTable {
     Number("team.bus_loss_probability", team.bus.loss_probability, 0.0, 0.95, false);
     Number("team.heartbeat_period_s", team.election.heartbeat_period_s, 0.0, 60.0, true);
     Number("team.peer_timeout_s", team.election.peer_timeout_s, 0.0, 600.0, true);
+    Number("team.agent_period_s", team.agent_period_s, 0.0, 60.0, true);
+    Number("team.agent_period_spread", team.agent_period_spread, 0.0, 0.9, false);
 
     ExplorationTraceOptions& trace = e.trace;
     Number("trace.pose_period_s", trace.pose_period_s, 0.0, 1e4, true);

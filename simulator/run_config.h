@@ -14,7 +14,7 @@
 #include "agent/explorer.h"
 #include "simulator/lidar.h"
 #include "simulator/robot_motion.h"
-#include "simulator/team.h"
+#include "simulator/team_options.h"
 
 namespace rendezvous {
 

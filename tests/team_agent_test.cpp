@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <deque>
+#include <memory>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -229,7 +230,7 @@ TEST_CASE("team agent: robots that meet send their snapshots and merge each othe
   CHECK_FALSE(agents[0].OnLinkState(state));
   CHECK(agents[0].pending_merges() == 1);
 
-  agents[0].OnPeerSnapshot(*snapshot1);
+  agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
   CHECK(agents[0].merges() == 1);
   CHECK(agents[0].pending_merges() == 0);
   CHECK(map0.IsFree(room_b_in_0));
@@ -237,14 +238,14 @@ TEST_CASE("team agent: robots that meet send their snapshots and merge each othe
   // Room A stays as robot 0 saw it.
   CHECK(map0.IsFree(map0.CellOf(rooms.RoomAIn(0))));
 
-  agents[1].OnPeerSnapshot(*snapshot0);
+  agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot0));
   CHECK(agents[1].merges() == 1);
   CHECK(agents[1].pending_merges() == 0);
   const OccupancyMap& map1 = agents[1].explorer().map();
   CHECK(map1.IsFree(map1.CellOf(rooms.RoomAIn(1))));
 
   // A snapshot arriving again is not merged again.
-  agents[0].OnPeerSnapshot(*snapshot1);
+  agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
   CHECK(agents[0].merges() == 1);
 }
 
@@ -277,8 +278,8 @@ TEST_CASE("team agent: the old cluster of a robot that met merges the other side
   CHECK_FALSE(agents[2].OnLinkState(one));
   REQUIRE(snapshot0);
   REQUIRE(snapshot1_first);
-  agents[0].OnPeerSnapshot(*snapshot1_first);
-  agents[1].OnPeerSnapshot(*snapshot0);
+  agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1_first));
+  agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot0));
   CHECK(agents[0].merges() == 1);
   CHECK(agents[1].merges() == 1);
 
@@ -297,13 +298,13 @@ TEST_CASE("team agent: the old cluster of a robot that met merges the other side
   const OccupancyMap& map0 = agents[0].explorer().map();
   const CellIndex room_b = map0.CellOf(bodies[0].start.inverse() * Point2(9.5, 4.5));
   REQUIRE_FALSE(map0.IsKnown(room_b));
-  agents[0].OnPeerSnapshot(*snapshot2);
+  agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot2));
   CHECK(agents[0].merges() == 2);
   CHECK(agents[0].pending_merges() == 0);
   CHECK(map0.IsFree(room_b));
 
   // Robot 2 learns room A through robot 1's snapshot.
-  agents[2].OnPeerSnapshot(*snapshot1);
+  agents[2].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
   CHECK(agents[2].merges() == 1);
   const OccupancyMap& map2 = agents[2].explorer().map();
   CHECK(map2.IsFree(map2.CellOf(bodies[2].start.inverse() * Point2(1.0, 1.0))));
@@ -318,13 +319,13 @@ TEST_CASE("team agent: a snapshot older than the pending meeting is not merged")
 
   REQUIRE(agent.OnLinkState(Links(5, {0, 0}, {MeetingOf(5, 0, 1, rooms.bodies)})));
   CHECK(agent.pending_merges() == 1);
-  agent.OnPeerSnapshot(MapSnapshot{1, 1.0, 4, peer.explorer().map(), std::nullopt});
+  agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 1.0, 4, peer.explorer().map(), std::nullopt}));
   CHECK(agent.merges() == 0);
   CHECK(agent.pending_merges() == 1);
   const CellIndex room_b = agent.explorer().map().CellOf(rooms.RoomBIn(0));
   CHECK_FALSE(agent.explorer().map().IsKnown(room_b));
 
-  agent.OnPeerSnapshot(MapSnapshot{1, 2.5, 5, peer.explorer().map(), std::nullopt});
+  agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 2.5, 5, peer.explorer().map(), std::nullopt}));
   CHECK(agent.merges() == 1);
   CHECK(agent.pending_merges() == 0);
   CHECK(agent.explorer().map().IsFree(room_b));
@@ -337,8 +338,8 @@ TEST_CASE("team agent: snapshots from robots outside the cluster and from itself
   TeamAgent peer(1, Options(3));
   ScanFrom(peer, rooms.bodies[1], rooms.world, 2);
   agent.OnLinkState(Links(1, {0, 1, 2}, {}));
-  agent.OnPeerSnapshot(MapSnapshot{1, 1.0, 1, peer.explorer().map(), std::nullopt});
-  agent.OnPeerSnapshot(MapSnapshot{0, 1.0, 1, peer.explorer().map(), std::nullopt});
+  agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 1.0, 1, peer.explorer().map(), std::nullopt}));
+  agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{0, 1.0, 1, peer.explorer().map(), std::nullopt}));
   CHECK(agent.merges() == 0);
   CHECK_FALSE(agent.explorer().map().IsKnown(agent.explorer().map().CellOf(rooms.RoomBIn(0))));
 }
@@ -357,7 +358,7 @@ TEST_CASE("team agent: a peer that leaves the cluster drops the pending merge") 
   CHECK(agent.pending_merges() == 0);
   CHECK(agent.ClusterMates().empty());
   // Its snapshot, arriving late, is not merged.
-  agent.OnPeerSnapshot(MapSnapshot{1, 1.0, 1, peer.explorer().map(), std::nullopt});
+  agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 1.0, 1, peer.explorer().map(), std::nullopt}));
   CHECK(agent.merges() == 0);
   CHECK_FALSE(agent.explorer().map().IsKnown(agent.explorer().map().CellOf(rooms.RoomBIn(0))));
   // Frames once learned are kept.
@@ -409,8 +410,8 @@ struct SettledPair {
     const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, bodies)});
     std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
     std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
-    agents[0].OnPeerSnapshot(std::move(*snapshot1));
-    agents[1].OnPeerSnapshot(std::move(*snapshot0));
+    agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot1)));
+    agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot0)));
     for (; time_s < 5.0; time_s += kStep) StepAll(agents, bodies, time_s);
   }
 };

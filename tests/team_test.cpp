@@ -1,9 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "simulator/batch_run.h"
+#include "simulator/cluster_tracker.h"
 #include "simulator/lidar.h"
+#include "simulator/live_world.h"
 #include "simulator/robot_motion.h"
 #include "simulator/team.h"
 #include "tests/test_worlds.h"
@@ -95,95 +99,192 @@ TEST_CASE("team: the same seed gives the same team run") {
 }
 
 // Two robots side by side in the loop's bottom corridor, each having scanned
-// only its own surroundings.
+// only its own surroundings, fed to the in-process team by hand: the test
+// plays the simulator (link states, odometry) and moves the robots itself.
 struct MetPair {
   GroundTruthMap world = Loop();
-  ExplorerOptions options;
-  Explorer first{options, MakeExplorationStrategy("fbe", 0.25)};
-  Explorer second{options, MakeExplorationStrategy("fbe", 0.25)};
-  std::vector<TeamMember> members;
-  Team team{2, TeamOptions{}, 7};
+  RunConfig config = ParseRunConfig({{"robots", 2}, {"method", "fbe"}}, "test");
+  // Map frames (the starts) rotated and shifted against the world and each other.
+  std::vector<Pose2> starts{{4.0, 1.5, 0.3}, {6.0, 1.5, -1.2}};
+  std::vector<Pose2> poses{{4.0, 1.5, 0.0}, {6.0, 1.5, 0.0}};  // World.
+  Team team{config};
+  double time_s = 0.0;
+  std::uint32_t epoch = 0;
 
   MetPair() {
-    // Map frames rotated and shifted against the world and each other.
-    members.push_back({&first, {4.0, 1.5, 0.0}, {4.0, 1.5, 0.3}});
-    members.push_back({&second, {6.0, 1.5, 0.0}, {6.0, 1.5, -1.2}});
-    std::mt19937_64 rng(3);
     LidarOptions lidar;
     lidar.range_m = 1.5;  // Each sees only a little around itself.
-    for (TeamMember& member : members) {
-      member.explorer->IntegrateScan(member.local_pose(), SimulateScan(world, member.world_pose, lidar, rng));
+    for (int robot = 0; robot < 2; ++robot) Scan(robot, lidar);
+  }
+  Pose2 Odometry(int robot) const { return starts[robot].inverse() * poses[robot]; }
+  std::vector<CellClassChange> Scan(int robot, const LidarOptions& lidar = LidarOptions{}) {
+    std::mt19937_64 rng(3 + robot);
+    return team.OnScan({robot, time_s, Odometry(robot), SimulateScan(world, poses[robot], lidar, rng)});
+  }
+  // The simulator's link state: linked (one cluster, with the exact meeting
+  // measured now) or apart.
+  void Link(bool linked) {
+    LinkState state;
+    state.epoch = ++epoch;
+    state.time_s = time_s;
+    state.cluster_of = linked ? std::vector<int>{0, 0} : std::vector<int>{0, 1};
+    if (linked) {
+      state.links = {{0, 1}};
+      state.meetings = {{epoch, 0, 1, poses[0].inverse() * poses[1], Odometry(0), Odometry(1)}};
     }
+    team.OnLinkState(state);
+  }
+  std::vector<VelocityCommand> Run(double duration_s) {
+    std::vector<VelocityCommand> commands;
+    for (const double end = time_s + duration_s; time_s < end - 1e-9; time_s += 0.1) {
+      commands = team.Step(time_s, {{0, time_s, Odometry(0)}, {1, time_s, Odometry(1)}});
+    }
+    return commands;
+  }
+  bool KnownTo(int robot, const Point2& world_point) const {
+    const OccupancyMap& map = team.agent(robot).explorer().map();
+    return map.IsKnown(map.CellOf(starts[robot].inverse() * world_point));
   }
 };
 
-TEST_CASE("team: robots that link merge maps, elect the lowest id, and the other follows") {
+TEST_CASE("team: robots that link merge maps over the bus, elect the lowest id, and the other follows") {
   MetPair pair;
   // Cells near x = 7.3 only the second robot saw (the first saw up to 5.5).
   const Point2 seen_by_second_only(7.3, 1.5);
-  const auto known_to = [&](int robot, const Point2& world_point) {
-    const TeamMember& member = pair.members[robot];
-    const OccupancyMap& map = member.explorer->map();
-    return map.IsKnown(map.CellOf(member.map_frame.inverse() * world_point));
-  };
-  REQUIRE_FALSE(known_to(0, seen_by_second_only));
-  pair.team.UpdateLinks(0.0, pair.world, pair.members);
-  CHECK(pair.team.clusters() == std::vector<std::vector<int>>{{0, 1}});
-  CHECK(known_to(0, seen_by_second_only));  // Merged through the measured transform.
-  for (double time_s = 0.0; time_s < 5.0; time_s += 0.1) pair.team.TickElections(time_s);
-  CHECK(pair.team.leader_of(0) == 0);
-  CHECK(pair.team.leader_of(1) == 0);
-  // Move the leader away: the follower drives after it.
-  pair.members[0].world_pose = {3.0, 1.5, 0.0};
-  const VelocityCommand command = pair.team.Command(1, 5.0, pair.members);
-  CHECK(command.linear_mps + std::abs(command.angular_rps) > 0.0);
+  REQUIRE_FALSE(pair.KnownTo(0, seen_by_second_only));
+  pair.Link(true);
+  CHECK_FALSE(pair.KnownTo(0, seen_by_second_only));  // The snapshot is still on its way...
+  pair.Run(5.0);
+  CHECK(pair.KnownTo(0, seen_by_second_only));  // ...merged through the measured transform.
+  CHECK(pair.team.agent(0).merges() == 1);
+  CHECK(pair.team.agent(1).merges() == 1);
+  CHECK(pair.team.agent(0).leader() == std::optional<int>(0));
+  CHECK(pair.team.agent(1).leader() == std::optional<int>(0));
+  CHECK(pair.team.agent(1).FollowedLeader() == std::optional<int>(0));
+  // Move the leader away: the follower drives after it, once the leader's
+  // pose has reached it over the bus.
+  pair.poses[0] = {3.0, 1.5, 0.0};
+  const std::vector<VelocityCommand> commands = pair.Run(0.3);
+  CHECK(commands[1].linear_mps + std::abs(commands[1].angular_rps) > 0.0);
+  CHECK(pair.team.agent(1).state() == AgentState::kFollowing);
 }
 
 TEST_CASE("team: a follower left behind (stuck) becomes its own cluster, leads itself and explores") {
   MetPair pair;
-  pair.team.UpdateLinks(0.0, pair.world, pair.members);
-  double time_s = 0.0;
-  for (; time_s < 5.0; time_s += 0.1) pair.team.TickElections(time_s);
-  REQUIRE(pair.team.FollowedLeader(1) == std::optional<int>(0));
-  // The follower does not move (stuck) while the leader drives on round the
-  // block, out of sight: the link breaks at the next link update.
-  pair.members[0].world_pose = {18.5, 7.0, 0.0};
-  pair.team.UpdateLinks(time_s, pair.world, pair.members);
-  CHECK(pair.team.clusters() == std::vector<std::vector<int>>{{0}, {1}});
-  CHECK_FALSE(pair.team.FollowedLeader(1));  // At once: its leader is not in its cluster.
+  pair.Link(true);
+  pair.Run(5.0);
+  REQUIRE(pair.team.agent(1).FollowedLeader() == std::optional<int>(0));
+  // The leader drives on round the block while the follower is stuck: the
+  // link state says they are apart.
+  pair.poses[0] = {18.5, 7.0, 0.0};
+  pair.Link(false);
+  CHECK_FALSE(pair.team.agent(1).FollowedLeader());  // At once: its leader is not in its cluster.
   // Once the leader times out, the follower elects itself.
-  for (const double end = time_s + 5.0; time_s < end; time_s += 0.1) pair.team.TickElections(time_s);
-  CHECK(pair.team.leader_of(1) == 1);
-  CHECK(pair.team.leader_of(0) == 0);
+  pair.Run(5.0);
+  CHECK(pair.team.agent(1).leader() == std::optional<int>(1));
+  CHECK(pair.team.agent(0).leader() == std::optional<int>(0));
   // It explores on its own map again: its explorer selects goals itself.
-  const int goals_before = pair.second.stats().goals_selected;
-  for (int step = 0; step < 30; ++step, time_s += 0.1) pair.team.Command(1, time_s, pair.members);
-  CHECK(pair.second.stats().goals_selected > goals_before);
+  CHECK(pair.team.agent(1).state() == AgentState::kExploring);
+  CHECK(pair.team.agent(1).explorer().stats().goals_selected > 0);
 }
 
-TEST_CASE("team: robots out of range or sight stay apart, and a split is recorded") {
+TEST_CASE("team: a follower's scans reach its leader's map over the bus") {
   MetPair pair;
-  pair.team.UpdateLinks(0.0, pair.world, pair.members);
-  REQUIRE(pair.team.clusters().size() == 1u);
-  pair.members[1].world_pose = {18.5, 7.0, 0.0};  // Around the block: no line of sight.
-  pair.team.UpdateLinks(0.5, pair.world, pair.members);
-  CHECK(pair.team.clusters() == std::vector<std::vector<int>>{{0}, {1}});
-  REQUIRE(pair.team.events().size() == 2u);
-  CHECK(pair.team.events()[0].kind == "merge");
-  CHECK(pair.team.events()[1].kind == "split");
-  CHECK(pair.team.largest_cluster_size() == 1);
-  CHECK(*pair.team.cluster_times_s()[1] == 0.0);
+  pair.Link(true);
+  pair.Run(5.0);
+  REQUIRE(pair.team.agent(1).FollowedLeader() == std::optional<int>(0));
+  REQUIRE_FALSE(pair.team.agent(0).FollowedLeader());
+  // Down the corridor, beyond what either robot has seen (each scanned 1.5 m).
+  const Point2 far_world(10.0, 1.5);
+  REQUIRE_FALSE(pair.KnownTo(0, far_world));
+  const std::vector<CellClassChange> own_changes = pair.Scan(1);
+  CHECK_FALSE(own_changes.empty());  // Its own map first...
+  CHECK(pair.KnownTo(1, far_world));
+  CHECK_FALSE(pair.KnownTo(0, far_world));
+  pair.Run(0.2);
+  CHECK(pair.KnownTo(0, far_world));  // ...then its leader's.
+  // The leader's own scans are not shared: it explores with its own map.
+  pair.poses[0] = {2.0, 1.5, 3.14};
+  pair.Scan(0);
+  pair.Run(0.2);
+  CHECK_FALSE(pair.KnownTo(1, {0.5, 3.5}));
 }
 
-}  // namespace
-}  // namespace rendezvous
+TEST_CASE("team: each agent's loop runs at its own period and phase") {
+  const RunConfig config =
+      ParseRunConfig({{"robots", 3}, {"team", {{"agent_period_s", 0.3}, {"agent_period_spread", 0.5}}}}, "test");
+  Team team(config);
+  std::vector<std::optional<double>> first_step_s(3);
+  const std::vector<StampedPose> odometry{{0, 0.0, {}}, {1, 0.0, {}}, {2, 0.0, {}}};
+  for (long step = 0; step < 300; ++step) {
+    const double time_s = step * 0.1;
+    team.Step(time_s, odometry);
+    for (int robot = 0; robot < 3; ++robot) {
+      if (!first_step_s[robot] && team.steps(robot) > 0) first_step_s[robot] = time_s;
+    }
+  }
+  for (int robot = 0; robot < 3; ++robot) {
+    const double period_s = team.period_s(robot);
+    CHECK(period_s >= 0.15 - 1e-9);
+    CHECK(period_s <= 0.45 + 1e-9);
+    // Its first step is the first simulation step at or after its phase...
+    REQUIRE(first_step_s[robot]);
+    CHECK(*first_step_s[robot] >= team.phase_s(robot) - 1e-9);
+    CHECK(*first_step_s[robot] < team.phase_s(robot) + 0.1);
+    // ...and it steps about once per period over the 30 s.
+    CHECK(std::abs(team.steps(robot) - (30.0 - *first_step_s[robot]) / period_s) <= 1.5);
+  }
+  CHECK(team.period_s(0) != team.period_s(1));
+  CHECK(team.period_s(1) != team.period_s(2));
+  // By default every agent steps every 0.1 s step.
+  const Team lockstep(ParseRunConfig({{"robots", 3}}, "test"));
+  for (int robot = 0; robot < 3; ++robot) CHECK(lockstep.period_s(robot) == doctest::Approx(0.1));
+}
 
-namespace rendezvous {
-namespace {
+TEST_CASE("team: agents with loops of different periods meet, deterministically") {
+  RunConfig config = ThreeRobots("fbr");
+  config.time_limit_s = 600.0;
+  config.team.agent_period_s = 0.2;
+  config.team.agent_period_spread = 0.5;
+  const GroundTruthMap world = Loop();
+  const RunOutcome outcome = RunBatch(config, world);
+  REQUIRE(outcome.cluster_times_s.size() == 3u);
+  REQUIRE(outcome.cluster_times_s[1]);  // Two of them met.
+  REQUIRE_FALSE(outcome.cluster_events.empty());
+  CHECK(outcome.cluster_events.front().kind == "merge");
+  // The same seed, the same asynchronous run.
+  const RunOutcome again = RunBatch(config, world);
+  CHECK(again.sim_time_s == outcome.sim_time_s);
+  CHECK(again.cluster_events.size() == outcome.cluster_events.size());
+  for (int robot = 0; robot < 3; ++robot) {
+    CHECK(again.robots[robot].distance_m == outcome.robots[robot].distance_m);
+    CHECK(again.robots[robot].stats.goals_selected == outcome.robots[robot].stats.goals_selected);
+  }
+}
+
+TEST_CASE("clusters: robots out of range or sight stay apart, and a split is recorded") {
+  const GroundTruthMap world = Loop();
+  ClusterTracker tracker(2, LinkOptions{});
+  const ClusterUpdate first = tracker.Update(0.0, world, {{4.0, 1.5}, {6.0, 1.5}});
+  CHECK(first.meetings == std::vector<std::pair<int, int>>{{0, 1}});
+  REQUIRE(tracker.clusters().size() == 1u);
+  // Around the block: no line of sight.
+  const ClusterUpdate second = tracker.Update(0.5, world, {{4.0, 1.5}, {18.5, 7.0}});
+  CHECK(second.meetings.empty());
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}});
+  REQUIRE(tracker.events().size() == 2u);
+  CHECK(tracker.events()[0].kind == "merge");
+  CHECK(tracker.events()[1].kind == "split");
+  CHECK(tracker.largest_cluster_size() == 1);
+  CHECK(*tracker.cluster_times_s()[1] == 0.0);
+  // In range (2 m) but a wall between: no link either.
+  tracker.Update(1.0, world, {{4.0, 1.5}, {4.0, 3.6}});
+  CHECK(tracker.clusters().size() == 2u);
+}
 
 TEST_CASE("team: a follower keeps up with its leader through a door") {
   // Two 4 x 4 m rooms joined by a 1 m door in a 0.25 m wall at x = 4.
-  const GroundTruthMap world = testing::WorldFromText({"##################################",
+  const GroundTruthMap rooms = testing::WorldFromText({"##################################",
                                                        "#................#...............#",
                                                        "#................#...............#",
                                                        "#................#...............#",
@@ -201,73 +302,44 @@ TEST_CASE("team: a follower keeps up with its leader through a door") {
                                                        "#................#...............#",
                                                        "##################################"},
                                                       0.25);
-  ExplorerOptions options;
-  Explorer leader(options, MakeExplorationStrategy("fbe", 0.25));
-  Explorer follower(options, MakeExplorationStrategy("fbe", 0.25));
-  std::vector<TeamMember> members{{&leader, {2.0, 2.0, 0.0}, {2.0, 2.0, 0.0}},
-                                  {&follower, {1.0, 1.0, 0.0}, {1.0, 1.0, 0.5}}};
-  Team team(2, TeamOptions{}, 11);
-  const RobotMotion motion(world, RobotOptions{});
-  std::mt19937_64 rng(5);
-  LidarOptions lidar;
-  // The leader walks (scripted) through the door to the far room at 0.3 m/s.
-  const std::vector<Point2> route{{2.0, 2.0}, {3.5, 2.1}, {5.0, 2.1}, {7.0, 2.0}, {7.0, 3.3}};
-  size_t leg = 1;
-  int linked_steps = 0, following_steps = 0, steps = 0;
-  for (double time_s = 0.0; time_s < 60.0; time_s += 0.1, ++steps) {
-    if (leg < route.size()) {
-      const Point2 delta = route[leg] - members[0].world_pose.position();
-      if (delta.norm() < 0.03) {
-        ++leg;
-      } else {
-        const Point2 next = members[0].world_pose.position() + std::min(0.03, delta.norm()) * delta.normalized();
-        members[0].world_pose = {next.x(), next.y(), std::atan2(delta.y(), delta.x())};
-      }
-    }
-    if (steps % 5 == 0) {
-      for (TeamMember& member : members) {
-        member.explorer->IntegrateScan(member.local_pose(), SimulateScan(world, member.world_pose, lidar, rng));
-      }
-      team.UpdateLinks(time_s, world, members);
-    }
-    team.TickElections(time_s);
-    linked_steps += team.clusters().size() == 1;
-    if (time_s > 3.0) {  // After the election has settled.
-      following_steps += team.leader_of(1) == 0;
-      motion.Step(team.Command(1, time_s, members), 0.1, rng, &members[1].world_pose);
-    }
-  }
-  CHECK(members[1].world_pose.x > 4.25);  // Through the door, in the far room...
-  CHECK((members[1].world_pose.position() - members[0].world_pose.position()).norm() < 2.7);  // ...and in range.
-  // Followers plan to the leader's position, not along its path: at the
-  // door's corner line of sight breaks for a few seconds (86% linked here)
-  // and the cluster re-forms on the other side.
-  CHECK(linked_steps > 0.8 * steps);
-  CHECK(following_steps > 0.75 * steps);
-}
-
-TEST_CASE("team: a follower's scans reach its leader's map") {
-  MetPair pair;
-  pair.team.UpdateLinks(0.0, pair.world, pair.members);
-  for (double time_s = 0.0; time_s < 5.0; time_s += 0.1) pair.team.TickElections(time_s);
-  REQUIRE(pair.team.FollowedLeader(1) == std::optional<int>(0));
-  CHECK_FALSE(pair.team.FollowedLeader(0));
-  // Down the corridor, beyond what either robot has seen (each scanned 1.5 m).
-  const Point2 far_world(10.0, 1.5);
-  const auto known_to_leader = [&] {
-    return pair.first.map().IsKnown(pair.first.map().CellOf(pair.members[0].map_frame.inverse() * far_world));
+  RunConfig config = ParseRunConfig({{"robots", 2}, {"method", "fbe"}}, "test");
+  config.starts.poses = {{2.0, 2.0, 0.0}, {1.0, 1.0, 0.5}};  // In range and sight: linked at once.
+  LiveWorld world(config, rooms);
+  Team team(config);
+  // The leader is driven (scripted) through the door to the far room at
+  // 0.3 m/s; its agent still leads the cluster, its own commands are ignored.
+  const std::vector<Point2> route{{3.5, 2.1}, {5.0, 2.1}, {7.0, 2.0}, {7.0, 3.3}};
+  const auto toward = [](const Pose2& pose, const Point2& target) {
+    const Point2 delta = target - pose.position();
+    const double error = NormalizeAngle(std::atan2(delta.y(), delta.x()) - pose.theta);
+    return VelocityCommand{std::abs(error) < 0.3 ? 0.3 : 0.0, std::clamp(2.0 * error, -1.5, 1.5)};
   };
-  REQUIRE_FALSE(known_to_leader());
-  std::mt19937_64 rng(5);
-  const LaserScan scan = SimulateScan(pair.world, pair.members[1].world_pose, LidarOptions{}, rng);
-  const std::optional<std::pair<int, std::vector<CellClassChange>>> shared =
-      pair.team.ShareScan(1, pair.members[1].local_pose(), scan, pair.members);
-  REQUIRE(shared);
-  CHECK(shared->first == 0);
-  CHECK_FALSE(shared->second.empty());
-  CHECK(known_to_leader());
-  // The leader's own scans are not shared: it explores with its own map.
-  CHECK_FALSE(pair.team.ShareScan(0, pair.members[0].local_pose(), scan, pair.members));
+  const auto world_pose = [&world](int robot) { return world.start(robot) * world.Odometry(robot).pose; };
+  size_t leg = 0;
+  int linked_steps = 0, following_steps = 0, steps = 0;
+  for (; world.time_s() < 60.0 - 1e-9; ++steps) {
+    const double time_s = world.time_s();
+    if (world.links_due()) team.OnLinkState(world.UpdateLinks({true, true}));
+    if (world.scan_due()) {
+      for (int robot = 0; robot < 2; ++robot) team.OnScan(world.Scan(robot));
+    }
+    std::vector<VelocityCommand> commands = team.Step(time_s, {world.Odometry(0), world.Odometry(1)});
+    if (leg < route.size() && (route[leg] - world_pose(0).position()).norm() < 0.05) ++leg;
+    commands[0] = leg < route.size() ? toward(world_pose(0), route[leg]) : VelocityCommand{};
+    linked_steps += world.clusters().clusters().size() == 1;
+    const bool follower_moves = time_s > 3.0;  // After the election has settled.
+    following_steps += follower_moves && team.agent(1).FollowedLeader() == std::optional<int>(0);
+    world.Step(commands, {true, follower_moves});
+  }
+  REQUIRE(leg == route.size());
+  const Pose2 leader = world_pose(0), follower = world_pose(1);
+  CHECK(follower.x > 4.25);  // Through the door, in the far room...
+  CHECK((follower.position() - leader.position()).norm() < 2.7);  // ...and in range.
+  // Followers plan to the leader's position, not along its path: at the
+  // door's corner line of sight can break for a few seconds and the cluster
+  // re-forms on the other side.
+  CHECK(linked_steps > 0.8 * steps);
+  CHECK(following_steps > 0.75 * (steps - 30));
 }
 
 }  // namespace
