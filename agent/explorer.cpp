@@ -346,7 +346,9 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
     path_.clear();
   }
   selection_failed_ = false;
-  if ((target - pose.position()).norm() <= distance_m) {
+  // Close enough, and in sight: around a corner (a door) it keeps going,
+  // or the radio's line of sight breaks and the cluster splits.
+  if ((target - pose.position()).norm() <= distance_m && map_.ClearLine(pose.position(), target)) {
     path_.clear();
     return {};
   }

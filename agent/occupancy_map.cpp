@@ -87,6 +87,19 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   return merged;
 }
 
+bool OccupancyMap::ClearLine(const Point2& from, const Point2& to) const {
+  const Point2 delta = to - from;
+  const double distance = delta.norm();
+  GridLimits frame;  // Cell (0, 0) has its corner at this map's origin.
+  frame.resolution = options_.resolution_m;
+  bool clear = true;
+  TraverseRay(frame, from, std::atan2(delta.y(), delta.x()), distance, [&](const CellIndex& cell) {
+    clear = ClassOf(cell) != CellClass::kOccupied;
+    return clear;
+  });
+  return clear && ClassOf(CellOf(to)) != CellClass::kOccupied;
+}
+
 CellBox OccupancyMap::KnownBox() const {
   const CellBox& storage = classes_.box();
   int min_x = std::numeric_limits<int>::max(), min_y = min_x;

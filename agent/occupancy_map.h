@@ -83,6 +83,9 @@ class OccupancyMap {
   CellClass ClassOf(const CellIndex& cell) const { return classes_.Get(cell); }
   bool IsFree(const CellIndex& cell) const { return ClassOf(cell) == CellClass::kFree; }
   bool IsKnown(const CellIndex& cell) const { return ClassOf(cell) != CellClass::kUnknown; }
+  // Whether no cell this map holds occupied lies on the segment (unknown
+  // cells do not block): what the robot would expect to see from `from`.
+  bool ClearLine(const Point2& from, const Point2& to) const;
 
   CellIndex CellOf(const Point2& point) const;
   Point2 CenterOf(const CellIndex& cell) const;

@@ -167,6 +167,24 @@ std::optional<int> TeamAgent::FollowedLeader() const {
   return leader;
 }
 
+bool TeamAgent::FollowerBehind(const Pose2& pose) const {
+  if (options_.wait_for_followers_m <= 0.0) return false;
+  for (const int peer : cluster_) {
+    const auto state = peer_states_.find(peer);
+    const auto peer_pose = peer_poses_.find(peer);
+    const std::optional<Pose2> frame = FrameOf(peer);
+    if (peer == self_id_ || state == peer_states_.end() || state->second != AgentState::kFollowing ||
+        peer_pose == peer_poses_.end() || !frame) {
+      continue;
+    }
+    const double place_m = options_.follow_distance_m * (FollowRank(cluster_, self_id_, peer) + 1);
+    if ((*frame * peer_pose->second.pose.position() - pose.position()).norm() > place_m + options_.wait_for_followers_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
 std::vector<int> TeamAgent::ClusterMates() const {
   std::vector<int> mates;
   for (const int robot : cluster_) {
@@ -182,9 +200,34 @@ VelocityCommand TeamAgent::Step(double time_s, const Pose2& pose) {
     state_ = AgentState::kFinished;
     return {};
   }
+  if (leader) {
+    lost_leader_.reset();
+    followed_ = leader;
+  } else if (followed_ && state_ == AgentState::kFollowing && !lost_leader_) {
+    lost_leader_ = LostLeader{*followed_, time_s};
+  }
+  // A follower that has just lost its leader (out of range or sight) heads
+  // for where the leader was last heard of, until its election gives the
+  // leader up: most such splits last a few seconds, at a door.
+  if (!leader && lost_leader_ && time_s - lost_leader_->since_s <= options_.election.peer_timeout_s) {
+    const auto last_pose = peer_poses_.find(lost_leader_->id);
+    const std::optional<Pose2> frame = FrameOf(lost_leader_->id);
+    if (last_pose != peer_poses_.end() && frame) {
+      return explorer_->Follow(time_s, pose, *frame * last_pose->second.pose.position(), options_.follow_distance_m);
+    }
+  }
   if (!leader) {
+    followed_.reset();
+    lost_leader_.reset();
     state_ = AgentState::kExploring;
-    return explorer_->Step(time_s, pose);
+    VelocityCommand command = explorer_->Step(time_s, pose);
+    if (!FollowerBehind(pose)) {
+      waiting_since_s_.reset();
+    } else {
+      if (!waiting_since_s_) waiting_since_s_ = time_s;
+      if (time_s - *waiting_since_s_ <= options_.max_wait_for_followers_s) command.linear_mps = 0.0;
+    }
+    return command;
   }
   state_ = AgentState::kFollowing;
   const auto leader_pose = peer_poses_.find(*leader);

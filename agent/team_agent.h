@@ -16,6 +16,9 @@
 //    anything of that meeting.
 //  - The elected leader explores; followers line up behind it by id
 //    (follow_distance_m apart), and their scans go into the leader's map.
+//    The leader waits for a follower that has fallen behind; a follower
+//    that loses its leader heads for where it was last heard of until its
+//    election gives the leader up.
 //  - A robot stops when it or its leader has run out of frontiers.
 //
 // Threads: the election (OnElection, TickElection) may run in a thread of
@@ -43,6 +46,12 @@ struct TeamAgentOptions {
   ExplorerOptions exploration;
   LeaderElectionOptions election;
   double follow_distance_m = 1.0;
+  // A leader stops driving (it may still turn) while a follower is farther
+  // than its place in the line plus this margin, for at most
+  // max_wait_for_followers_s at a time: followers are no faster than their
+  // leader and would otherwise drop out of range. 0 disables waiting.
+  double wait_for_followers_m = 1.2;
+  double max_wait_for_followers_s = 10.0;
 };
 
 // A follower's place in the line behind `leader`: 0 for the lowest id of
@@ -94,6 +103,8 @@ class TeamAgent {
   void UpdateFrames(const LinkState& state);
   void TryMerges();
   bool InCluster(int robot) const;  // Call with radio_mutex_ held.
+  // Whether a robot following this one is farther behind than it should be.
+  bool FollowerBehind(const Pose2& pose) const;
 
   const int self_id_;
   const TeamAgentOptions options_;
@@ -115,6 +126,13 @@ class TeamAgent {
   std::map<int, StampedPose> peer_poses_;
   std::map<int, AgentState> peer_states_;
   int merges_ = 0;
+  std::optional<double> waiting_since_s_;  // Since when the leader waits for a follower.
+  std::optional<int> followed_;             // The leader followed at the last step.
+  struct LostLeader {
+    int id;
+    double since_s;
+  };
+  std::optional<LostLeader> lost_leader_;  // Out of reach since; still sought.
 };
 
 }  // namespace rendezvous

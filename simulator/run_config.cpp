@@ -204,6 +204,8 @@ class OptionTable {
     Boolean("team.line_of_sight", team.links.require_line_of_sight);
     Number("team.link_period_s", team.link_period_s, 0.0, 60.0, true);
     Number("team.follow_distance_m", team.follow_distance_m, 0.0, 10.0, true);
+    Number("team.wait_for_followers_m", team.wait_for_followers_m, 0.0, 100.0, false);
+    Number("team.max_wait_for_followers_s", team.max_wait_for_followers_s, 0.0, 1e4, false);
     Number("team.relative_pose_noise_m", team.relative_pose_noise_m, 0.0, 1.0, false);
     Number("team.relative_pose_noise_rad", team.relative_pose_noise_rad, 0.0, 1.0, false);
     Number("team.bus_latency_s", team.bus.latency_s, 0.0, 10.0, false);

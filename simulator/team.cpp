@@ -11,6 +11,8 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
   options.exploration = config.exploration;
   options.election = config.team.election;
   options.follow_distance_m = config.team.follow_distance_m;
+  options.wait_for_followers_m = config.team.wait_for_followers_m;
+  options.max_wait_for_followers_s = config.team.max_wait_for_followers_s;
   return options;
 }
 

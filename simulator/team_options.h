@@ -13,6 +13,8 @@ struct TeamOptions {
   LinkOptions links;
   double link_period_s = 0.5;           // How often the simulator recomputes links.
   double follow_distance_m = 1.0;       // Chain spacing behind the leader, per follower.
+  double wait_for_followers_m = 1.2;    // A leader stops while a follower lags this much more...
+  double max_wait_for_followers_s = 10.0;  // ...for at most this long at a time (0 m: never waits).
   double relative_pose_noise_m = 0.05;  // Stddev of the meeting measurement, per axis...
   double relative_pose_noise_rad = 0.02;  // ...and of its heading.
   BusOptions bus;

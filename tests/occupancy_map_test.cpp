@@ -28,6 +28,17 @@ TEST_CASE("occupancy map: a beam marks the cells before its end free and the end
   CHECK(map.known_cell_count() == 21);
 }
 
+TEST_CASE("occupancy map: a line is clear unless a cell it holds occupied lies on it") {
+  OccupancyMap map(OccupancyMapOptions{});
+  map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));  // Free to x = 1.0, occupied at [1.0, 1.05).
+  CHECK(map.ClearLine({0.025, 0.025}, {0.9, 0.025}));
+  CHECK_FALSE(map.ClearLine({0.025, 0.025}, {1.5, 0.025}));  // Through the wall cell.
+  CHECK_FALSE(map.ClearLine({0.025, 0.025}, {1.025, 0.025}));  // Onto it.
+  CHECK_FALSE(map.ClearLine({1.5, 0.025}, {0.025, 0.025}));  // Either way.
+  CHECK(map.ClearLine({0.025, 0.025}, {0.025, 3.0}));  // Unknown cells do not block.
+  CHECK(map.ClearLine({0.5, 0.025}, {0.5, 0.025}));
+}
+
 TEST_CASE("occupancy map: a beam with no return clears up to range_max and marks nothing occupied") {
   OccupancyMap map(OccupancyMapOptions{});
   map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(M_PI / 2, 2.0f, 2.0));

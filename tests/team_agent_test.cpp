@@ -538,3 +538,78 @@ TEST_CASE("team agent: a leader integrates its follower's scans, others' are ign
 
 }  // namespace
 }  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+
+// Two FBE robots in FourRoomBuilding's corridor, 1.5 m apart, one cluster,
+// maps exchanged, election settled: 0 leads (frontiers left in the rooms),
+// 1 follows. Nobody moves unless a test moves it.
+struct CorridorPair {
+  GroundTruthMap world = testing::FourRoomBuilding();
+  std::vector<Body> bodies = {{{5.0, 7.0, 0.0}, {5.0, 7.0, 0.0}}, {{3.5, 7.0, 0.0}, {3.5, 7.0, 0.0}}};
+  std::deque<TeamAgent> agents;
+  double time_s = 0.0;
+
+  CorridorPair() {
+    for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2, "fbe"));
+    for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 5 + agent.id());
+    const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, bodies)});
+    std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
+    std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
+    agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot1)));
+    agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot0)));
+    for (; time_s < 5.0; time_s += kStep) StepAll(agents, bodies, time_s);
+  }
+  // Runs the leader alone for `duration_s` with its follower reported at
+  // `follower_world`; returns the fastest forward speed it commanded.
+  double LeaderSpeed(const Point2& follower_world, double duration_s) {
+    double fastest = 0.0;
+    for (const double end = time_s + duration_s; time_s < end; time_s += kStep) {
+      agents[0].OnPeerPose({1, time_s, bodies[1].start.inverse() * Pose2{follower_world.x(), follower_world.y(), 0.0}});
+      fastest = std::max(fastest, agents[0].Step(time_s, bodies[0].Odometry()).linear_mps);
+    }
+    return fastest;
+  }
+};
+
+TEST_CASE("team agent: a leader waits for a follower that has fallen behind, for a while") {
+  CorridorPair pair;
+  REQUIRE(pair.agents[1].FollowedLeader() == std::optional<int>(0));
+  REQUIRE(pair.agents[1].state() == AgentState::kFollowing);
+  pair.agents[0].OnPeerStatus(pair.agents[1].Status(pair.time_s, 0));
+  // In its place (1.5 m behind, within 1 m + 1.2 m): the leader drives on.
+  CHECK(pair.LeaderSpeed({3.5, 7.0}, 3.0) > 0.0);
+  // 3.8 m behind: the leader stops (it may turn) for up to 10 s...
+  CHECK(pair.LeaderSpeed({1.2, 7.0}, 9.5) == 0.0);
+  // ...then goes on without it.
+  CHECK(pair.LeaderSpeed({1.2, 7.0}, 3.0) > 0.0);
+  // A robot that only shares the cluster, not following yet, is not waited for.
+  AgentStatus exploring = pair.agents[1].Status(pair.time_s, 0);
+  exploring.state = AgentState::kExploring;
+  pair.agents[0].OnPeerStatus(exploring);
+  CHECK(pair.LeaderSpeed({1.2, 7.0}, 3.0) > 0.0);
+}
+
+TEST_CASE("team agent: a follower that loses its leader heads for where it was, then explores") {
+  CorridorPair pair;
+  TeamAgent& follower = pair.agents[1];
+  REQUIRE(follower.FollowedLeader() == std::optional<int>(0));
+  // The leader was last heard of 6 m down the corridor; then the link breaks.
+  follower.OnPeerPose({0, pair.time_s, pair.bodies[0].start.inverse() * Pose2{9.5, 7.0, 0.0}});
+  follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  follower.OnLinkState(Links(2, {0, 1}, {}));
+  REQUIRE_FALSE(follower.FollowedLeader());
+  double fastest = 0.0;
+  for (int step = 0; step < 15; ++step, pair.time_s += kStep) {
+    fastest = std::max(fastest, follower.Step(pair.time_s, pair.bodies[1].Odometry()).linear_mps);
+    CHECK(follower.state() == AgentState::kFollowing);  // Still seeking it...
+  }
+  CHECK(fastest > 0.0);
+  // ...until its election gives the leader up (2 s): then it explores.
+  for (int step = 0; step < 10; ++step, pair.time_s += kStep) follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  CHECK(follower.state() == AgentState::kExploring);
+}
+
+}  // namespace
+}  // namespace rendezvous
