@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <unordered_set>
 
 namespace rendezvous {
 namespace {
@@ -100,10 +101,15 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   std::merge(remembered_.begin(), remembered_.end(), mapped.begin(), mapped.end(), std::back_inserter(merged),
              [](const TracePose& a, const TracePose& b) { return a.time_s < b.time_s; });
   remembered_.swap(merged);
-  // The teammate's virtual frontiers become this robot's, cell by cell, as a
-  // union: robots that meet again must not collect copies of each other's.
-  // A copy comes back through another chain of frames a cell or two off, so
-  // a cell next to one held (within 2 cells) is that cell.
+  // The teammate's virtual frontiers join this robot's as frontiers of their
+  // own: F-bar of the cluster is the union of the robots' sets of virtual
+  // frontiers, each still the contour of one forgotten batch. Regrouping all
+  // their cells into 8-connected pieces would fuse neighbouring contours
+  // (consecutive batches leave touching contours along a corridor) into one
+  // "frontier" hundreds of metres long whose length then outranks everything.
+  // Robots that meet again must not collect copies of each other's: a copy
+  // comes back through another chain of frames a cell or two off, so a
+  // teammate cell next to one held (within 2 cells) is that cell.
   std::vector<CellIndex> cells;
   for (const Frontier& frontier : virtual_frontiers_) cells.insert(cells.end(), frontier.cells.begin(), frontier.cells.end());
   // Cells within 2 of a held one, as a grid over the held cells' box: one
@@ -128,14 +134,21 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   const auto near_held = [&near, &near_box](const CellIndex& cell) {
     return near_box.Contains(cell) && near[near_box.Flat(cell)] != 0;
   };
+  // A teammate cell that two of its frontiers share is taken once.
+  std::unordered_set<std::int64_t> taken;
+  std::vector<Frontier> added;  // Appended after the loop: `other` may be this trace.
   for (const Frontier& frontier : other.virtual_frontiers_) {
+    std::vector<CellIndex> kept;
     for (const CellIndex& cell : frontier.cells) {
       const CellIndex here =
           CellOf(other_in_this * Point2((cell.x + 0.5) * resolution_m_, (cell.y + 0.5) * resolution_m_));
-      if (!near_held(here)) cells.push_back(here);
+      if (!near_held(here) && taken.insert(Key(here)).second) kept.push_back(here);
     }
+    // What is left of it (mapping and dedup may cut it) stays its own: only
+    // its own cells are grouped, and pieces shorter than the minimum go.
+    for (Frontier& piece : Pieces(kept)) added.push_back(std::move(piece));
   }
-  virtual_frontiers_ = Pieces(cells);  // Pieces drops duplicate cells.
+  for (Frontier& frontier : added) virtual_frontiers_.push_back(std::move(frontier));
   ClipVirtualFrontiers();
 }
 

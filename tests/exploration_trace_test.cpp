@@ -1,6 +1,9 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include "agent/exploration_trace.h"
 #include "simulator/lidar.h"
@@ -159,6 +162,47 @@ TEST_CASE("exploration trace: merging a teammate's trace again does not duplicat
   }
   // And the teammate's remembered poses now clip this robot's frontiers too.
   CHECK(mine.Covers(Point2(9.0, 9.0)));
+}
+
+TEST_CASE("exploration trace: merging keeps touching virtual frontiers apart instead of fusing them") {
+  // Two consecutive forgotten poses 2.5 m apart leave two contours that touch
+  // along an arc (the first one's inner arc against the second disc, and the
+  // second one's circle), as consecutive batches do along a corridor. They
+  // are two virtual frontiers, and must stay two when traces are merged:
+  // regrouping all cells into connected pieces fused such ladders into one
+  // frontier hundreds of metres "long" that outranked everything else.
+  const KnownRoom room;
+  ExplorationTrace mine(0.05, FastDecay(1));
+  mine.Update(0.0, {4.0, 6.0}, room.map);
+  mine.Update(2.0, {6.5, 6.0}, room.map);
+  mine.Update(10.5, {9.5, 10.0}, room.map);  // (4, 6) is forgotten.
+  mine.Update(12.5, {9.5, 10.0}, room.map);  // (6.5, 6) is forgotten.
+  REQUIRE(mine.virtual_frontiers().size() == 2u);
+  const auto touching = [](const Frontier& a, const Frontier& b) {
+    for (const CellIndex& p : a.cells) {
+      for (const CellIndex& q : b.cells) {
+        if (std::abs(p.x - q.x) <= 1 && std::abs(p.y - q.y) <= 1) return true;
+      }
+    }
+    return false;
+  };
+  REQUIRE(touching(mine.virtual_frontiers()[0], mine.virtual_frontiers()[1]));
+  const auto lengths = [](const ExplorationTrace& trace) {
+    std::vector<double> result;
+    for (const Frontier& frontier : trace.virtual_frontiers()) result.push_back(frontier.length_m);
+    std::sort(result.begin(), result.end());
+    return result;
+  };
+  const std::vector<double> before = lengths(mine);
+  CHECK(before.back() < 12.0);  // Each about one circle of r = 1.5.
+
+  // A teammate that has none of its own: this robot's frontiers are unchanged.
+  ExplorationTrace teammate(0.05, FastDecay(1));
+  mine.MergeFrom(teammate, Pose2{});
+  CHECK(lengths(mine) == before);
+  // The other way round: the teammate takes them as two frontiers too.
+  teammate.MergeFrom(mine, Pose2{});
+  CHECK(lengths(teammate) == before);
 }
 
 TEST_CASE("exploration trace: robots that meet again do not multiply each other's poses") {
