@@ -395,6 +395,20 @@ TEST_CASE("team agent: election messages from robots outside the cluster are ign
   CHECK(agent.state() == AgentState::kFollowing);
 }
 
+// Two robots of `method` that scanned `world` from `bodies` meet at once:
+// snapshots exchanged and merged, then 5 s of steps settle the election.
+void SettlePair(std::deque<TeamAgent>& agents, const GroundTruthMap& world, const std::vector<Body>& bodies,
+                const std::string& method, double& time_s) {
+    for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2, method));
+    for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 5 + agent.id());
+    const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, bodies)});
+    std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
+    std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
+    agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot1)));
+    agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot0)));
+    for (; time_s < 5.0; time_s += kStep) StepAll(agents, bodies, time_s);
+}
+
 // Two robots in ClosedRoom, one cluster, maps exchanged, election settled.
 // FBR: one scan shows the whole room, and an FBE robot out of frontiers
 // would be finished for good; an FBR one waits for virtual frontiers.
@@ -404,16 +418,7 @@ struct SettledPair {
   std::deque<TeamAgent> agents;
   double time_s = 0.0;
 
-  explicit SettledPair(const std::string& method = "fbr") {
-    for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2, method));
-    for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 5 + agent.id());
-    const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, bodies)});
-    std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
-    std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
-    agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot1)));
-    agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot0)));
-    for (; time_s < 5.0; time_s += kStep) StepAll(agents, bodies, time_s);
-  }
+  explicit SettledPair(const std::string& method = "fbr") { SettlePair(agents, world, bodies, method, time_s); }
 };
 
 TEST_CASE("team agent: after the election the higher robot follows the lower one") {
@@ -551,16 +556,7 @@ struct CorridorPair {
   std::deque<TeamAgent> agents;
   double time_s = 0.0;
 
-  CorridorPair() {
-    for (int id = 0; id < 2; ++id) agents.emplace_back(id, Options(2, "fbe"));
-    for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 5 + agent.id());
-    const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, bodies)});
-    std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
-    std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
-    agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot1)));
-    agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot0)));
-    for (; time_s < 5.0; time_s += kStep) StepAll(agents, bodies, time_s);
-  }
+  CorridorPair() { SettlePair(agents, world, bodies, "fbe", time_s); }
   // Runs the leader alone for `duration_s` with its follower reported at
   // `follower_world`; returns the fastest forward speed it commanded.
   double LeaderSpeed(const Point2& follower_world, double duration_s) {
