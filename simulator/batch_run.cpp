@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 
 #include "common/input_error.h"
 #include "simulator/live_world.h"
@@ -42,8 +41,6 @@ LayerSnapshot TakeLayers(double time_s, const RunConfig& config, const LiveWorld
   return layers;
 }
 
-long StepsPer(double period_s, double step_s) { return std::max(1L, std::lround(period_s / step_s)); }
-
 }  // namespace
 
 RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing,
@@ -53,7 +50,7 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   LiveWorld world(config, map, CoverageSource::kAgentMaps, timing);
   Team team(config, timing);
   const int robots = config.robots;
-  const long progress_every = StepsPer(progress_period_s, config.simulation.step_s);
+  double next_progress_s = 0.0;
   const std::vector<bool> present(robots, true);
 
   std::string end_reason = "time_limit";
@@ -89,7 +86,10 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
     std::vector<StampedPose> odometry;
     for (int id = 0; id < robots; ++id) odometry.push_back(world.Odometry(id));
     const std::vector<VelocityCommand>& commands = team.Step(time_s, odometry);
-    if (progress && world.step() % progress_every == 0) progress(time_s, world.coverage());
+    if (progress && time_s >= next_progress_s - 1e-9) {
+      progress(time_s, world.coverage());
+      next_progress_s += progress_period_s;
+    }
     world.Step(commands, moving);
   }
   // A run that ended before the asked time shows its end.
