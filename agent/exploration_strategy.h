@@ -33,19 +33,26 @@ class ExplorationStrategy {
 // The paper's utility theta = alpha * length - (1 - alpha) * distance, over
 // the real frontiers only (FBE: frontier-based exploration, Yamauchi 1998) or
 // over real and virtual frontiers (FBR: frontier-based rendezvous).
+// `virtual_extra_distance_m` (not in the paper; 0 is the paper's FBR) ranks a
+// virtual frontier as if it were that much farther away: a real frontier then
+// wins unless it is more than that much farther than the virtual one, and a
+// very large value explores first and patrols only once no real frontier is
+// left.
 class FrontierUtilityStrategy : public ExplorationStrategy {
  public:
-  FrontierUtilityStrategy(double alpha, bool virtual_frontiers)
-      : alpha_(alpha), virtual_frontiers_(virtual_frontiers) {}
+  FrontierUtilityStrategy(double alpha, bool virtual_frontiers, double virtual_extra_distance_m = 0.0)
+      : alpha_(alpha), virtual_frontiers_(virtual_frontiers), virtual_extra_distance_m_(virtual_extra_distance_m) {}
   std::string name() const override { return virtual_frontiers_ ? "fbr" : "fbe"; }
   bool uses_virtual_frontiers() const override { return virtual_frontiers_; }
   double Utility(const FrontierCandidate& candidate) const override {
-    return alpha_ * candidate.length_m - (1.0 - alpha_) * candidate.distance_m;
+    const double distance = candidate.distance_m + (candidate.is_virtual ? virtual_extra_distance_m_ : 0.0);
+    return alpha_ * candidate.length_m - (1.0 - alpha_) * distance;
   }
 
  private:
   const double alpha_;
   const bool virtual_frontiers_;
+  const double virtual_extra_distance_m_;
 };
 
 }  // namespace rendezvous
@@ -53,10 +60,10 @@ class FrontierUtilityStrategy : public ExplorationStrategy {
 namespace rendezvous {
 
 // The strategy for a config's `method` name; nullptr for an unknown name.
-inline std::unique_ptr<ExplorationStrategy> MakeExplorationStrategy(const std::string& method,
-                                                                    double alpha) {
+inline std::unique_ptr<ExplorationStrategy> MakeExplorationStrategy(const std::string& method, double alpha,
+                                                                    double virtual_extra_distance_m = 0.0) {
   if (method == "fbe") return std::make_unique<FrontierUtilityStrategy>(alpha, false);
-  if (method == "fbr") return std::make_unique<FrontierUtilityStrategy>(alpha, true);
+  if (method == "fbr") return std::make_unique<FrontierUtilityStrategy>(alpha, true, virtual_extra_distance_m);
   return nullptr;
 }
 

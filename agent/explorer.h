@@ -29,6 +29,8 @@ struct ExplorerOptions {
   CostmapOptions costmap;
   PathPlannerOptions planner;
   double alpha = 0.25;  // Utility weight of frontier length against distance.
+  // FBR only: virtual frontiers rank as if this much farther (0: the paper).
+  double virtual_extra_distance_m = 0.0;
   double min_frontier_length_m = 1.5;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
   FrontierDistance distance = FrontierDistance::kStraightLine;

@@ -17,8 +17,10 @@ int FollowRank(const std::vector<int>& cluster, int leader, int robot) {
 TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* timing)
     : self_id_(self_id),
       options_(options),
-      explorer_(std::make_unique<Explorer>(options.exploration,
-                                           MakeExplorationStrategy(options.method, options.exploration.alpha), timing)),
+      explorer_(std::make_unique<Explorer>(
+          options.exploration,
+          MakeExplorationStrategy(options.method, options.exploration.alpha, options.exploration.virtual_extra_distance_m),
+          timing)),
       election_(self_id, options.election),
       cluster_({self_id}) {
   frames_[self_id] = Pose2{};

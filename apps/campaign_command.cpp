@@ -179,7 +179,8 @@ void WriteTables(const CampaignPlan& plan, const std::vector<RunRecord>& records
 int CampaignCommand(const CampaignOptions& options) {
   const RenderBackend backend = BackendOption(options.render_backend);
   const CampaignPlan plan =
-      LoadCampaign(options.config_path, options.seeds > 0 ? std::optional<int>(options.seeds) : std::nullopt);
+      LoadCampaign(options.config_path, options.seeds > 0 ? std::optional<int>(options.seeds) : std::nullopt,
+                   options.overrides);
   const std::vector<const CampaignRun*> shard = ShardRuns(plan, options.shard);
   if (options.jobs < 0) throw InputError("--jobs: value " + std::to_string(options.jobs) + " must be >= 1");
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());

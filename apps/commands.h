@@ -53,6 +53,7 @@ struct CampaignOptions {
   int jobs = 0;                  // 0: one per core.
   int seeds = 0;                 // 0: the campaign file's count.
   std::string shard;             // "i/n", empty: all runs.
+  std::vector<std::string> overrides;  // key=value for every run, after the file's "set".
   std::vector<std::string> merge_directories;  // Shard outputs to merge instead of running.
   std::string render_backend = "auto";  // For the plots and reports: auto, osmesa or egl.
   bool quiet = false;

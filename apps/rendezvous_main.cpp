@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
                                "Output directory (default out/<campaign>); holds runs/ and the tables");
   campaign_command->add_option("--jobs", campaign.jobs, "Runs in parallel (default: one per core)");
   campaign_command->add_option("--seeds", campaign.seeds, "Seeds per cell instead of the file's count");
+  campaign_command->add_option("--set", campaign.overrides,
+                               "Override a config key in every run (after the file's \"set\"): key=value");
   campaign_command->add_option("--shard", campaign.shard, "Run only shard i of n (i/n, 1-based), e.g. 2/4");
   campaign_command->add_option("--merge", campaign.merge_directories,
                                "Merge finished runs from these shard output directories, then write the table");

@@ -98,7 +98,7 @@ std::vector<int> AllIndices(size_t count) {
 
 }  // namespace
 
-CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds) {
+CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds, const std::vector<std::string>& overrides) {
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot open campaign file");
   const json campaign = json::parse(file, nullptr, /*allow_exceptions=*/false);
@@ -140,6 +140,13 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds) {
         throw InputError(path + ": set" + (detail == std::string::npos ? ": " + message : message.substr(detail)));
       }
     }
+  }
+  for (const std::string& assignment : overrides) {
+    const std::string key = assignment.substr(0, assignment.find('='));
+    if (key == "robots" || key == "method" || key == "seed") {
+      throw InputError("--set " + assignment + ": key '" + key + "' is set by the campaign itself (cells, methods, seeds)");
+    }
+    common_overrides.push_back(assignment);
   }
 
   if (!campaign.contains("cells") || !campaign["cells"].is_array() || campaign["cells"].empty()) {

@@ -40,10 +40,13 @@ struct CampaignPlan {
   std::vector<CampaignRun> runs;  // Cell by cell, then seed, then method.
 };
 
-// Reads a campaign file. `seeds` (when set) replaces the file's seed count.
+// Reads a campaign file. `seeds` (when set) replaces the file's seed count;
+// `overrides` ("key=value", as `run --set`) apply to every run after the
+// file's own "set", e.g. a parameter of one method that the other ignores.
 // Every run's config is loaded and validated here, so a bad campaign fails
 // before anything runs. Throws InputError naming the file, key and value.
-CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds = std::nullopt);
+CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds = std::nullopt,
+                          const std::vector<std::string>& overrides = {});
 
 // Parses "i/n" (1 <= i <= n) and returns the runs of shard i: every n-th run.
 std::vector<const CampaignRun*> ShardRuns(const CampaignPlan& plan, const std::string& shard);

@@ -176,6 +176,7 @@ class OptionTable {
     ExplorerOptions& e = c.exploration;
     Number("mapping.resolution_m", e.mapping.resolution_m, 0.005, 1.0, false);
     Number("exploration.alpha", e.alpha, 0.0, 1.0, false);
+    Number("exploration.virtual_extra_distance_m", e.virtual_extra_distance_m, 0.0, 1e6, false);
     Number("exploration.min_frontier_length_m", e.min_frontier_length_m, 0.0, 100.0, false);
     options_.push_back({"exploration.distance",
                         [&e](const json& value, const std::string& source) {

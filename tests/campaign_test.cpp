@@ -66,6 +66,32 @@ TEST_CASE("campaign: a plan has every cell x seed x method, paired by seed, with
   CHECK(first == second);
   // --seeds replaces the file's count.
   CHECK(LoadCampaign(dir.File("grid.json"), 1).runs.size() == 4u);
+  // --set applies to every run, after the file's "set".
+  const CampaignPlan overridden =
+      LoadCampaign(dir.File("grid.json"), 1, {"exploration.virtual_extra_distance_m=20", "write_png=true"});
+  for (const CampaignRun& run : overridden.runs) {
+    CHECK(run.config.exploration.virtual_extra_distance_m == 20.0);
+    CHECK(run.config.write_png);
+  }
+  for (const CampaignRun& run : plan.runs) CHECK(run.config.exploration.virtual_extra_distance_m == 0.0);
+}
+
+TEST_CASE("campaign: a bad --set is a one-line error naming it") {
+  TempDir dir;
+  const std::string path = WriteCampaign(dir, kTwoCells);
+  const auto error_of = [&path](const std::string& assignment) {
+    try {
+      LoadCampaign(path, std::nullopt, {assignment});
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK(error_of("seed=3").find("--set seed=3: key 'seed' is set by the campaign") == 0);
+  CHECK(error_of("exploration.virtual_extra_distance_m=-1").find("--set exploration.virtual_extra_distance_m=-1") == 0);
+  CHECK(error_of("exploration.virtual_extra_distance_m=-1").find("-1") != std::string::npos);
+  CHECK(error_of("no_such_key=1").find("no_such_key") != std::string::npos);
+  CHECK(error_of("novalue").find("--set novalue: expected key=value") == 0);
 }
 
 TEST_CASE("campaign: bad campaign files are one-line errors naming the file and key") {

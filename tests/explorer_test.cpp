@@ -61,6 +61,27 @@ TEST_CASE("exploration strategy: FBE utility is alpha * length - (1 - alpha) * d
   CHECK(MakeExplorationStrategy("nonsense", 0.25) == nullptr);
 }
 
+TEST_CASE("exploration strategy: a virtual frontier's extra distance lets a farther real frontier win") {
+  FrontierCandidate real_far, virtual_near;
+  real_far.length_m = 2.0;
+  real_far.distance_m = 12.0;
+  virtual_near.length_m = 2.0;
+  virtual_near.distance_m = 2.0;
+  virtual_near.is_virtual = true;
+  const FrontierUtilityStrategy paper(0.25, true);
+  CHECK(paper.Utility(virtual_near) > paper.Utility(real_far));  // The paper's FBR: nearest wins.
+  // 10 m farther is exactly the handicap: a tie; any more and the real one wins.
+  const FrontierUtilityStrategy tied(0.25, true, 10.0);
+  CHECK(tied.Utility(virtual_near) == doctest::Approx(tied.Utility(real_far)));
+  const FrontierUtilityStrategy handicapped(0.25, true, 10.5);
+  CHECK(handicapped.Utility(real_far) > handicapped.Utility(virtual_near));
+  CHECK(handicapped.Utility(real_far) == doctest::Approx(paper.Utility(real_far)));  // Real ones unchanged.
+  CHECK(MakeExplorationStrategy("fbr", 0.25, 10.5)->Utility(virtual_near) ==
+        doctest::Approx(handicapped.Utility(virtual_near)));
+  // FBE has no virtual frontiers; the handicap does not apply to it.
+  CHECK_FALSE(MakeExplorationStrategy("fbe", 0.25, 10.5)->uses_virtual_frontiers());
+}
+
 TEST_CASE("explorer: one robot explores a small building to >= 95% coverage and finishes") {
   const GroundTruthMap world = SmallBuilding();
   for (const std::uint64_t seed : {1u, 2u, 3u}) {

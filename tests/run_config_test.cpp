@@ -31,6 +31,7 @@ TEST_CASE("run config: defaults are the paper's parameters") {
   CHECK(config.lidar.range_m == 10.0);
   CHECK(config.lidar.beam_count == 360);
   CHECK(config.exploration.alpha == 0.25);
+  CHECK(config.exploration.virtual_extra_distance_m == 0.0);  // The paper's FBR.
   CHECK(config.exploration.min_frontier_length_m == 1.5);
   CHECK(config.exploration.progress_timeout_s == 15.0);
   CHECK(config.exploration.mapping.resolution_m == 0.05);
