@@ -140,6 +140,7 @@ void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal
   if (state_ != ExplorerState::kDriving || !goal_ || (*goal_ - goal).norm() > options_.goal_tolerance_m) {
     ++stats_.goals_selected;
     stats_.virtual_goals_selected += is_virtual;
+    if (is_virtual && !stats_.first_virtual_goal_time_s) stats_.first_virtual_goal_time_s = time_s;
     best_goal_distance_m_ = (goal - pose.position()).norm();
     last_progress_time_s_ = time_s;
   }

@@ -66,6 +66,7 @@ struct ExplorerStats {
   int recoveries = 0;
   int plans = 0;
   int virtual_goals_selected = 0;
+  std::optional<double> first_virtual_goal_time_s;  // When a virtual frontier was first chosen (FBR).
 };
 
 class Explorer {

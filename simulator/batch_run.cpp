@@ -128,6 +128,8 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
         {"recoveries", robot.stats.recoveries},
         {"plans", robot.stats.plans},
         {"virtual_goals_selected", robot.stats.virtual_goals_selected},
+        {"first_virtual_goal_time_s",
+         robot.stats.first_virtual_goal_time_s ? json(*robot.stats.first_virtual_goal_time_s) : json(nullptr)},
         {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},
         {"trajectory", trajectory},
     });

@@ -176,5 +176,58 @@ TEST_CASE("explorer: FBR keeps driving to virtual frontiers after the real ones 
   CHECK(late_distance > 3.0);
 }
 
+// A zigzag corridor: three 19.5 m lanes, 2.5 m wide (a frontier across a
+// narrower one is shorter than the 1.5 m minimum once inflated walls are
+// cut off), joined at alternate ends by 3 m passages (3 m of wall between lanes, so the trace does not
+// reach through into the next lane). The lidar (10 m) cannot see a lane's
+// far end from its start, so exploring takes driving, longer than the short
+// decay the next test uses.
+GroundTruthMap Zigzag() {
+  const std::string wall(80, '#');
+  const std::string lane = "#" + std::string(78, '.') + "#";
+  const std::string open_right = "#" + std::string(68, '#') + std::string(10, '.') + "#";
+  const std::string open_left = "#" + std::string(10, '.') + std::string(69, '#');
+  std::vector<std::string> rows{wall};
+  for (const std::string& passage : {open_right, open_left, std::string()}) {
+    for (int i = 0; i < 10; ++i) rows.push_back(lane);
+    for (int i = 0; !passage.empty() && i < 12; ++i) rows.push_back(passage);
+  }
+  rows.push_back(wall);
+  return testing::WorldFromText(rows, 0.25);
+}
+
+// Coverage (of the run's series) at `time_s`: the last sample at or before it.
+double CoverageAt(const RunOutcome& outcome, double time_s) {
+  double coverage = 0.0;
+  for (const auto& [time, value] : outcome.coverage_series) {
+    if (time <= time_s) coverage = value;
+  }
+  return coverage;
+}
+
+TEST_CASE("explorer: FBR with a large virtual-frontier handicap explores first and backtracks after") {
+  const GroundTruthMap world = Zigzag();
+  RunConfig config = OneRobot(1);
+  config.method = "fbr";
+  config.exploration.trace.decay_time_s = 20.0;
+  config.time_limit_s = 900.0;
+  config.starts.poses = {{1.0, 12.5, 0.0}};  // The closed end of the top lane.
+  const RunOutcome paper = RunBatch(config, world);
+  config.exploration.virtual_extra_distance_m = 10000.0;
+  const RunOutcome explore_first = RunBatch(config, world);
+  REQUIRE(paper.robots[0].stats.first_virtual_goal_time_s.has_value());
+  REQUIRE(explore_first.robots[0].stats.first_virtual_goal_time_s.has_value());
+  const double paper_first = *paper.robots[0].stats.first_virtual_goal_time_s;
+  const double explore_first_first = *explore_first.robots[0].stats.first_virtual_goal_time_s;
+  CAPTURE(paper_first);
+  CAPTURE(explore_first_first);
+  // The paper's FBR turns back for forgotten places while lanes are unexplored;
+  // with the handicap the robot goes on until the zigzag is known.
+  CHECK(CoverageAt(paper, paper_first) < 0.9);
+  CHECK(CoverageAt(explore_first, explore_first_first) >= 0.95);
+  CHECK(explore_first_first > paper_first);
+  CHECK(explore_first.coverage >= 0.95);
+}
+
 }  // namespace
 }  // namespace rendezvous

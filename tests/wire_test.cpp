@@ -307,7 +307,7 @@ TEST_CASE("wire: an agent status round-trips state, leader, term and counters") 
   status.state = AgentState::kFollowing;
   status.leader = 0;
   status.term = 5;
-  status.stats = {1, 2, 3, 4, 5, 6, 7};
+  status.stats = {1, 2, 3, 4, 5, 6, 7, 321.5};
   status.bytes_sent = 123456789012ull;
   int calls = 0;
   wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
@@ -326,6 +326,7 @@ TEST_CASE("wire: an agent status round-trips state, leader, term and counters") 
     CHECK(back.stats.recoveries == 5);
     CHECK(back.stats.plans == 6);
     CHECK(back.stats.virtual_goals_selected == 7);
+    CHECK(back.stats.first_virtual_goal_time_s == 321.5);
     CHECK(back.bytes_sent == 123456789012ull);
   });
   CHECK(calls == 1);
@@ -341,6 +342,16 @@ TEST_CASE("wire: an agent status round-trips state, leader, term and counters") 
       CHECK(back.leader == -1);
     });
   }
+  // No virtual goal yet travels as a negative time and comes back as none;
+  // a non-finite one is a wire error.
+  status.stats.first_virtual_goal_time_s.reset();
+  wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
+    CHECK(sample.first_virtual_goal_time_s < 0.0);
+    CHECK_FALSE(wire::FromWire(sample).stats.first_virtual_goal_time_s.has_value());
+    rendezvous_msg_AgentStatus bad = sample;
+    bad.first_virtual_goal_time_s = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(wire::FromWire(bad), WireError);
+  });
 }
 
 TEST_CASE("wire: a map snapshot round-trips every cell's class, compressed") {

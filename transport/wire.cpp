@@ -477,6 +477,7 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.virtual_goals_selected = status.stats.virtual_goals_selected;
   sample.bytes_sent = status.bytes_sent;
   sample.merges = status.merges;
+  sample.first_virtual_goal_time_s = status.stats.first_virtual_goal_time_s.value_or(-1.0);
   send(sample);
 }
 
@@ -500,6 +501,9 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   status.bytes_sent = sample.bytes_sent;
   if (sample.merges < 0) throw WireError("merges " + Text(sample.merges) + " is negative");
   status.merges = sample.merges;
+  if (Finite(sample.first_virtual_goal_time_s, "first_virtual_goal_time_s") >= 0.0) {
+    status.stats.first_virtual_goal_time_s = sample.first_virtual_goal_time_s;
+  }
   return status;
 }
 
