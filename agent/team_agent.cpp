@@ -19,7 +19,8 @@ TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* 
       options_(options),
       explorer_(std::make_unique<Explorer>(
           options.exploration,
-          MakeExplorationStrategy(options.method, options.exploration.alpha, options.exploration.virtual_extra_distance_m),
+          MakeExplorationStrategy(options.method, options.exploration.alpha,
+                                  options.exploration.virtual_extra_distance_m),
           timing)),
       election_(self_id, options.election),
       cluster_({self_id}) {

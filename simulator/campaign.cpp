@@ -98,7 +98,8 @@ std::vector<int> AllIndices(size_t count) {
 
 }  // namespace
 
-CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds, const std::vector<std::string>& overrides) {
+CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds,
+                          const std::vector<std::string>& overrides) {
   std::ifstream file(path);
   if (!file) throw InputError(path + ": cannot open campaign file");
   const json campaign = json::parse(file, nullptr, /*allow_exceptions=*/false);
@@ -123,12 +124,15 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds, con
   }
   plan.methods = {methods[0].get<std::string>(), methods[1].get<std::string>()};
 
+  const auto set_by_campaign = [](const std::string& key) {
+    return key == "robots" || key == "method" || key == "seed";
+  };
   std::vector<std::string> common_overrides;
   if (campaign.contains("set")) {
     const json& set = campaign["set"];
     if (!set.is_object()) Fail(path, "set", set, "must be an object of config keys and values");
     for (const auto& [key, value] : set.items()) {
-      if (key == "robots" || key == "method" || key == "seed") {
+      if (set_by_campaign(key)) {
         Fail(path, "set." + key, value, "is set by the campaign itself (cells, methods, seeds)");
       }
       common_overrides.push_back(key + "=" + value.dump());
@@ -143,8 +147,9 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds, con
   }
   for (const std::string& assignment : overrides) {
     const std::string key = assignment.substr(0, assignment.find('='));
-    if (key == "robots" || key == "method" || key == "seed") {
-      throw InputError("--set " + assignment + ": key '" + key + "' is set by the campaign itself (cells, methods, seeds)");
+    if (set_by_campaign(key)) {
+      throw InputError("--set " + assignment + ": key '" + key +
+                       "' is set by the campaign itself (cells, methods, seeds)");
     }
     common_overrides.push_back(assignment);
   }
