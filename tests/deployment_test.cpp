@@ -65,14 +65,17 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
   const std::string prefix = UniquePrefix("meet");
   const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 2 --seconds 6") + " > " +
                                  ShellQuote(dir.File("probe.json")) + ") & " +
-                                 Launch(Config("dds_corridor.json"), out, prefix, "--rtf 20 --set time_limit_s=1500") +
+                                 Launch(Config("dds_room.json"), out, prefix, "--rtf 20") +
                                  "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
   const json result = ReadJson(out + "/result.json");
+  // The room's only door is the only way out for both, so they meet on the
+  // way to it: batch mode 5.0-6.5 s over seeds 1-30, this deployment 6-8 s.
+  // (Two robots 6 m apart in a corridor, the scenario this test had before,
+  // is a coin toss: in batch mode 1 of seeds 21-120 never met in 1500 s.)
   CHECK(result.at("rendezvous").get<bool>());
-  // Asynchronous: when they meet varies from run to run (batch mode: 12-18 s).
-  CHECK(result.at("time_s").get<double>() <= 1500.0);
+  CHECK(result.at("time_s").get<double>() <= 60.0);
   CHECK(result.at("cluster_times_s").at(1).get<double>() == result.at("time_s").get<double>());
   CHECK(result.at("deployment").at("transport") == "cyclonedds");
   CHECK(result.at("deployment").at("partition_prefix") == prefix);
@@ -140,9 +143,9 @@ TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   // simulator (epochs in order) and no robot naming one it never met.
   const CliResult run = RunShell(
       "(" + Probe("listen", a, "--robots 2 --seconds 6") + " > " + ShellQuote(dir.File("probe.json")) + ") & " +
-      "(" + Launch(Config("dds_corridor.json"), dir.File("a"), a, "--rtf 20") + " > /dev/null; echo $? > " +
+      "(" + Launch(Config("dds_room.json"), dir.File("a"), a, "--rtf 20") + " > /dev/null; echo $? > " +
       ShellQuote(dir.File("a.code")) + ") & " +
-      Launch(Config("dds_corridor.json"), dir.File("b"), b, "--rtf 20 --set seed=2") +
+      Launch(Config("dds_room.json"), dir.File("b"), b, "--rtf 20 --set seed=2") +
       "; code_b=$?; wait; [ $code_b -eq 0 ] && [ \"$(cat " + ShellQuote(dir.File("a.code")) + ")\" = 0 ]");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
@@ -183,16 +186,16 @@ TEST_CASE("deployment: bad input gives one error line and a non-zero exit") {
   testing::CheckInputError(missing, {"none.json"});
   CHECK_FALSE(fs::exists(dir.File("x")));
   testing::CheckInputError(
-      testing::RunCli({"launch", "--config", Config("dds_corridor.json"), "--out", dir.File("x"), "--kill", "5@1"}),
+      testing::RunCli({"launch", "--config", Config("dds_room.json"), "--out", dir.File("x"), "--kill", "5@1"}),
       {"--kill", "5@1"});
-  testing::CheckInputError(testing::RunCli({"agent", "--config", Config("dds_corridor.json"), "--id", "9"}),
+  testing::CheckInputError(testing::RunCli({"agent", "--config", Config("dds_room.json"), "--id", "9"}),
                            {"--id", "9"});
   testing::CheckInputError(
-      testing::RunCli({"sim", "--config", Config("dds_corridor.json"), "--out", dir.File("y"), "--rtf", "0"}),
+      testing::RunCli({"sim", "--config", Config("dds_room.json"), "--out", dir.File("y"), "--rtf", "0"}),
       {"--rtf"});
   // Never DDS off loopback: a foreign Cyclone config is refused.
   const CliResult foreign = RunShell("CYCLONEDDS_URI=file:///etc/other.xml " + ShellQuote(RENDEZVOUS_BINARY) +
-                                     " agent --config " + ShellQuote(Config("dds_corridor.json")) + " --id 0");
+                                     " agent --config " + ShellQuote(Config("dds_room.json")) + " --id 0");
   CHECK(foreign.exit_code == 1);
   CHECK(Contains(foreign.err, "loopback"));
 }
