@@ -376,15 +376,34 @@ void Explorer::StartRecovery(double time_s, const Pose2& pose) {
   ++stats_.recoveries;
   state_ = ExplorerState::kRecovering;
   recovery_end_time_s_ = time_s + options_.recovery_duration_s;
-  recovery_target_ = MostOpenPoint(pose);
+  // Still where the last recovery started (a quarter of its reach): its
+  // direction did not work.
+  constexpr double kSamePlace = 0.25;
+  if (recovery_place_ && (pose.position() - *recovery_place_).norm() < kSamePlace) {
+    const Point2 tried = recovery_target_ - *recovery_place_;
+    if (tried.norm() > 1e-6) recovery_directions_tried_.push_back(tried.normalized());
+  } else {
+    recovery_directions_tried_.clear();
+  }
+  recovery_place_ = pose.position();
+  recovery_target_ = MostOpenPoint(pose, recovery_directions_tried_);
+  if (recovery_target_ == pose.position() && !recovery_directions_tried_.empty()) {
+    recovery_directions_tried_.clear();  // Every way was tried: start over.
+    recovery_target_ = MostOpenPoint(pose, recovery_directions_tried_);
+  }
   stuck_reference_time_s_ = time_s;
 }
 
-Point2 Explorer::MostOpenPoint(const Pose2& pose) const {
+Point2 Explorer::MostOpenPoint(const Pose2& pose, const std::vector<Point2>& tried) const {
   // Away from the walls the robot is pressed against (the mean of occupied
   // cells within 0.4 m), if free that way; else the heading, of 16, with the
   // longest run of free cells up to 1 m.
   constexpr double kNear = 0.4, kReach = 1.0;
+  const double cos_tried = std::cos(M_PI / 6.0);
+  const auto untried = [&](const Point2& direction) {
+    return std::none_of(tried.begin(), tried.end(),
+                        [&](const Point2& other) { return direction.dot(other) > cos_tried; });
+  };
   const CellIndex center = map_.CellOf(pose.position());
   const int near_cells = static_cast<int>(std::ceil(kNear / map_.resolution()));
   Point2 push = Point2::Zero();
@@ -406,14 +425,15 @@ Point2 Explorer::MostOpenPoint(const Pose2& pose) const {
   if (push.norm() > 0) {
     const Point2 away = push.normalized();
     const double run = free_run(away);
-    if (run >= 0.2) return pose.position() + std::min(run, 0.5) * away;
+    if (run >= 0.2 && untried(away)) return pose.position() + std::min(run, 0.5) * away;
   }
   constexpr int kHeadings = 16;
-  double best_run = -1.0;
+  double best_run = 0.0;
   Point2 best = pose.position();
   for (int heading = 0; heading < kHeadings; ++heading) {
     const double angle = pose.theta + heading * 2.0 * M_PI / kHeadings;
     const Point2 direction(std::cos(angle), std::sin(angle));
+    if (!untried(direction)) continue;
     const double run = free_run(direction);
     if (run > best_run + 1e-9) {
       best_run = run;

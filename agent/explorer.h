@@ -140,10 +140,15 @@ class Explorer {
   VelocityCommand FollowPath(const Pose2& pose);
   // Turns toward `target` and drives once roughly facing it.
   VelocityCommand DriveToward(const Pose2& pose, const Point2& target) const;
-  // Drives toward the most open direction for recovery_duration_s.
+  // Drives toward the most open direction for recovery_duration_s. A
+  // recovery that starts where the last one did (it did not get the robot
+  // out: something its map does not show blocks that way) takes another
+  // direction than each one tried there.
   void StartRecovery(double time_s, const Pose2& pose);
-  // A point up to 1 m away in the most open direction (for recovery).
-  Point2 MostOpenPoint(const Pose2& pose) const;
+  // A point up to 1 m away in the most open direction not within 30 degrees
+  // of a direction in `tried` (for recovery); the robot's own position when
+  // no such direction is free.
+  Point2 MostOpenPoint(const Pose2& pose, const std::vector<Point2>& tried) const;
 
   const ExplorerOptions options_;
   const std::unique_ptr<ExplorationStrategy> strategy_;
@@ -176,6 +181,10 @@ class Explorer {
   bool follow_plan_failed_ = false;
   double next_follow_plan_time_s_ = 0.0;
   Point2 recovery_target_ = Point2::Zero();
+  // Where the last recovery started, and the directions (unit vectors)
+  // recoveries there have tried without getting the robot away.
+  std::optional<Point2> recovery_place_;
+  std::vector<Point2> recovery_directions_tried_;
   ExplorerStats stats_;
 };
 

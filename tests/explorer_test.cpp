@@ -1,8 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <random>
+
 #include "agent/exploration_strategy.h"
+#include "agent/explorer.h"
 #include "common/input_error.h"
 #include "simulator/batch_run.h"
+#include "simulator/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {
@@ -227,6 +232,31 @@ TEST_CASE("explorer: FBR with a large virtual-frontier handicap explores first a
   CHECK(CoverageAt(explore_first, explore_first_first) >= 0.95);
   CHECK(explore_first_first > paper_first);
   CHECK(explore_first.coverage >= 0.95);
+}
+
+TEST_CASE("explorer: a robot that its recoveries do not move tries a new direction each time") {
+  // Something the map does not show (on Intel: a single unknown cell of the
+  // SLAM map, 0.106 m from a robot of radius 0.105 m) holds the robot where
+  // it is; it can still turn. The same recovery over and over would hold it
+  // for good.
+  const GroundTruthMap world = SmallBuilding();
+  Explorer explorer(ExplorerOptions{}, MakeExplorationStrategy("fbe", 0.25));
+  Pose2 pose{2.0, 2.0, 0.0};
+  std::mt19937_64 rng(1);
+  explorer.IntegrateScan(pose, SimulateScan(world, pose, LidarOptions{}, rng));
+  std::vector<Point2> directions;  // Where recoveries drove, at most one per 30 degrees.
+  for (double time_s = 0.0; time_s < 120.0; time_s += 0.1) {
+    const VelocityCommand command = explorer.Step(time_s, pose);
+    pose.theta = NormalizeAngle(pose.theta + command.angular_rps * 0.1);
+    if (explorer.state() != ExplorerState::kRecovering || command.linear_mps <= 0.0) continue;
+    const Point2 heading(std::cos(pose.theta), std::sin(pose.theta));
+    if (std::none_of(directions.begin(), directions.end(),
+                     [&](const Point2& seen) { return heading.dot(seen) > std::cos(M_PI / 6.0); })) {
+      directions.push_back(heading);
+    }
+  }
+  CHECK(explorer.stats().recoveries >= 6);
+  CHECK(directions.size() >= 4);
 }
 
 }  // namespace

@@ -549,7 +549,9 @@ namespace {
 
 // Two FBE robots in FourRoomBuilding's corridor, 1.5 m apart, one cluster,
 // maps exchanged, election settled: 0 leads (frontiers left in the rooms),
-// 1 follows. Nobody moves unless a test moves it.
+// 1 follows. Nobody moves unless a test moves it (LeaderSpeed turns the
+// leader as it commands, so a recovery that turns it to a new direction can
+// drive that way; it still goes nowhere).
 struct CorridorPair {
   GroundTruthMap world = testing::FourRoomBuilding();
   std::vector<Body> bodies = {{{5.0, 7.0, 0.0}, {5.0, 7.0, 0.0}}, {{3.5, 7.0, 0.0}, {3.5, 7.0, 0.0}}};
@@ -563,7 +565,9 @@ struct CorridorPair {
     double fastest = 0.0;
     for (const double end = time_s + duration_s; time_s < end; time_s += kStep) {
       agents[0].OnPeerPose({1, time_s, bodies[1].start.inverse() * Pose2{follower_world.x(), follower_world.y(), 0.0}});
-      fastest = std::max(fastest, agents[0].Step(time_s, bodies[0].Odometry()).linear_mps);
+      const VelocityCommand command = agents[0].Step(time_s, bodies[0].Odometry());
+      fastest = std::max(fastest, command.linear_mps);
+      bodies[0].world.theta = NormalizeAngle(bodies[0].world.theta + command.angular_rps * kStep);
     }
     return fastest;
   }
