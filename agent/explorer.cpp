@@ -372,6 +372,12 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
   return FollowPath(pose);
 }
 
+void Explorer::Hold(double time_s, const Pose2& pose) {
+  last_progress_time_s_ = time_s;
+  stuck_reference_ = pose.position();
+  stuck_reference_time_s_ = time_s;
+}
+
 void Explorer::StartRecovery(double time_s, const Pose2& pose) {
   ++stats_.recoveries;
   state_ = ExplorerState::kRecovering;

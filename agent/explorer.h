@@ -92,6 +92,10 @@ class Explorer {
   // one when Step is called again.
   VelocityCommand Follow(double time_s, const Pose2& pose, const Point2& target, double distance_m);
 
+  // The robot is stopped on purpose at `pose` (its team waits): the time
+  // spent is neither lack of progress toward the goal nor being stuck.
+  void Hold(double time_s, const Pose2& pose);
+
   ExplorerState state() const { return state_; }
   bool finished() const { return state_ == ExplorerState::kFinished; }
   const std::optional<Point2>& goal() const { return goal_; }

@@ -210,29 +210,58 @@ VelocityCommand TeamAgent::Step(double time_s, const Pose2& pose) {
     lost_leader_ = LostLeader{*followed_, time_s};
   }
   // A follower that has just lost its leader (out of range or sight) heads
-  // for where the leader was last heard of, until its election gives the
-  // leader up: most such splits last a few seconds, at a door.
-  if (!leader && lost_leader_ && time_s - lost_leader_->since_s <= options_.election.peer_timeout_s) {
+  // for where the leader was last heard of (which the leader waits near):
+  // most such splits last a few seconds, at a door.
+  if (!leader && lost_leader_ && time_s - lost_leader_->since_s <= options_.regroup_timeout_s) {
     const auto last_pose = peer_poses_.find(lost_leader_->id);
     const std::optional<Pose2> frame = FrameOf(lost_leader_->id);
     if (last_pose != peer_poses_.end() && frame) {
-      return explorer_->Follow(time_s, pose, *frame * last_pose->second.pose.position(), options_.follow_distance_m);
+      const Point2 target = *frame * last_pose->second.pose.position();
+      // There and still alone: the leader has gone on.
+      if ((target - pose.position()).norm() > options_.follow_distance_m + 0.5) {
+        return explorer_->Follow(time_s, pose, target, options_.follow_distance_m);
+      }
     }
   }
   if (!leader) {
     followed_.reset();
     lost_leader_.reset();
     state_ = AgentState::kExploring;
-    VelocityCommand command = explorer_->Step(time_s, pose);
+    // The followers this robot lost are coming back to where it was.
+    for (const int robot : followers_) {
+      if (!InCluster(robot)) lost_followers_.emplace(robot, time_s);
+    }
+    // Its cluster mates while it is their elected leader: they follow it
+    // (or are about to; their status, every 0.5 s, can come too late to say
+    // so when a link flickers at the edge of range).
+    followers_.clear();
+    if (this->leader() == std::optional<int>(self_id_)) {
+      for (const int robot : cluster_) {
+        if (robot != self_id_) followers_.push_back(robot);
+      }
+    }
+    for (auto it = lost_followers_.begin(); it != lost_followers_.end();) {
+      const bool over = InCluster(it->first) || time_s - it->second > options_.regroup_timeout_s;
+      it = over ? lost_followers_.erase(it) : ++it;
+    }
+    if (!lost_followers_.empty()) {
+      explorer_->Hold(time_s, pose);
+      return {};
+    }
     if (!FollowerBehind(pose)) {
       waiting_since_s_.reset();
-    } else {
-      if (!waiting_since_s_) waiting_since_s_ = time_s;
-      if (time_s - *waiting_since_s_ <= options_.max_wait_for_followers_s) command.linear_mps = 0.0;
+    } else if (!waiting_since_s_) {
+      waiting_since_s_ = time_s;
     }
+    const bool wait = waiting_since_s_ && time_s - *waiting_since_s_ <= options_.max_wait_for_followers_s;
+    if (wait) explorer_->Hold(time_s, pose);
+    VelocityCommand command = explorer_->Step(time_s, pose);
+    if (wait) command.linear_mps = 0.0;
     return command;
   }
   state_ = AgentState::kFollowing;
+  followers_.clear();
+  lost_followers_.clear();
   const auto leader_pose = peer_poses_.find(*leader);
   if (leader_pose == peer_poses_.end()) return {};  // Wait for where it is.
   const Point2 target = *FrameOf(*leader) * leader_pose->second.pose.position();

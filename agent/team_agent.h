@@ -16,9 +16,10 @@
 //    anything of that meeting.
 //  - The elected leader explores; followers line up behind it by id
 //    (follow_distance_m apart), and their scans go into the leader's map.
-//    The leader waits for a follower that has fallen behind; a follower
-//    that loses its leader heads for where it was last heard of until its
-//    election gives the leader up.
+//    The leader waits for a follower that has fallen behind. After a split
+//    they regroup for up to regroup_timeout_s: a follower that lost its
+//    leader heads for where it was last heard of, and the leader stops for
+//    the followers it lost.
 //  - A robot stops when it or its leader has run out of frontiers.
 //
 // Threads: the election (OnElection, TickElection) may run in a thread of
@@ -52,6 +53,11 @@ struct TeamAgentOptions {
   // leader and would otherwise drop out of range. 0 disables waiting.
   double wait_for_followers_m = 1.2;
   double max_wait_for_followers_s = 10.0;
+  // After a split, for at most this long: a follower that lost its leader
+  // heads for where the leader was last heard of (until it gets there), and
+  // a leader that lost followers stops (it may turn) for them. Most splits
+  // are a door frame or corner breaking the line of sight for a few seconds.
+  double regroup_timeout_s = 30.0;
 };
 
 // A follower's place in the line behind `leader`: 0 for the lowest id of
@@ -133,6 +139,8 @@ class TeamAgent {
     double since_s;
   };
   std::optional<LostLeader> lost_leader_;  // Out of reach since; still sought.
+  std::vector<int> followers_;              // Its cluster mates at the last step it led them.
+  std::map<int, double> lost_followers_;   // Robots that followed this one, out of reach since.
 };
 
 }  // namespace rendezvous

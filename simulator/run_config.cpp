@@ -207,6 +207,7 @@ class OptionTable {
     Number("team.follow_distance_m", team.follow_distance_m, 0.0, 10.0, true);
     Number("team.wait_for_followers_m", team.wait_for_followers_m, 0.0, 100.0, false);
     Number("team.max_wait_for_followers_s", team.max_wait_for_followers_s, 0.0, 1e4, false);
+    Number("team.regroup_timeout_s", team.regroup_timeout_s, 0.0, 1e4, false);
     Number("team.relative_pose_noise_m", team.relative_pose_noise_m, 0.0, 1.0, false);
     Number("team.relative_pose_noise_rad", team.relative_pose_noise_rad, 0.0, 1.0, false);
     Number("team.bus_latency_s", team.bus.latency_s, 0.0, 10.0, false);

@@ -13,6 +13,7 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
   options.follow_distance_m = config.team.follow_distance_m;
   options.wait_for_followers_m = config.team.wait_for_followers_m;
   options.max_wait_for_followers_s = config.team.max_wait_for_followers_s;
+  options.regroup_timeout_s = config.team.regroup_timeout_s;
   return options;
 }
 

@@ -15,6 +15,7 @@ struct TeamOptions {
   double follow_distance_m = 1.0;       // Chain spacing behind the leader, per follower.
   double wait_for_followers_m = 1.2;    // A leader stops while a follower lags this much more...
   double max_wait_for_followers_s = 10.0;  // ...for at most this long at a time (0 m: never waits).
+  double regroup_timeout_s = 30.0;      // After a split, lost followers and their leader seek each other this long.
   double relative_pose_noise_m = 0.05;  // Stddev of the meeting measurement, per axis...
   double relative_pose_noise_rad = 0.02;  // ...and of its heading.
   BusOptions bus;

@@ -35,6 +35,7 @@ TEST_CASE("run config: defaults are the paper's parameters") {
   CHECK(config.exploration.min_frontier_length_m == 1.5);
   CHECK(config.exploration.progress_timeout_s == 15.0);
   CHECK(config.exploration.mapping.resolution_m == 0.05);
+  CHECK(config.team.regroup_timeout_s == 30.0);  // Not in the paper (its code never splits a cluster).
 }
 
 TEST_CASE("run config: nested keys and --set overrides are applied, derived fields follow") {
@@ -57,6 +58,8 @@ TEST_CASE("run config: unknown keys, wrong types and out-of-range values name th
   CHECK(ErrorOf({{"method", "random"}}) == "test.json: key 'method': value \"random\" must be one of: fbe, fbr");
   CHECK(ErrorOf({{"lidar", 5}}) == "test.json: key 'lidar': value 5 must be an object");
   CHECK(ErrorOf({{"seed", -1}}) == "test.json: key 'seed': value -1 must be a non-negative integer");
+  CHECK(ErrorOf({{"team", {{"regroup_timeout_s", -1}}}}) ==
+        "test.json: key 'team.regroup_timeout_s': value -1 must be a number in [0, 10000]");
   CHECK(ErrorOf(json::object(), {"lidar.range_m=abc"}) ==
         "--set lidar.range_m=abc: key 'lidar.range_m': value \"abc\" must be a number");
   CHECK(ErrorOf(json::object(), {"nonsense"}) == "--set nonsense: expected key=value");

@@ -598,17 +598,55 @@ TEST_CASE("team agent: a follower that loses its leader heads for where it was, 
   // The leader was last heard of 6 m down the corridor; then the link breaks.
   follower.OnPeerPose({0, pair.time_s, pair.bodies[0].start.inverse() * Pose2{9.5, 7.0, 0.0}});
   follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  const double split_s = pair.time_s;
   follower.OnLinkState(Links(2, {0, 1}, {}));
   REQUIRE_FALSE(follower.FollowedLeader());
   double fastest = 0.0;
-  for (int step = 0; step < 15; ++step, pair.time_s += kStep) {
+  for (; pair.time_s < split_s + 29.5; pair.time_s += kStep) {
     fastest = std::max(fastest, follower.Step(pair.time_s, pair.bodies[1].Odometry()).linear_mps);
-    CHECK(follower.state() == AgentState::kFollowing);  // Still seeking it...
+    REQUIRE(follower.state() == AgentState::kFollowing);  // Still seeking it (it does not get there)...
   }
   CHECK(fastest > 0.0);
-  // ...until its election gives the leader up (2 s): then it explores.
-  for (int step = 0; step < 10; ++step, pair.time_s += kStep) follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  // ...for regroup_timeout_s (30 s): then it explores.
+  for (; pair.time_s < split_s + 31.0; pair.time_s += kStep) follower.Step(pair.time_s, pair.bodies[1].Odometry());
   CHECK(follower.state() == AgentState::kExploring);
+}
+
+TEST_CASE("team agent: a follower that gets to where its lost leader was, alone, explores at once") {
+  CorridorPair pair;
+  TeamAgent& follower = pair.agents[1];
+  // The leader was last heard of 1.2 m from the follower: within its place
+  // (1 m) plus 0.5 m, so there is nowhere to go.
+  follower.OnPeerPose({0, pair.time_s, pair.bodies[0].start.inverse() * Pose2{4.7, 7.0, 0.0}});
+  follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  follower.OnLinkState(Links(2, {0, 1}, {}));
+  pair.time_s += kStep;
+  follower.Step(pair.time_s, pair.bodies[1].Odometry());
+  CHECK(follower.state() == AgentState::kExploring);
+}
+
+TEST_CASE("team agent: a leader that loses a follower stops for it, until it is back or for at most 30 s") {
+  CorridorPair pair;
+  TeamAgent& leader = pair.agents[0];
+  leader.OnPeerStatus(pair.agents[1].Status(pair.time_s, 0));
+  REQUIRE(pair.LeaderSpeed({3.5, 7.0}, 1.0) > 0.0);
+  // The link breaks: the leader stops...
+  leader.OnLinkState(Links(2, {0, 1}, {}));
+  const ExplorerStats before = leader.explorer().stats();
+  CHECK(pair.LeaderSpeed({3.5, 7.0}, 29.5) == 0.0);
+  // (its explorer does not take the wait for being stuck or for no progress)
+  CHECK(leader.explorer().stats().recoveries == before.recoveries);
+  CHECK(leader.explorer().stats().goals_blacklisted_no_progress == before.goals_blacklisted_no_progress);
+  // ...and goes on after regroup_timeout_s.
+  CHECK(pair.LeaderSpeed({3.5, 7.0}, 3.0) > 0.0);
+  // Back, then lost again: it stops again, and drives on as soon as the
+  // follower is back in its cluster.
+  leader.OnLinkState(Links(3, {0, 0}, {}));
+  CHECK(pair.LeaderSpeed({3.5, 7.0}, 1.0) > 0.0);
+  leader.OnLinkState(Links(4, {0, 1}, {}));
+  CHECK(pair.LeaderSpeed({3.5, 7.0}, 3.0) == 0.0);
+  leader.OnLinkState(Links(5, {0, 0}, {}));
+  CHECK(pair.LeaderSpeed({3.5, 7.0}, 3.0) > 0.0);
 }
 
 }  // namespace

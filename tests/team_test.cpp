@@ -183,7 +183,10 @@ TEST_CASE("team: a follower left behind (stuck) becomes its own cluster, leads i
   pair.Run(5.0);
   CHECK(pair.team.agent(1).leader() == std::optional<int>(1));
   CHECK(pair.team.agent(0).leader() == std::optional<int>(0));
-  // It explores on its own map again: its explorer selects goals itself.
+  // It seeks its leader for regroup_timeout_s (30 s), then explores on its
+  // own map again: its explorer selects goals itself.
+  CHECK(pair.team.agent(1).state() == AgentState::kFollowing);
+  pair.Run(26.0);
   CHECK(pair.team.agent(1).state() == AgentState::kExploring);
   CHECK(pair.team.agent(1).explorer().stats().goals_selected > 0);
 }
