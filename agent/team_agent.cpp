@@ -227,7 +227,8 @@ VelocityCommand TeamAgent::Step(double time_s, const Pose2& pose) {
     followed_.reset();
     lost_leader_.reset();
     state_ = AgentState::kExploring;
-    // The followers this robot lost are coming back to where it was.
+    // Mates it led at the last step that are out of reach now: they come
+    // back to where it was, so it stops for them.
     for (const int robot : followers_) {
       if (!InCluster(robot)) lost_followers_.emplace(robot, time_s);
     }

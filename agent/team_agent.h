@@ -55,7 +55,7 @@ struct TeamAgentOptions {
   double max_wait_for_followers_s = 10.0;
   // After a split, for at most this long: a follower that lost its leader
   // heads for where the leader was last heard of (until it gets there), and
-  // a leader that lost followers stops (it may turn) for them. Most splits
+  // a leader that lost followers stops for them. Most splits
   // are a door frame or corner breaking the line of sight for a few seconds.
   double regroup_timeout_s = 30.0;
 };
@@ -140,7 +140,7 @@ class TeamAgent {
   };
   std::optional<LostLeader> lost_leader_;  // Out of reach since; still sought.
   std::vector<int> followers_;              // Its cluster mates at the last step it led them.
-  std::map<int, double> lost_followers_;   // Robots that followed this one, out of reach since.
+  std::map<int, double> lost_followers_;   // Mates it led that are out of reach, since when.
 };
 
 }  // namespace rendezvous
