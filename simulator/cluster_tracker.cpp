@@ -30,13 +30,19 @@ ClusterUpdate ClusterTracker::Update(double time_s, const GroundTruthMap& map, c
                                      const std::vector<bool>& present) {
   const int robot_count = static_cast<int>(positions.size());
   ClusterUpdate update;
-  update.links = ComputeLinks(map, positions, options_);
-  if (!present.empty()) {
-    update.links.erase(std::remove_if(update.links.begin(), update.links.end(),
-                                      [&present](const std::pair<int, int>& link) {
-                                        return !present[link.first] || !present[link.second];
-                                      }),
-                       update.links.end());
+  const auto absent = [&present](const std::pair<int, int>& link) {
+    return !present.empty() && (!present[link.first] || !present[link.second]);
+  };
+  for (const std::pair<int, int>& link : ComputeLinks(map, positions, options_)) {
+    if (!absent(link)) link_up_s_[link] = time_s;
+  }
+  for (auto it = link_up_s_.begin(); it != link_up_s_.end();) {
+    if (absent(it->first) || time_s - it->second > options_.hold_s) {
+      it = link_up_s_.erase(it);
+    } else {
+      update.links.push_back(it->first);
+      ++it;
+    }
   }
   std::vector<std::vector<int>> clusters = ComputeClusters(robot_count, update.links);
 

@@ -3,6 +3,7 @@
 // (simulator/live_world.h) keeps one.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -22,6 +23,7 @@ struct ClusterEvent {
 };
 
 struct ClusterUpdate {
+  // In range and sight now, or up until at most LinkOptions::hold_s ago.
   std::vector<std::pair<int, int>> links;
   // (a, b): the first link joining two clusters of before this update (a
   // union-find over the old clusters keeps later links between them from
@@ -34,8 +36,9 @@ class ClusterTracker {
  public:
   ClusterTracker(int robot_count, const LinkOptions& options);
 
-  // Recomputes links and clusters at `time_s`. Robots with present[i] false
-  // (e.g. a crashed agent's) have no links; empty `present` means all are.
+  // Recomputes links and clusters at `time_s`, which must not go back. Robots
+  // with present[i] false (e.g. a crashed agent's) have no links, held or
+  // not; empty `present` means all are.
   ClusterUpdate Update(double time_s, const GroundTruthMap& map, const std::vector<Point2>& positions,
                        const std::vector<bool>& present = {});
 
@@ -50,6 +53,7 @@ class ClusterTracker {
 
  private:
   const LinkOptions options_;
+  std::map<std::pair<int, int>, double> link_up_s_;  // Links in the last update: when last in range and sight.
   std::vector<std::vector<int>> clusters_;
   std::vector<int> cluster_of_;
   std::vector<std::optional<double>> cluster_times_s_;

@@ -17,6 +17,13 @@ struct LinkOptions {
   double range_m = 2.7;
   // Walls block the radio as in the paper; off, only the range counts.
   bool require_line_of_sight = true;
+  // A link that is up stays up through breaks of at most this long (a
+  // follower's line of sight clipped by a door frame, a pair at the edge of
+  // range): radio sessions outlive a lost packet or two, and every break and
+  // relink would make the two sides re-elect and merge maps again. New links
+  // still need range and sight. ClusterTracker applies it; 0 keeps only what
+  // is in range and sight now.
+  double hold_s = 2.0;
 };
 
 // Pairs (i, j), i < j, of robots that can talk: at most `range_m` apart and,

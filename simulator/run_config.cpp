@@ -204,6 +204,7 @@ class OptionTable {
     Number("team.comm_range_m", team.links.range_m, 0.0, 1000.0, true);
     Boolean("team.line_of_sight", team.links.require_line_of_sight);
     Number("team.link_period_s", team.link_period_s, 0.0, 60.0, true);
+    Number("team.link_hold_s", team.links.hold_s, 0.0, 60.0, false);
     Number("team.follow_distance_m", team.follow_distance_m, 0.0, 10.0, true);
     Number("team.wait_for_followers_m", team.wait_for_followers_m, 0.0, 100.0, false);
     Number("team.max_wait_for_followers_s", team.max_wait_for_followers_s, 0.0, 1e4, false);

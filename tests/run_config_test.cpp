@@ -36,6 +36,7 @@ TEST_CASE("run config: defaults are the paper's parameters") {
   CHECK(config.exploration.progress_timeout_s == 15.0);
   CHECK(config.exploration.mapping.resolution_m == 0.05);
   CHECK(config.team.regroup_timeout_s == 30.0);  // Not in the paper (its code never splits a cluster).
+  CHECK(config.team.links.hold_s == 2.0);         // Neither is this.
 }
 
 TEST_CASE("run config: nested keys and --set overrides are applied, derived fields follow") {
@@ -60,6 +61,8 @@ TEST_CASE("run config: unknown keys, wrong types and out-of-range values name th
   CHECK(ErrorOf({{"seed", -1}}) == "test.json: key 'seed': value -1 must be a non-negative integer");
   CHECK(ErrorOf({{"team", {{"regroup_timeout_s", -1}}}}) ==
         "test.json: key 'team.regroup_timeout_s': value -1 must be a number in [0, 10000]");
+  CHECK(ErrorOf({{"team", {{"link_hold_s", 61}}}}) ==
+        "test.json: key 'team.link_hold_s': value 61 must be a number in [0, 60]");
   CHECK(ErrorOf(json::object(), {"lidar.range_m=abc"}) ==
         "--set lidar.range_m=abc: key 'lidar.range_m': value \"abc\" must be a number");
   CHECK(ErrorOf(json::object(), {"nonsense"}) == "--set nonsense: expected key=value");

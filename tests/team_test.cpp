@@ -267,7 +267,9 @@ TEST_CASE("team: agents with loops of different periods meet, deterministically"
 
 TEST_CASE("clusters: robots out of range or sight stay apart, and a split is recorded") {
   const GroundTruthMap world = Loop();
-  ClusterTracker tracker(2, LinkOptions{});
+  LinkOptions no_hold;
+  no_hold.hold_s = 0.0;
+  ClusterTracker tracker(2, no_hold);
   const ClusterUpdate first = tracker.Update(0.0, world, {{4.0, 1.5}, {6.0, 1.5}});
   CHECK(first.meetings == std::vector<std::pair<int, int>>{{0, 1}});
   REQUIRE(tracker.clusters().size() == 1u);
@@ -283,6 +285,40 @@ TEST_CASE("clusters: robots out of range or sight stay apart, and a split is rec
   // In range (2 m) but a wall between: no link either.
   tracker.Update(1.0, world, {{4.0, 1.5}, {4.0, 3.6}});
   CHECK(tracker.clusters().size() == 2u);
+}
+
+TEST_CASE("clusters: a link survives a break of up to hold_s, but a new link needs range and sight") {
+  const GroundTruthMap world = Loop();
+  LinkOptions options;
+  options.hold_s = 1.0;
+  ClusterTracker tracker(3, options);
+  const std::vector<Point2> together = {{4.0, 1.5}, {6.0, 1.5}, {18.5, 7.0}};
+  const std::vector<Point2> apart = {{4.0, 1.5}, {8.0, 1.5}, {18.5, 7.0}};  // 4 m: out of range.
+  tracker.Update(0.0, world, together);
+  REQUIRE(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
+  // Apart for 1 s (two link periods): still one cluster, no split.
+  CHECK(tracker.Update(0.5, world, apart).links == std::vector<std::pair<int, int>>{{0, 1}});
+  CHECK(tracker.Update(1.0, world, apart).links == std::vector<std::pair<int, int>>{{0, 1}});
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
+  // Back in range renews the link; held again for 1 s from there.
+  tracker.Update(1.5, world, together);
+  tracker.Update(2.5, world, apart);
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
+  CHECK(tracker.events().size() == 1u);
+  // Apart for longer: the split comes 1.5 s after the link was last up.
+  tracker.Update(3.0, world, apart);
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}, {2}});
+  REQUIRE(tracker.events().size() == 2u);
+  CHECK(tracker.events()[1].kind == "split");
+  CHECK(tracker.events()[1].time_s == 3.0);
+  // A robot that is gone (present false) loses its held links at once.
+  tracker.Update(3.5, world, together);
+  const ClusterUpdate gone = tracker.Update(4.0, world, together, {true, false, true});
+  CHECK(gone.links.empty());
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}, {2}});
+  // Never linked: a robot that comes within 4 m but not 2.7 m gets no link.
+  const ClusterUpdate near = tracker.Update(4.5, world, {{4.0, 1.5}, {7.0, 1.5}, {18.5, 7.0}});
+  CHECK(near.links.empty());
 }
 
 TEST_CASE("team: a follower keeps up with its leader through a door") {
