@@ -41,16 +41,16 @@ bool Explorer::IsBlacklisted(const Point2& point, double time_s, bool retry_all)
   });
 }
 
-void Explorer::Blacklist(const Point2& point, double time_s, bool for_good) {
+bool Explorer::Blacklist(const Point2& point, double time_s, bool for_good) {
   for (BlacklistEntry& entry : blacklist_) {
     if ((entry.point - point).norm() >= options_.blacklist_radius_m) continue;
-    // A retry before the wait is over (nothing else was left) is no new evidence.
-    if (!for_good && time_s < entry.retry_time_s) return;
+    if (!for_good && time_s < entry.retry_time_s) return false;
     entry.strikes = for_good ? options_.blacklist_strikes : entry.strikes + 1;
     entry.retry_time_s = time_s + options_.blacklist_retry_s;
-    return;
+    return true;
   }
   blacklist_.push_back({point, for_good ? options_.blacklist_strikes : 1, time_s + options_.blacklist_retry_s});
+  return true;
 }
 
 template <typename Accept>
@@ -197,8 +197,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
         return false;
       }
       if (!exhausted) {  // The goal itself was not enterable; the next plan may exhaust.
-        Blacklist(scored[rank].candidate.goal, time_s, false);
-        ++stats_.goals_blacklisted_unreachable;
+        stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, false);
         continue;
       }
     }
@@ -213,8 +212,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
                    *planner_.PathFromLastSearch(*reachable), scored[rank].utility, scored[rank].candidate.is_virtual);
       return true;
     }
-    Blacklist(scored[rank].candidate.goal, time_s, false);
-    ++stats_.goals_blacklisted_unreachable;
+    stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, false);
   }
   return false;
 }
@@ -279,8 +277,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         last_progress_time_s_ = time_s;
       }
       if (time_s - last_progress_time_s_ > options_.progress_timeout_s) {
-        ++stats_.goals_blacklisted_no_progress;
-        Blacklist(*goal_, time_s, false);
+        stats_.goals_blacklisted_no_progress += Blacklist(*goal_, time_s, false);
         state_ = ExplorerState::kSelecting;
       } else if (time_s >= next_reselect_time_s_) {
         SelectGoal(time_s, pose, /*keep_current_if_close=*/true);
@@ -291,8 +288,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         if (path) {
           StartDriving(time_s, pose, *goal_, goal_candidate_, std::move(*path), goal_utility_, goal_is_virtual_);
         } else {
-          ++stats_.goals_blacklisted_unreachable;
-          Blacklist(*goal_, time_s, false);
+          stats_.goals_blacklisted_unreachable += Blacklist(*goal_, time_s, false);
           state_ = ExplorerState::kSelecting;
         }
       }

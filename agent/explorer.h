@@ -61,6 +61,8 @@ enum class ExplorerState { kSelecting, kDriving, kRecovering, kFinished };
 struct ExplorerStats {
   int goals_selected = 0;
   int goals_reached = 0;
+  // Strikes (see ExplorerOptions::blacklist_strikes) given to goals found
+  // unreachable, or driven toward with no progress.
   int goals_blacklisted_unreachable = 0;
   int goals_blacklisted_no_progress = 0;
   int recoveries = 0;
@@ -138,8 +140,10 @@ class Explorer {
   // (another cell of the same frontier when that one was unreachable).
   void StartDriving(double time_s, const Pose2& pose, const Point2& goal, const Point2& candidate_goal,
                     PlannedPath path, double utility, bool is_virtual);
-  // Adds a strike at `point`; `for_good` gives it up at once.
-  void Blacklist(const Point2& point, double time_s, bool for_good);
+  // Adds a strike at `point`; `for_good` gives it up at once. Returns false
+  // when it adds none: a retry of a place still waiting out its last strike
+  // (tried again because nothing else was left) is no new evidence.
+  bool Blacklist(const Point2& point, double time_s, bool for_good);
   bool PathStillTraversable() const;
   VelocityCommand FollowPath(const Pose2& pose);
   // Turns toward `target` and drives once roughly facing it.
