@@ -38,6 +38,7 @@ add_library(rendezvous_agent STATIC
   agent/costmap.cpp
   agent/exploration_trace.cpp
   agent/explorer.cpp
+  agent/frame_matcher.cpp
   agent/frontier_detector.cpp
   agent/leader_election.cpp
   agent/occupancy_map.cpp

@@ -17,6 +17,7 @@ int FollowRank(const std::vector<int>& cluster, int leader, int robot) {
 TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* timing)
     : self_id_(self_id),
       options_(options),
+      timing_(timing),
       explorer_(std::make_unique<Explorer>(
           options.exploration,
           MakeExplorationStrategy(options.method, options.exploration.alpha,
@@ -28,6 +29,7 @@ TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* 
 }
 
 std::vector<CellClassChange> TeamAgent::OnScan(const StampedScan& scan) {
+  pose_ = scan.pose;
   return explorer_->IntegrateScan(scan.pose, scan.scan);
 }
 
@@ -121,7 +123,16 @@ void TeamAgent::TryMerges() {
       continue;
     }
     const MapSnapshot& received = *snapshot->second;
-    explorer_->MergeTeammate(received.map, received.trace ? &*received.trace : nullptr, *frame);
+    Pose2 peer_frame = *frame;
+    if (options_.frame_match_period_s > 0.0) {
+      // Where this robot is now, the two maps overlap: both have just seen it.
+      if (const std::optional<Pose2> better = MatchOnMap(
+              OccupiedCellsNear(received.map, peer_frame.inverse() * pose_.position(), 8.0, 400), peer_frame,
+              options_.merge_match_search_m)) {
+        peer_frame = frames_[pending->peer] = *better;
+      }
+    }
+    explorer_->MergeTeammate(received.map, received.trace ? &*received.trace : nullptr, peer_frame);
     ++merges_;
     pending = pending_.erase(pending);
   }
@@ -156,9 +167,30 @@ void TeamAgent::OnPeerStatus(const AgentStatus& status) { peer_states_[status.ro
 
 void TeamAgent::OnPeerScan(const StampedScan& scan) {
   if (scan.following != self_id_ || FollowedLeader()) return;
-  const std::optional<Pose2> frame = FrameOf(scan.robot_id);
+  std::optional<Pose2> frame = FrameOf(scan.robot_id);
   if (!frame || !std::binary_search(cluster_.begin(), cluster_.end(), scan.robot_id)) return;
+  if (options_.frame_match_period_s > 0.0) {
+    const auto matched = frame_matched_s_.find(scan.robot_id);
+    if (matched == frame_matched_s_.end() || scan.time_s - matched->second >= options_.frame_match_period_s) {
+      frame_matched_s_[scan.robot_id] = scan.time_s;
+      // The scan's points are in the follower's body: match the body's pose.
+      if (const std::optional<Pose2> body = MatchOnMap(ScanReturns(scan.scan, 2), *frame * scan.pose,
+                                                       options_.frame_match.search_m)) {
+        frame = frames_[scan.robot_id] = *body * scan.pose.inverse();
+      }
+    }
+  }
   explorer_->IntegrateScan(*frame * scan.pose, scan.scan);
+}
+
+std::optional<Pose2> TeamAgent::MatchOnMap(const std::vector<Point2>& points, const Pose2& guess, double search_m) {
+  ScopedTimer timer(timing_, "frame_match");
+  FrameMatchOptions options = options_.frame_match;
+  options.search_m = search_m;
+  const std::optional<FrameMatch> match = MatchPoints(explorer_->map(), points, guess, options);
+  if (!match) return std::nullopt;
+  ++frame_corrections_;
+  return match->transform;
 }
 
 std::optional<int> TeamAgent::FollowedLeader() const {

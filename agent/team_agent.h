@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "agent/explorer.h"
+#include "agent/frame_matcher.h"
 #include "agent/leader_election.h"
 #include "agent/team_messages.h"
 
@@ -58,6 +59,18 @@ struct TeamAgentOptions {
   // a leader that lost followers stops for them. Most splits
   // are a door frame or corner breaking the line of sight for a few seconds.
   double regroup_timeout_s = 30.0;
+  // The meeting's relative-pose measurement fixes a teammate's frame only
+  // roughly (a small rotation error moves far cells by metres), so it is
+  // corrected by matching what the teammate saw against this robot's map
+  // (agent/frame_matcher.h): the teammate's occupied cells near this robot
+  // at every merge, and a follower's scan every this many seconds while it
+  // follows (the leader draws those scans into its map). 0: the
+  // measurement alone.
+  double frame_match_period_s = 5.0;
+  FrameMatchOptions frame_match;
+  // At a merge the transform can be off by more (the frame may come from a
+  // meeting far from here), so the search goes this far.
+  double merge_match_search_m = 0.5;
 };
 
 // A follower's place in the line behind `leader`: 0 for the lowest id of
@@ -104,16 +117,22 @@ class TeamAgent {
   // Meetings whose snapshot has not arrived yet.
   int pending_merges() const { return static_cast<int>(pending_.size()); }
   int merges() const { return merges_; }
+  // Teammate frames corrected by matching (see TeamAgentOptions).
+  int frame_corrections() const { return frame_corrections_; }
 
  private:
   void UpdateFrames(const LinkState& state);
   void TryMerges();
+  // The transform near `guess` that lays `points` on this robot's map;
+  // nullopt when none is clearly better than the guess.
+  std::optional<Pose2> MatchOnMap(const std::vector<Point2>& points, const Pose2& guess, double search_m);
   bool InCluster(int robot) const;  // Call with radio_mutex_ held.
   // Whether a robot following this one is farther behind than it should be.
   bool FollowerBehind(const Pose2& pose) const;
 
   const int self_id_;
   const TeamAgentOptions options_;
+  TimingStats* const timing_;
   std::unique_ptr<Explorer> explorer_;
   // Guards election_ and cluster_, which the election thread reads too.
   mutable std::mutex radio_mutex_;
@@ -132,6 +151,9 @@ class TeamAgent {
   std::map<int, StampedPose> peer_poses_;
   std::map<int, AgentState> peer_states_;
   int merges_ = 0;
+  int frame_corrections_ = 0;
+  Pose2 pose_;                              // Own pose at the last scan, in its map frame.
+  std::map<int, double> frame_matched_s_;  // When a follower's scan was last matched.
   std::optional<double> waiting_since_s_;  // Since when the leader waits for a follower.
   std::optional<int> followed_;             // The leader followed at the last step.
   struct LostLeader {

@@ -211,6 +211,7 @@ class OptionTable {
     Number("team.regroup_timeout_s", team.regroup_timeout_s, 0.0, 1e4, false);
     Number("team.relative_pose_noise_m", team.relative_pose_noise_m, 0.0, 1.0, false);
     Number("team.relative_pose_noise_rad", team.relative_pose_noise_rad, 0.0, 1.0, false);
+    Number("team.frame_match_period_s", team.frame_match_period_s, 0.0, 1e4, false);
     Number("team.bus_latency_s", team.bus.latency_s, 0.0, 10.0, false);
     Number("team.bus_loss_probability", team.bus.loss_probability, 0.0, 0.95, false);
     Number("team.heartbeat_period_s", team.election.heartbeat_period_s, 0.0, 60.0, true);

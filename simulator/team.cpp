@@ -14,6 +14,7 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
   options.wait_for_followers_m = config.team.wait_for_followers_m;
   options.max_wait_for_followers_s = config.team.max_wait_for_followers_s;
   options.regroup_timeout_s = config.team.regroup_timeout_s;
+  options.frame_match_period_s = config.team.frame_match_period_s;
   return options;
 }
 

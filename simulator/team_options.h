@@ -18,6 +18,7 @@ struct TeamOptions {
   double regroup_timeout_s = 30.0;      // After a split, lost followers and their leader seek each other this long.
   double relative_pose_noise_m = 0.05;  // Stddev of the meeting measurement, per axis...
   double relative_pose_noise_rad = 0.02;  // ...and of its heading.
+  double frame_match_period_s = 5.0;    // Frames corrected by map matching, per follower this often (0: never).
   BusOptions bus;
   LeaderElectionOptions election;
   // Batch mode: each agent's control loop has its own period,

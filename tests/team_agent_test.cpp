@@ -651,3 +651,89 @@ TEST_CASE("team agent: a leader that loses a follower stops for it, until it is 
 
 }  // namespace
 }  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+
+// Leader 0 has mapped FourRoomBuilding's corridor; robot 1 met it at
+// (7.5, 7) with a relative-pose measurement 0.03 rad off, and has since
+// driven 5.5 m on: through that frame its scans land 0.17 m and 0.03 rad
+// off in the leader's map.
+struct MisalignedFollower {
+  GroundTruthMap world = testing::FourRoomBuilding();
+  std::vector<Body> bodies = {{{5.0, 7.0, 0.0}, {5.0, 7.0, 0.0}}, {{7.5, 7.0, M_PI}, {7.5, 7.0, M_PI}}};
+  std::deque<TeamAgent> agents;
+
+  explicit MisalignedFollower(const TeamAgentOptions& options) {
+    agents.emplace_back(0, options);
+    agents.emplace_back(1, options);
+    for (const double x : {10.0, 15.0, 5.0}) {
+      bodies[0].world = {x, 7.0, 0.0};
+      ScanFrom(agents[0], bodies[0], world, 3);
+    }
+    ScanFrom(agents[1], bodies[1], world, 4);
+    Meeting meeting = MeetingOf(1, 0, 1, bodies);
+    meeting.b_in_a_body.theta += 0.03;
+    const LinkState state = Links(1, {0, 0}, {meeting});
+    agents[0].OnLinkState(state);
+    agents[1].OnLinkState(state);
+    bodies[1].world = {13.0, 7.3, 0.2};
+  }
+  // How far robot 1's pose lands from the truth in robot 0's map, and the heading error.
+  std::pair<double, double> FollowerError() const {
+    const Pose2 seen = *agents[0].FrameOf(1) * bodies[1].Odometry();
+    const Pose2 truth = bodies[0].start.inverse() * bodies[1].world;
+    return {(seen.position() - truth.position()).norm(), std::abs(NormalizeAngle(seen.theta - truth.theta))};
+  }
+  StampedScan FollowerScan(double time_s) const {
+    std::mt19937_64 rng(11);
+    return {1, time_s, bodies[1].Odometry(), SimulateScan(world, bodies[1].world, LidarOptions{}, rng), 0};
+  }
+};
+
+TEST_CASE("team agent: a leader corrects a follower's frame by matching its scan, at most every 5 s") {
+  MisalignedFollower team(Options(2));
+  TeamAgent& leader = team.agents[0];
+  REQUIRE(team.FollowerError().first > 0.15);
+  REQUIRE(team.FollowerError().second > 0.029);
+
+  leader.OnPeerScan(team.FollowerScan(10.0));
+  CHECK(leader.frame_corrections() == 1);
+  CHECK(team.FollowerError().first < 0.08);
+  CHECK(team.FollowerError().second < 0.006);
+  // Scans in between are drawn with the corrected frame, not matched.
+  leader.OnPeerScan(team.FollowerScan(14.9));
+  CHECK(leader.frame_corrections() == 1);
+  // Next period: already right, so nothing clearly better and no change.
+  const Pose2 corrected = *leader.FrameOf(1);
+  leader.OnPeerScan(team.FollowerScan(15.0));
+  CHECK(leader.frame_corrections() == 1);
+  CheckPose(*leader.FrameOf(1), corrected);
+}
+
+TEST_CASE("team agent: a merge matches the teammate's map near the robot first") {
+  TeamAgentOptions options = Options(2);
+  MisalignedFollower team(options);
+  // Robot 1's snapshot, taken where it met robot 0: the leader, back at
+  // (5, 7), matches the cells of that map within 8 m of itself.
+  std::optional<MapSnapshot> snapshot = team.agents[1].OnLinkState(Links(2, {0, 0}, {MeetingOf(2, 0, 1, team.bodies)}));
+  // (Epoch 2's meeting is exact, but frames once learned are kept: still 0.03 rad off.)
+  team.agents[0].OnLinkState(Links(2, {0, 0}, {MeetingOf(2, 0, 1, team.bodies)}));
+  REQUIRE(snapshot);
+  REQUIRE(team.FollowerError().second > 0.029);
+  team.agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot)));
+  // One snapshot serves both meetings; the second merge finds the frame right.
+  CHECK(team.agents[0].merges() == 2);
+  CHECK(team.agents[0].frame_corrections() == 1);
+  CHECK(team.FollowerError().second < 0.006);
+
+  // Off, the measurement stands.
+  options.frame_match_period_s = 0.0;
+  MisalignedFollower unmatched(options);
+  unmatched.agents[0].OnPeerScan(unmatched.FollowerScan(10.0));
+  CHECK(unmatched.agents[0].frame_corrections() == 0);
+  CHECK(unmatched.FollowerError().second > 0.029);
+}
+
+}  // namespace
+}  // namespace rendezvous
