@@ -85,7 +85,8 @@ void TeamAgent::UpdateFrames(const LinkState& state) {
     edges[meeting.a].push_back({meeting.b, b_in_a});
     edges[meeting.b].push_back({meeting.a, b_in_a.inverse()});
   }
-  // Frames once learned are kept (as in batch mode): meeting again only adds.
+  // Frames once learned are kept (as in batch mode): meeting again only
+  // adds. Matching corrects them (TryMerges, OnPeerScan).
   std::deque<int> queue(1, self_id_);
   std::set<int> seen = {self_id_};
   while (!queue.empty()) {

@@ -37,6 +37,7 @@ TEST_CASE("run config: defaults are the paper's parameters") {
   CHECK(config.exploration.mapping.resolution_m == 0.05);
   CHECK(config.team.regroup_timeout_s == 30.0);  // Not in the paper (its code never splits a cluster).
   CHECK(config.team.links.hold_s == 2.0);         // Neither is this.
+  CHECK(config.team.frame_match_period_s == 5.0);  // Nor this.
 }
 
 TEST_CASE("run config: nested keys and --set overrides are applied, derived fields follow") {
@@ -63,6 +64,8 @@ TEST_CASE("run config: unknown keys, wrong types and out-of-range values name th
         "test.json: key 'team.regroup_timeout_s': value -1 must be a number in [0, 10000]");
   CHECK(ErrorOf({{"team", {{"link_hold_s", 61}}}}) ==
         "test.json: key 'team.link_hold_s': value 61 must be a number in [0, 60]");
+  CHECK(ErrorOf({{"team", {{"frame_match_period_s", -5}}}}) ==
+        "test.json: key 'team.frame_match_period_s': value -5 must be a number in [0, 10000]");
   CHECK(ErrorOf(json::object(), {"lidar.range_m=abc"}) ==
         "--set lidar.range_m=abc: key 'lidar.range_m': value \"abc\" must be a number");
   CHECK(ErrorOf(json::object(), {"nonsense"}) == "--set nonsense: expected key=value");
