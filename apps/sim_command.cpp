@@ -280,7 +280,10 @@ int SimCommand(const SimOptions& options) {
   for (int id = 0; id < robots; ++id) {
     const std::optional<AgentStatus>& status = agents[id].last_status;
     outcome.final_leaders.push_back(status && status->leader >= 0 ? std::optional<int>(status->leader) : std::nullopt);
-    if (status) outcome.robots[id].stats = status->stats;
+    if (status) {
+      outcome.robots[id].stats = status->stats;
+      outcome.robots[id].merges = status->merges;
+    }
     const double sent = status ? static_cast<double>(status->bytes_sent) : 0.0;
     const double active_s = agents[id].lost_time_s.value_or(world.time_s());
     traffic.push_back({{"robot", id}, {"bytes_sent", sent}, {"merges", status ? status->merges : 0}, {"bytes_per_sim_s", active_s > 0 ? sent / active_s : 0.0},

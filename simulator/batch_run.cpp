@@ -100,6 +100,8 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   for (int id = 0; id < robots; ++id) {
     outcome.final_leaders.push_back(team.agent(id).leader());
     outcome.robots[id].stats = team.agent(id).explorer().stats();
+    outcome.robots[id].merges = team.agent(id).merges();
+    outcome.robots[id].frame_corrections = team.agent(id).frame_corrections();
   }
   outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return outcome;
@@ -128,6 +130,8 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
         {"recoveries", robot.stats.recoveries},
         {"plans", robot.stats.plans},
         {"virtual_goals_selected", robot.stats.virtual_goals_selected},
+        {"merges", robot.merges},
+        {"frame_corrections", robot.frame_corrections ? json(*robot.frame_corrections) : json(nullptr)},
         {"first_virtual_goal_time_s",
          robot.stats.first_virtual_goal_time_s ? json(*robot.stats.first_virtual_goal_time_s) : json(nullptr)},
         {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},

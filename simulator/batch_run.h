@@ -30,6 +30,9 @@ struct RobotOutcome {
   double finish_time_s = -1.0;
   std::vector<TrajectorySample> trajectory;
   ExplorerStats stats;
+  int merges = 0;  // Teammates' snapshots merged into its map.
+  // Teammate frames corrected by matching; the deployment does not report it.
+  std::optional<int> frame_corrections;
 };
 
 // What the exploring robots knew at one moment, for pictures, in the world

@@ -73,6 +73,15 @@ TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster
   REQUIRE_FALSE(outcome.cluster_events.empty());
   CHECK(outcome.cluster_events.back().kind == "merge");
   CHECK(outcome.cluster_events.back().clusters == std::vector<std::vector<int>>{{0, 1, 2}});
+  // The first pair merged each other's snapshots before the third robot
+  // came (the run ends at the last meeting, before its merges).
+  int merges = 0;
+  for (const RobotOutcome& robot : outcome.robots) {
+    merges += robot.merges;
+    REQUIRE(robot.frame_corrections);
+    CHECK(*robot.frame_corrections >= 0);
+  }
+  CHECK(merges >= 2);
 }
 
 TEST_CASE("team: with 30% of election messages lost the team still meets") {
