@@ -124,6 +124,10 @@ TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up 
   CHECK(outcome.end_reason == "exploration_complete");
   const ExplorerStats& stats = outcome.robots[0].stats;
   CHECK(stats.goals_blacklisted_unreachable + stats.goals_blacklisted_no_progress > 0);
+  // One place behind the slit, struck once per blacklist_retry_s until given
+  // up for good; the retries in between (nothing else was left) are no
+  // strikes and not counted (counting them gave 61).
+  CHECK(stats.goals_blacklisted_unreachable == config.exploration.blacklist_strikes);
   for (const TrajectorySample& sample : outcome.robots[0].trajectory) CHECK(sample.pose.x < 1.75);
 }
 
