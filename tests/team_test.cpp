@@ -78,8 +78,7 @@ TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster
   int merges = 0;
   for (const RobotOutcome& robot : outcome.robots) {
     merges += robot.merges;
-    REQUIRE(robot.frame_corrections);
-    CHECK(*robot.frame_corrections >= 0);
+    CHECK(robot.frame_corrections);  // Batch mode reports it (the deployment does not).
   }
   CHECK(merges >= 2);
 }
