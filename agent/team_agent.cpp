@@ -164,7 +164,21 @@ std::uint64_t TeamAgent::term() const {
 
 void TeamAgent::OnPeerPose(const StampedPose& pose) { peer_poses_[pose.robot_id] = pose; }
 
-void TeamAgent::OnPeerStatus(const AgentStatus& status) { peer_states_[status.robot_id] = status.state; }
+void TeamAgent::OnPeerStatus(const AgentStatus& status) {
+  peer_states_[status.robot_id] = status.state;
+  // The leader's frames are matched against the map its goals come from:
+  // take them, so that where this robot heads for is where the leader sees
+  // it (its own frames are corrected only at merges).
+  if (FollowedLeader() != std::optional<int>(status.robot_id)) return;
+  const auto own = std::find_if(status.mate_frames.begin(), status.mate_frames.end(),
+                                [this](const auto& mate) { return mate.first == self_id_; });
+  if (own == status.mate_frames.end()) return;
+  const Pose2 leader_frame = own->second.inverse();
+  frames_[status.robot_id] = leader_frame;
+  for (const auto& [mate, frame] : status.mate_frames) {
+    if (mate != self_id_ && InCluster(mate)) frames_[mate] = leader_frame * frame;
+  }
+}
 
 void TeamAgent::OnPeerScan(const StampedScan& scan) {
   if (scan.following != self_id_ || FollowedLeader()) return;
@@ -316,6 +330,12 @@ AgentStatus TeamAgent::Status(double time_s, std::uint64_t bytes_sent) const {
   status.stats = explorer_->stats();
   status.bytes_sent = bytes_sent;
   status.merges = merges_;
+  if (status.leader == self_id_) {
+    for (const int mate : cluster_) {
+      const auto frame = frames_.find(mate);
+      if (mate != self_id_ && frame != frames_.end()) status.mate_frames.emplace_back(mate, frame->second);
+    }
+  }
   return status;
 }
 

@@ -77,6 +77,10 @@ struct AgentStatus {
   ExplorerStats stats;
   std::uint64_t bytes_sent = 0;
   int merges = 0;  // Teammates' snapshots merged so far.
+  // From a leader only: its frames of its cluster mates (map frame in its
+  // map frame), matched against its map (the cluster's). Its followers take
+  // them, so that both ends of a link use one transform.
+  std::vector<std::pair<int, Pose2>> mate_frames;
 };
 
 }  // namespace rendezvous

@@ -735,5 +735,39 @@ TEST_CASE("team agent: a merge matches the teammate's map near the robot first")
   CHECK(unmatched.FollowerError().second > 0.029);
 }
 
+TEST_CASE("team agent: a follower takes the frames its leader corrected from the leader's status") {
+  MisalignedFollower team(Options(2));
+  TeamAgent& leader = team.agents[0];
+  TeamAgent& follower = team.agents[1];
+  // The leader's status, once it has corrected its frame of the follower.
+  for (double time_s = 0.0; time_s < 5.0; time_s += kStep) StepAll(team.agents, team.bodies, time_s);
+  REQUIRE(follower.FollowedLeader() == std::optional<int>(0));
+  leader.OnPeerScan(team.FollowerScan(10.0));
+  REQUIRE(leader.frame_corrections() == 1);
+  const AgentStatus status = leader.Status(10.0, 0);
+  REQUIRE(status.mate_frames.size() == 1);
+  CHECK(status.mate_frames[0].first == 1);
+  CheckPose(status.mate_frames[0].second, *leader.FrameOf(1));
+  CHECK(follower.Status(10.0, 0).mate_frames.empty());  // Only a leader sends frames.
+
+  // Before: the follower's frame of the leader is the measurement's, 0.03 rad off the leader's.
+  const Pose2 own = *follower.FrameOf(0);
+  CHECK(std::abs(NormalizeAngle(own.theta - leader.FrameOf(1)->inverse().theta)) > 0.02);
+  // A status that names no frame of this robot changes nothing.
+  AgentStatus without = status;
+  without.mate_frames.clear();
+  follower.OnPeerStatus(without);
+  CheckPose(*follower.FrameOf(0), own);
+  follower.OnPeerStatus(status);
+  CheckPose(*follower.FrameOf(0), leader.FrameOf(1)->inverse());
+
+  // A robot that does not follow the sender keeps its own frame.
+  MisalignedFollower unelected(Options(2));
+  REQUIRE_FALSE(unelected.agents[1].FollowedLeader());
+  const Pose2 before = *unelected.agents[1].FrameOf(0);
+  unelected.agents[1].OnPeerStatus(status);
+  CheckPose(*unelected.agents[1].FrameOf(0), before);
+}
+
 }  // namespace
 }  // namespace rendezvous

@@ -300,7 +300,7 @@ TEST_CASE("wire: an empty link state round-trips") {
   });
 }
 
-TEST_CASE("wire: an agent status round-trips state, leader, term and counters") {
+TEST_CASE("wire: an agent status round-trips state, leader, term, counters and mate frames") {
   AgentStatus status;
   status.robot_id = 6;
   status.time_s = 88.5;
@@ -309,11 +309,20 @@ TEST_CASE("wire: an agent status round-trips state, leader, term and counters") 
   status.term = 5;
   status.stats = {1, 2, 3, 4, 5, 6, 7, 321.5};
   status.bytes_sent = 123456789012ull;
+  status.mate_frames = {{2, {1.5, -3.25, 0.125}}, {7, {-40.0, 12.0, -3.0}}};
   int calls = 0;
   wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
     ++calls;
     CHECK(sample.state == rendezvous_msg_FOLLOWING);
     const AgentStatus back = wire::FromWire(sample);
+    REQUIRE(back.mate_frames.size() == 2);
+    CHECK(back.mate_frames[0].first == 2);
+    CHECK(back.mate_frames[0].second.x == 1.5);
+    CHECK(back.mate_frames[0].second.y == -3.25);
+    CHECK(back.mate_frames[0].second.theta == 0.125);
+    CHECK(back.mate_frames[1].first == 7);
+    CHECK(back.mate_frames[1].second.x == -40.0);
+    CHECK(back.mate_frames[1].second.theta == -3.0);
     CHECK(back.robot_id == 6);
     CHECK(back.time_s == doctest::Approx(88.5));
     CHECK(back.state == AgentState::kFollowing);
@@ -846,6 +855,20 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
     bad = sample;
     bad.leader = -4;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("leader -4"), WireError);
+  });
+  status.mate_frames = {{1, {0.0, 0.0, 0.0}}};
+  wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
+    REQUIRE_NOTHROW(wire::FromWire(sample));
+    rendezvous_msg_AgentStatus bad = sample;
+    rendezvous_msg_MateFrame frame = sample.mate_frames._buffer[0];
+    bad.mate_frames._buffer = &frame;
+    frame.robot_id = -2;
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("mate_frames robot_id -2"), WireError);
+    frame = sample.mate_frames._buffer[0];
+    frame.frame.theta = kNaN;
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("mate_frames frame"), WireError);
+    bad.mate_frames._length = wire::kMaxRobots + 1;
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("mate_frames has 1025 elements"), WireError);
   });
 
   LinkState state;

@@ -478,6 +478,9 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.bytes_sent = status.bytes_sent;
   sample.merges = status.merges;
   sample.first_virtual_goal_time_s = status.stats.first_virtual_goal_time_s.value_or(-1.0);
+  std::vector<rendezvous_msg_MateFrame> mate_frames;
+  for (const auto& [robot, frame] : status.mate_frames) mate_frames.push_back({robot, ToPose2D(frame)});
+  sample.mate_frames = View<dds_sequence_rendezvous_msg_MateFrame>(mate_frames);
   send(sample);
 }
 
@@ -503,6 +506,11 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   status.merges = sample.merges;
   if (Finite(sample.first_virtual_goal_time_s, "first_virtual_goal_time_s") >= 0.0) {
     status.stats.first_virtual_goal_time_s = sample.first_virtual_goal_time_s;
+  }
+  CheckLength(sample.mate_frames, kMaxRobots, "mate_frames");
+  for (std::uint32_t index = 0; index < sample.mate_frames._length; ++index) {
+    const rendezvous_msg_MateFrame& in = sample.mate_frames._buffer[index];
+    status.mate_frames.emplace_back(RobotId(in.robot_id, "mate_frames robot_id"), FromPose2D(in.frame, "mate_frames frame"));
   }
   return status;
 }
