@@ -29,7 +29,6 @@ TeamAgent::TeamAgent(int self_id, const TeamAgentOptions& options, TimingStats* 
 }
 
 std::vector<CellClassChange> TeamAgent::OnScan(const StampedScan& scan) {
-  pose_ = scan.pose;
   return explorer_->IntegrateScan(scan.pose, scan.scan);
 }
 
@@ -55,7 +54,7 @@ std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
     for (const auto& [here, there] : {std::pair{meeting.a, meeting.b}, std::pair{meeting.b, meeting.a}}) {
       if (!old_cluster.count(here)) continue;
       if (here == self_id_) snapshot_epoch = std::max(snapshot_epoch.value_or(0), meeting.epoch);
-      pending_.push_back({there, meeting.epoch});
+      pending_.push_back({there, meeting.epoch, (there == meeting.b ? meeting.b_odom : meeting.a_odom).position()});
     }
   }
   // A teammate that left the cluster will not send what is still awaited.
@@ -126,9 +125,11 @@ void TeamAgent::TryMerges() {
     const MapSnapshot& received = *snapshot->second;
     Pose2 peer_frame = *frame;
     if (options_.frame_match_period_s > 0.0) {
-      // Where this robot is now, the two maps overlap: both have just seen it.
+      // Where the two robots met, both maps know the place (this one through
+      // the robot of its cluster that met the peer, if not itself, which may
+      // be hops away by now) and the measurement errs least.
       if (const std::optional<Pose2> better = MatchOnMap(
-              OccupiedCellsNear(received.map, peer_frame.inverse() * pose_.position(), 8.0, 400), peer_frame,
+              OccupiedCellsNear(received.map, pending->peer_at_meeting, 8.0, 400), peer_frame,
               options_.merge_match_search_m)) {
         peer_frame = frames_[pending->peer] = *better;
       }

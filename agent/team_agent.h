@@ -62,8 +62,8 @@ struct TeamAgentOptions {
   // The meeting's relative-pose measurement fixes a teammate's frame only
   // roughly (a small rotation error moves far cells by metres), so it is
   // corrected by matching what the teammate saw against this robot's map
-  // (agent/frame_matcher.h): the teammate's occupied cells near this robot
-  // at every merge, and a follower's scan every this many seconds while it
+  // (agent/frame_matcher.h): the teammate's occupied cells near where the
+  // meeting took place at every merge, and a follower's scan every this many seconds while it
   // follows (the leader draws those scans into its map). 0: the
   // measurement alone.
   double frame_match_period_s = 5.0;
@@ -145,6 +145,7 @@ class TeamAgent {
   struct PendingMerge {
     int peer;
     std::uint32_t epoch;
+    Point2 peer_at_meeting;  // The peer's position at the meeting, in its map frame.
   };
   std::vector<PendingMerge> pending_;
   std::map<int, std::shared_ptr<const MapSnapshot>> snapshots_;  // Latest received per peer, until merged.
@@ -152,7 +153,6 @@ class TeamAgent {
   std::map<int, AgentState> peer_states_;
   int merges_ = 0;
   int frame_corrections_ = 0;
-  Pose2 pose_;                              // Own pose at the last scan, in its map frame.
   std::map<int, double> frame_matched_s_;  // When a follower's scan was last matched.
   std::optional<double> waiting_since_s_;  // Since when the leader waits for a follower.
   std::optional<int> followed_;             // The leader followed at the last step.

@@ -735,6 +735,47 @@ TEST_CASE("team agent: a merge matches the teammate's map near the robot first")
   CHECK(unmatched.FollowerError().second > 0.029);
 }
 
+TEST_CASE("team agent: a snapshot from a robot its cluster met elsewhere is matched where they met") {
+  // Robot 0 is in the north-west room; robots 1 and 2 meet 2.5 m apart in
+  // the corridor, 11 m and more from it, with a measurement 0.03 rad off.
+  // Little of robot 2's map lies near robot 0, all of it near the meeting,
+  // which robot 0 knows through robot 1's map.
+  const GroundTruthMap world = testing::FourRoomBuilding();
+  std::vector<Body> bodies = {{{2.0, 13.0, 0.0}, {2.0, 13.0, 0.0}},
+                              {{12.0, 7.0, 0.0}, {6.0, 7.0, 0.0}},
+                              {{14.5, 7.0, M_PI}, {14.5, 7.0, M_PI}}};
+  std::deque<TeamAgent> agents;
+  for (int id = 0; id < 3; ++id) agents.emplace_back(id, Options(3));
+  for (TeamAgent& agent : agents) ScanFrom(agent, bodies[agent.id()], world, 30 + agent.id());
+  bodies[1].world = {12.0, 7.0, 0.0};
+  ScanFrom(agents[1], bodies[1], world, 40);
+
+  const Meeting first = MeetingOf(1, 0, 1, bodies);
+  const LinkState one = Links(1, {0, 0, 2}, {first});
+  const std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(one);
+  const std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(one);
+  REQUIRE(snapshot0);
+  REQUIRE(snapshot1);
+  agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+  REQUIRE(agents[0].merges() == 1);
+  REQUIRE(agents[0].frame_corrections() == 0);  // Exact, and the maps share no place to match.
+
+  Meeting second = MeetingOf(2, 1, 2, bodies);
+  second.b_in_a_body.theta += 0.03;
+  const LinkState two = Links(2, {0, 0, 0}, {first, second});
+  agents[0].OnLinkState(two);
+  const std::optional<MapSnapshot> snapshot2 = agents[2].OnLinkState(two);
+  REQUIRE(snapshot2);
+  const Pose2 truth = bodies[0].start.inverse() * bodies[2].start;
+  REQUIRE(std::abs(NormalizeAngle(agents[0].FrameOf(2)->theta - truth.theta)) > 0.029);
+  agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot2));
+  CHECK(agents[0].merges() == 2);
+  CHECK(agents[0].frame_corrections() == 1);
+  const Pose2 frame = *agents[0].FrameOf(2);
+  CHECK(std::abs(NormalizeAngle(frame.theta - truth.theta)) < 0.006);
+  CHECK((frame.position() - truth.position()).norm() < 0.08);
+}
+
 TEST_CASE("team agent: a follower takes the frames its leader corrected from the leader's status") {
   MisalignedFollower team(Options(2));
   TeamAgent& leader = team.agents[0];
