@@ -9,7 +9,8 @@
 //  - A robot hears only the robots of its current cluster.
 //  - Frames: every meeting's measurement links two robots' map frames; a
 //    robot knows a teammate's frame when a chain of meetings inside its
-//    cluster connects them.
+//    cluster connects them. A leader sends its frames of its mates in its
+//    status, and its followers take them.
 //  - On a meeting (a, b), each member of a's cluster as it was before merges
 //    b's snapshot (map and trace as b had them at the meeting), and the
 //    other way round. a and b send their snapshots at once, before merging
@@ -63,9 +64,9 @@ struct TeamAgentOptions {
   // roughly (a small rotation error moves far cells by metres), so it is
   // corrected by matching what the teammate saw against this robot's map
   // (agent/frame_matcher.h): the teammate's occupied cells near where the
-  // meeting took place at every merge, and a follower's scan every this many seconds while it
-  // follows (the leader draws those scans into its map). 0: the
-  // measurement alone.
+  // meeting took place at every merge, and a follower's scan every this
+  // many seconds while it follows (the leader draws those scans into its
+  // map). 0: the measurement alone.
   double frame_match_period_s = 5.0;
   FrameMatchOptions frame_match;
   // At a merge the transform can be off by more (the frame may come from a
