@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 
 #include "common/ray_traversal.h"
 
@@ -162,42 +163,74 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
   const Pose2 this_to_other = other_in_this.inverse();
   const Point2 step =
       options_.resolution_m * Point2(std::cos(this_to_other.theta), std::sin(this_to_other.theta));
-  // Calls visit(cell of this map, source flat index) for every cell of `box`
-  // whose sample falls on a known cell of other.
-  const auto for_each_known_sample = [&](const CellBox& box, const auto& visit) {
-    for (int y = box.min.y; y < box.min.y + box.height; ++y) {
-      const Point2 row_start = this_to_other * CenterOf({box.min.x, y});
-      for (int i = 0; i < box.width; ++i) {
-        const Point2 sample = row_start + i * step;
-        const int source_x = static_cast<int>(std::floor(sample.x() / source_resolution));
-        const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
-        if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) continue;
-        const int source_flat = source.Flat({source_x, source_y});
-        if (other.classes_[source_flat] == CellClass::kUnknown) continue;
-        visit(CellIndex{box.min.x + i, y}, source_flat);
-      }
-    }
+  const auto source_flat_at = [&](const Point2& row_start, int i) {
+    const Point2 sample = row_start + i * step;
+    const int source_x = static_cast<int>(std::floor(sample.x() / source_resolution));
+    const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
+    if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) return -1;
+    const int source_flat = source.Flat({source_x, source_y});
+    return other.classes_[source_flat] == CellClass::kUnknown ? -1 : source_flat;
   };
-  // The rotated corners bound a box up to twice the known region's area, and
-  // growing storage to it at every merge (each growth adds a quarter) would
-  // compound over repeated merges: grow only to the cells that get evidence,
-  // plus a cell for the planner's look at unknown neighbours.
+  // The samples of a row inside other's known box form one run of i. Its
+  // ends, solved for in source cell units, are widened by a cell and a margin
+  // far above rounding, so every sample the exact test above accepts lies
+  // within them.
+  const auto row_candidates = [&](const Point2& row_start, int width) {
+    constexpr double kMargin = 1e-6;
+    double first = 0.0, last = width - 1;
+    const auto clip = [&](double start, double delta, int low, int high) {
+      start /= source_resolution;
+      delta /= source_resolution;
+      if (std::abs(delta) < 1e-12) {
+        if (start < low - kMargin || start > high + 1 + kMargin) last = -1.0;
+        return;
+      }
+      double enter = (low - kMargin - start) / delta, leave = (high + 1 + kMargin - start) / delta;
+      if (enter > leave) std::swap(enter, leave);
+      first = std::max(first, std::floor(enter) - 1.0);
+      last = std::min(last, std::ceil(leave) + 1.0);
+    };
+    clip(row_start.x(), step.x(), min_x, max_x);
+    clip(row_start.y(), step.y(), min_y, max_y);
+    first = std::min(first, static_cast<double>(width));  // Both in [-1, width] before the cast.
+    last = std::max(last, -1.0);
+    return std::pair<int, int>{static_cast<int>(first), static_cast<int>(last)};
+  };
+
+  // Per row of `bound`, the first and last sample on a known cell of other
+  // (first > last when none): a row is searched from both ends, so the scan
+  // stops at the known region instead of crossing it. The rotated corners
+  // bound a box up to twice the known region's area, and growing storage to
+  // it at every merge (each growth adds a quarter) would compound over
+  // repeated merges: grow only to the cells that get evidence, plus a cell for
+  // the planner's look at unknown neighbours.
+  std::vector<std::pair<int, int>> known_run(bound.height, {0, -1});
   int low_x = std::numeric_limits<int>::max(), low_y = low_x;
   int high_x = std::numeric_limits<int>::min(), high_y = high_x;
-  for_each_known_sample(bound, [&](const CellIndex& cell, int) {
-    low_x = std::min(low_x, cell.x);
-    high_x = std::max(high_x, cell.x);
-    low_y = std::min(low_y, cell.y);
-    high_y = std::max(high_y, cell.y);
-  });
+  for (int row = 0; row < bound.height; ++row) {
+    const Point2 row_start = this_to_other * CenterOf({bound.min.x, bound.min.y + row});
+    auto [first, last] = row_candidates(row_start, bound.width);
+    while (first <= last && source_flat_at(row_start, first) < 0) ++first;
+    while (last > first && source_flat_at(row_start, last) < 0) --last;
+    if (first > last) continue;
+    known_run[row] = {first, last};
+    low_x = std::min(low_x, bound.min.x + first);
+    high_x = std::max(high_x, bound.min.x + last);
+    low_y = std::min(low_y, bound.min.y + row);
+    high_y = std::max(high_y, bound.min.y + row);
+  }
   if (high_x < low_x) return {};
   EnsureContains({{low_x - 1, low_y - 1}, high_x - low_x + 3, high_y - low_y + 3});
 
   // The same samples again (same arithmetic, so the same cells), now written.
   std::vector<CellClassChange> changes;
-  for_each_known_sample(bound, [&](const CellIndex& cell, int source_flat) {
-    Update(cell, other.log_odds_[source_flat], &changes);
-  });
+  for (int row = 0; row < bound.height; ++row) {
+    const Point2 row_start = this_to_other * CenterOf({bound.min.x, bound.min.y + row});
+    for (int i = known_run[row].first; i <= known_run[row].second; ++i) {
+      const int source_flat = source_flat_at(row_start, i);
+      if (source_flat >= 0) Update({bound.min.x + i, bound.min.y + row}, other.log_odds_[source_flat], &changes);
+    }
+  }
   return changes;
 }
 

@@ -160,35 +160,68 @@ TEST_CASE("map merge: walls only B saw are occupied in A's map") {
   CHECK(lost_lone * 100 <= walls);
 }
 
+// Every cell of `merged` (`before` merged with `other` under other_in_this)
+// holds what sampling `other` at the cell's centre gives: the clamped sum of
+// both log-odds where other knows the cell, else `before`'s value. Cells a few
+// beyond merged's storage are checked too, so evidence left out of its growth
+// counts. Returns the mismatches; counts in `summed` the cells both maps knew.
+int MergeMismatches(const OccupancyMap& before, const OccupancyMap& other, const Pose2& other_in_this,
+                    const OccupancyMap& merged, int* summed) {
+  const OccupancyMapOptions& options = merged.options();
+  const Pose2 this_to_other = other_in_this.inverse();
+  int mismatches = 0;
+  constexpr int kBeyond = 5;
+  const CellBox box{{merged.box().min.x - kBeyond, merged.box().min.y - kBeyond},
+                    merged.box().width + 2 * kBeyond, merged.box().height + 2 * kBeyond};
+  for (int flat = 0; flat < box.CellCount(); ++flat) {
+    const CellIndex cell = box.Unflat(flat);
+    const CellIndex source = other.CellOf(this_to_other * merged.CenterOf(cell));
+    float expected = before.LogOddsOf(cell);
+    if (other.IsKnown(source)) {
+      expected = std::clamp(expected + other.LogOddsOf(source), options.log_odds_min, options.log_odds_max);
+      if (before.IsKnown(cell)) ++*summed;
+    }
+    const CellClass expected_class = !before.IsKnown(cell) && !other.IsKnown(source) ? CellClass::kUnknown
+                                     : expected > 0.0f                               ? CellClass::kOccupied
+                                                                                     : CellClass::kFree;
+    if (merged.LogOddsOf(cell) != expected || merged.ClassOf(cell) != expected_class) ++mismatches;
+  }
+  return mismatches;
+}
+
 TEST_CASE("map merge: every cell holds the clamped sum of both maps' log-odds") {
   const GroundTruthMap world = TwoRoomFloor();
   const OccupancyMap b = ExploreRightRoom(world);
   OccupancyMap a = ExploreLeftRoom(world);
   const OccupancyMap a_before = a;
   a.MergeFrom(b, kBInA);
-
-  const OccupancyMapOptions& options = a.options();
-  const Pose2 a_to_b = kBInA.inverse();
-  int mismatches = 0, summed = 0;
-  const CellBox& box = a.box();
-  for (int flat = 0; flat < box.CellCount(); ++flat) {
-    const CellIndex cell = box.Unflat(flat);
-    const CellIndex source = b.CellOf(a_to_b * a.CenterOf(cell));
-    float expected = a_before.LogOddsOf(cell);
-    if (b.IsKnown(source)) {
-      expected =
-          std::clamp(expected + b.LogOddsOf(source), options.log_odds_min, options.log_odds_max);
-      if (a_before.IsKnown(cell)) ++summed;
-    }
-    const CellClass expected_class = !a_before.IsKnown(cell) && !b.IsKnown(source)
-                                         ? CellClass::kUnknown
-                                     : expected > 0.0f ? CellClass::kOccupied
-                                                       : CellClass::kFree;
-    if (a.LogOddsOf(cell) != expected || a.ClassOf(cell) != expected_class) ++mismatches;
-  }
-  CHECK(mismatches == 0);
+  int summed = 0;
+  CHECK(MergeMismatches(a_before, b, kBInA, a, &summed) == 0);
   // Both robots saw the door region: some cells really were summed.
   CHECK(summed > 100);
+}
+
+TEST_CASE("map merge: rows are sampled exactly under axis-aligned and near-axis-aligned turns") {
+  // MergeFrom scans each row only where its samples can fall on other's known
+  // cells; a turn whose sample steps have a zero (or nearly zero) component
+  // must lose no cell at the edges of that run. (Shifts keep samples off
+  // other's cell edges, where this test's arithmetic and MergeFrom's may
+  // round to different cells.)
+  const GroundTruthMap world = TwoRoomFloor();
+  const OccupancyMap b = ExploreRightRoom(world);
+  const OccupancyMap a_before = ExploreLeftRoom(world);
+  for (const double theta : {0.0, M_PI / 2, M_PI, -M_PI / 2, 1e-13, M_PI / 2 + 1e-13, 0.6, -2.5}) {
+    for (const Point2& shift : {Point2(3.0, -1.0), Point2(0.0249, 0.0502), Point2(-0.0125, 2.0)}) {
+      CAPTURE(theta);
+      CAPTURE(shift.transpose());
+      const Pose2 b_in_a{shift.x(), shift.y(), theta};
+      OccupancyMap a = a_before;
+      a.MergeFrom(b, b_in_a);
+      int summed = 0;
+      CHECK(MergeMismatches(a_before, b, b_in_a, a, &summed) == 0);
+      CHECK(a.known_cell_count() >= b.known_cell_count() / 2);
+    }
+  }
 }
 
 TEST_CASE("map merge: the reported class changes are exactly the cells that changed, once each") {
