@@ -1,74 +1,83 @@
 #include "simulator/oracle_meeting.h"
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <queue>
+#include <utility>
 
 #include "simulator/robot_motion.h"
 
 namespace rendezvous {
-namespace {
 
-// Shortest 8-connected path lengths (metres) from `start` over the cells a
-// robot's disc fits on; infinity where unreachable.
-std::vector<float> PathLengthsFrom(const GroundTruthMap& map, const std::vector<std::uint8_t>& fits,
-                                   const Point2& start) {
-  const GridLimits& limits = map.limits();
-  std::vector<float> length(limits.CellCount(), std::numeric_limits<float>::infinity());
-  const CellIndex start_cell = limits.CellOf(start);
-  if (!limits.Contains(start_cell)) return length;
-  using Entry = std::pair<float, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  length[limits.Flat(start_cell)] = 0.0f;
-  open.push({0.0f, limits.Flat(start_cell)});
-  const float diagonal = static_cast<float>(std::sqrt(2.0) * limits.resolution);
-  const float straight = static_cast<float>(limits.resolution);
-  while (!open.empty()) {
-    const auto [cost, flat] = open.top();
-    open.pop();
-    if (cost > length[flat]) continue;
-    const CellIndex cell = limits.Unflat(flat);
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const CellIndex next{cell.x + dx, cell.y + dy};
-        if ((dx == 0 && dy == 0) || !limits.Contains(next) || !fits[limits.Flat(next)]) continue;
-        // No corner cutting: both side cells must fit too.
-        if (dx != 0 && dy != 0 && (!fits[limits.Flat({cell.x + dx, cell.y})] || !fits[limits.Flat({cell.x, cell.y + dy})])) {
-          continue;
-        }
-        const float next_cost = cost + (dx != 0 && dy != 0 ? diagonal : straight);
-        if (next_cost >= length[limits.Flat(next)]) continue;
-        length[limits.Flat(next)] = next_cost;
-        open.push({next_cost, limits.Flat(next)});
-      }
-    }
-  }
-  return length;
-}
-
-}  // namespace
-
+// One Dijkstra search per robot (8-connected, over the cells its disc fits
+// on, no corner cutting), all run in lockstep: the next cell expanded is the
+// one with the shortest path length in any robot's queue. A cell is settled by its last robot when the queue reaches its
+// slowest robot's length, so the first cell every robot has settled is the
+// best meeting place, and the searches stop there: each covers only the
+// cells within the meeting distance of its start, and the disc test is made
+// only for cells a search reaches. Each robot's search pops in the order its
+// own queue would (length, then cell index), so lengths, the time and the
+// place (the lowest cell index among equally good ones) are those of
+// complete searches.
 std::optional<OracleMeeting> ComputeOracleMeeting(const GroundTruthMap& map, const std::vector<Point2>& starts,
                                                   double robot_radius_m, double speed_mps) {
   const GridLimits& limits = map.limits();
   const DiscFootprint robot(map, robot_radius_m);
-  std::vector<std::uint8_t> fits(limits.CellCount(), 0);
-  for (int flat = 0; flat < limits.CellCount(); ++flat) {
+  const int robots = static_cast<int>(starts.size());
+  if (robots == 0) return std::nullopt;
+
+  // Per cell: 0 not tested yet, 1 the disc fits, 2 it does not.
+  std::vector<std::uint8_t> fit(limits.CellCount(), 0);
+  const auto fits = [&](const CellIndex& cell) {
+    std::uint8_t& state = fit[limits.Flat(cell)];
+    if (state == 0) state = map.IsFree(cell) && robot.FitsAt(limits.CenterOf(cell)) ? 1 : 2;
+    return state == 1;
+  };
+  std::vector<std::vector<float>> length(robots, std::vector<float>(limits.CellCount(),
+                                                                     std::numeric_limits<float>::infinity()));
+  std::vector<int> settled_by(limits.CellCount(), 0);  // Robots that have settled the cell.
+
+  using Entry = std::pair<float, int>;  // Length, cell.
+  using Queue = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
+  std::vector<Queue> open(robots);
+  for (int r = 0; r < robots; ++r) {
+    const CellIndex start_cell = limits.CellOf(starts[r]);
+    if (!limits.Contains(start_cell)) return std::nullopt;  // This robot reaches no cell.
+    length[r][limits.Flat(start_cell)] = 0.0f;
+    open[r].push({0.0f, limits.Flat(start_cell)});
+  }
+  const float diagonal = static_cast<float>(std::sqrt(2.0) * limits.resolution);
+  const float straight = static_cast<float>(limits.resolution);
+  while (true) {
+    int r = -1;
+    for (int candidate = 0; candidate < robots; ++candidate) {
+      if (!open[candidate].empty() && (r < 0 || open[candidate].top() < open[r].top())) r = candidate;
+    }
+    if (r < 0) return std::nullopt;  // Every search is exhausted: no place all reach.
+    const auto [cost, flat] = open[r].top();
+    open[r].pop();
+    std::vector<float>& lengths = length[r];
+    if (cost > lengths[flat]) continue;
     const CellIndex cell = limits.Unflat(flat);
-    fits[flat] = map.IsFree(cell) && robot.FitsAt(limits.CenterOf(cell));
+    // A start the disc does not fit at is left, but is no meeting place.
+    if (++settled_by[flat] == robots && fits(cell)) {
+      return OracleMeeting{cost / speed_mps, limits.CenterOf(cell)};
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex next{cell.x + dx, cell.y + dy};
+        if ((dx == 0 && dy == 0) || !limits.Contains(next) || !fits(next)) continue;
+        // No corner cutting: both side cells must fit too.
+        if (dx != 0 && dy != 0 && (!fits({cell.x + dx, cell.y}) || !fits({cell.x, cell.y + dy}))) continue;
+        const float next_cost = cost + (dx != 0 && dy != 0 ? diagonal : straight);
+        if (next_cost >= lengths[limits.Flat(next)]) continue;
+        lengths[limits.Flat(next)] = next_cost;
+        open[r].push({next_cost, limits.Flat(next)});
+      }
+    }
   }
-  std::vector<float> slowest(limits.CellCount(), 0.0f);
-  for (const Point2& start : starts) {
-    const std::vector<float> length = PathLengthsFrom(map, fits, start);
-    for (int flat = 0; flat < limits.CellCount(); ++flat) slowest[flat] = std::max(slowest[flat], length[flat]);
-  }
-  int best = -1;
-  for (int flat = 0; flat < limits.CellCount(); ++flat) {
-    if (fits[flat] && std::isfinite(slowest[flat]) && (best < 0 || slowest[flat] < slowest[best])) best = flat;
-  }
-  if (best < 0) return std::nullopt;
-  return OracleMeeting{slowest[best] / speed_mps, limits.CenterOf(limits.Unflat(best))};
 }
 
 }  // namespace rendezvous
