@@ -98,7 +98,7 @@ class OccupancyMap {
 
  private:
   void EnsureContains(const CellBox& box);
-  void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes);
+  [[gnu::noinline]] void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes);
 
   const OccupancyMapOptions options_;
   GrowableGrid<float> log_odds_;
