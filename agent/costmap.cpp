@@ -4,26 +4,25 @@
 #include <cmath>
 
 namespace rendezvous {
-namespace {
 
-std::vector<CellIndex> DiscOffsets(double radius_m, double resolution_m) {
+std::vector<Costmap::DiscRow> Costmap::DiscRows(double radius_m, double resolution_m) {
   const int reach = static_cast<int>(std::ceil(radius_m / resolution_m));
   const double limit = radius_m / resolution_m;
-  std::vector<CellIndex> offsets;
+  std::vector<Costmap::DiscRow> rows;
   for (int dy = -reach; dy <= reach; ++dy) {
-    for (int dx = -reach; dx <= reach; ++dx) {
-      if (std::hypot(dx, dy) <= limit) offsets.push_back({dx, dy});
+    int half_width = -1;
+    for (int dx = 0; dx <= reach; ++dx) {
+      if (std::hypot(dx, dy) <= limit) half_width = dx;
     }
+    if (half_width >= 0) rows.push_back({dy, half_width});
   }
-  return offsets;
+  return rows;
 }
 
-}  // namespace
-
 Costmap::Costmap(const OccupancyMap& map, const CostmapOptions& options) : map_(map), options_(options) {
-  inscribed_.disc = DiscOffsets(options.robot_radius_m + options.inscribed_padding_m, map.resolution());
-  margin_.disc = DiscOffsets(options.robot_radius_m + options.safety_margin_m, map.resolution());
-  caution_.disc = DiscOffsets(options.caution_radius_m, map.resolution());
+  inscribed_.disc = DiscRows(options.robot_radius_m + options.inscribed_padding_m, map.resolution());
+  margin_.disc = DiscRows(options.robot_radius_m + options.safety_margin_m, map.resolution());
+  caution_.disc = DiscRows(options.caution_radius_m, map.resolution());
 }
 
 bool Costmap::IsUnseenGap(const CellIndex& cell) const {
@@ -38,9 +37,15 @@ bool Costmap::IsUnseenGap(const CellIndex& cell) const {
 
 void Costmap::Stamp(const CellIndex& center, int delta) {
   for (Zone* zone : {&inscribed_, &margin_, &caution_}) {
-    for (const CellIndex& offset : zone->disc) {
-      const CellIndex cell{center.x + offset.x, center.y + offset.y};
-      if (zone->count.Contains(cell)) zone->count.at(cell) += delta;
+    const CellBox& box = zone->count.box();
+    for (const DiscRow& row : zone->disc) {
+      const int y = center.y + row.dy;
+      if (y < box.min.y || y >= box.min.y + box.height) continue;
+      const int x0 = std::max(center.x - row.half_width, box.min.x);
+      const int x1 = std::min(center.x + row.half_width, box.min.x + box.width - 1);
+      if (x0 > x1) continue;
+      std::uint16_t* cells = &zone->count.at({x0, y});
+      for (int i = 0; i <= x1 - x0; ++i) cells[i] = static_cast<std::uint16_t>(cells[i] + delta);
     }
   }
 }
@@ -71,9 +76,11 @@ void Costmap::Update(const std::vector<CellClassChange>& changes) {
         const CellIndex cell{x, y};
         if (before(cell) != CellClass::kOccupied) continue;
         for (Zone* zone : {&inscribed_, &margin_, &caution_}) {
-          for (const CellIndex& offset : zone->disc) {
-            const CellIndex target{cell.x + offset.x, cell.y + offset.y};
-            if (!old_box.Contains(target) && zone->count.Contains(target)) ++zone->count.at(target);
+          for (const DiscRow& row : zone->disc) {
+            for (int dx = -row.half_width; dx <= row.half_width; ++dx) {
+              const CellIndex target{cell.x + dx, cell.y + row.dy};
+              if (!old_box.Contains(target) && zone->count.Contains(target)) ++zone->count.at(target);
+            }
           }
         }
       }

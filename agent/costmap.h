@@ -54,8 +54,14 @@ class Costmap {
   const CostmapOptions& options() const { return options_; }
 
  private:
+  // A disc's cells in one row: dx in [-half_width, half_width] at dy.
+  struct DiscRow {
+    int dy;
+    int half_width;
+  };
+  static std::vector<DiscRow> DiscRows(double radius_m, double resolution_m);
   struct Zone {
-    std::vector<CellIndex> disc;      // Offsets within the zone's radius.
+    std::vector<DiscRow> disc;             // The cells within the zone's radius, by row.
     GrowableGrid<std::uint16_t> count{0};  // Occupied cells within that radius.
   };
   void Stamp(const CellIndex& center, int delta);
