@@ -2,6 +2,8 @@
 // results back, and the table's figures on hand-made records.
 #include <doctest/doctest.h>
 
+#include <filesystem>
+#include <map>
 #include <set>
 
 #include "common/input_error.h"
@@ -74,6 +76,45 @@ TEST_CASE("campaign: a plan has every cell x seed x method, paired by seed, with
     CHECK(run.config.write_png);
   }
   for (const CampaignRun& run : plan.runs) CHECK(run.config.exploration.virtual_extra_distance_m == 0.0);
+}
+
+TEST_CASE("campaign: every shipped campaign loads, and its runs are Table I's runs by id") {
+  const std::string directory = RENDEZVOUS_SOURCE_DIR "/config/campaigns";
+  const CampaignPlan table = LoadCampaign(directory + "/table1.json");
+  REQUIRE(table.runs.size() == 180u);
+  std::map<std::string, const CampaignRun*> by_id;
+  for (const CampaignRun& run : table.runs) by_id[run.id] = &run;
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    if (entry.path().extension() != ".json") continue;
+    CAPTURE(entry.path().string());
+    const CampaignPlan plan = LoadCampaign(entry.path().string());
+    ++loaded;
+    // Same ids mean the same map, robots, method and seed, so runs of one
+    // file can be merged into, or read beside, another's.
+    for (const CampaignRun& run : plan.runs) {
+      CAPTURE(run.id);
+      const auto match = by_id.find(run.id);
+      REQUIRE(match != by_id.end());
+      CHECK(run.config.map == match->second->config.map);
+      CHECK(run.config.robots == match->second->config.robots);
+      CHECK(run.config.seed == match->second->config.seed);
+      CHECK(run.config.method == match->second->config.method);
+    }
+  }
+  CHECK(loaded >= 4);
+  // The README's first grid: Table I's runs with explore_lite's weights and
+  // virtual frontiers ranked 150 m farther, nothing else changed.
+  const CampaignPlan explore_first = LoadCampaign(directory + "/table1-explore-first.json");
+  REQUIRE(explore_first.runs.size() == table.runs.size());
+  for (size_t i = 0; i < table.runs.size(); ++i) {
+    CHECK(explore_first.runs[i].config.exploration.alpha == 0.87);
+    CHECK(explore_first.runs[i].config.exploration.virtual_extra_distance_m == 150.0);
+    RunConfig expected = explore_first.runs[i].config;
+    expected.exploration.alpha = table.runs[i].config.exploration.alpha;
+    expected.exploration.virtual_extra_distance_m = table.runs[i].config.exploration.virtual_extra_distance_m;
+    CHECK(ToJson(expected) == ToJson(table.runs[i].config));
+  }
 }
 
 TEST_CASE("campaign: a bad --set is a one-line error naming it") {
