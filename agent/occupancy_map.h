@@ -98,6 +98,8 @@ class OccupancyMap {
 
  private:
   void EnsureContains(const CellBox& box);
+  // Out of line: IntegrateScan's beam loop tests saturated free cells itself
+  // and calls this only for the rest, so the loop keeps its registers.
   [[gnu::noinline]] void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes);
 
   const OccupancyMapOptions options_;

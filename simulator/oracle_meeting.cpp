@@ -13,14 +13,14 @@ namespace rendezvous {
 
 // One Dijkstra search per robot (8-connected, over the cells its disc fits
 // on, no corner cutting), all run in lockstep: the next cell expanded is the
-// one with the shortest path length in any robot's queue. A cell is settled by its last robot when the queue reaches its
-// slowest robot's length, so the first cell every robot has settled is the
-// best meeting place, and the searches stop there: each covers only the
-// cells within the meeting distance of its start, and the disc test is made
-// only for cells a search reaches. Each robot's search pops in the order its
-// own queue would (length, then cell index), so lengths, the time and the
-// place (the lowest cell index among equally good ones) are those of
-// complete searches.
+// one with the shortest path length in any robot's queue. A cell is settled
+// by its last robot when the lockstep reaches its slowest robot's length, so
+// the first cell every robot has settled is the best meeting place, and the
+// searches stop there: each covers only the cells within the meeting
+// distance of its start, and the disc test is made only for cells a search
+// reaches. Each robot's search pops in the order its own queue would
+// (length, then cell index), so lengths, the time and the place (the lowest
+// cell index among equally good ones) are those of complete searches.
 std::optional<OracleMeeting> ComputeOracleMeeting(const GroundTruthMap& map, const std::vector<Point2>& starts,
                                                   double robot_radius_m, double speed_mps) {
   const GridLimits& limits = map.limits();
