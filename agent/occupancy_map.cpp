@@ -29,13 +29,9 @@ void OccupancyMap::EnsureContains(const CellBox& box) {
   classes_.Reshape(grown);
 }
 
-void OccupancyMap::Update(const CellIndex& cell, float delta,
-                          std::vector<CellClassChange>* changes) {
-  const int flat = classes_.box().Flat(cell);
+void OccupancyMap::Apply(const CellIndex& cell, int flat, float delta, std::vector<CellClassChange>* changes) {
   float& log_odds = log_odds_[flat];
   const CellClass before = classes_[flat];
-  // Saturated free cells stay free: skip the write to keep re-traced space cheap.
-  if (before == CellClass::kFree && delta < 0.0f && log_odds <= options_.log_odds_min) return;
   log_odds = std::clamp(log_odds + delta, options_.log_odds_min, options_.log_odds_max);
   const CellClass after = log_odds > 0.0f ? CellClass::kOccupied : CellClass::kFree;
   if (after == before) return;
@@ -52,8 +48,6 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
 
   GridLimits frame;  // Cell (0, 0) has its corner at this map's origin.
   frame.resolution = options_.resolution_m;
-  const CellBox& box = classes_.box();
-  const bool miss_lowers = options_.log_odds_miss < 0.0f;
   std::vector<CellClassChange> changes;
   for (int beam = 0; beam < static_cast<int>(scan.ranges.size()); ++beam) {
     const double range = std::min<double>(scan.ranges[beam], scan.range_max);
@@ -65,10 +59,6 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
     // a cell, each beam leaves a 4-connected free line the planner can follow.
     TraverseRay(frame, sensor_pose.position(), angle, range, [&](const CellIndex& cell) {
       if (cell == end_cell) return false;
-      // Most cells a beam crosses are saturated free: tested here, so the
-      // loop makes no call for them (Update tests the same).
-      const int flat = box.Flat(cell);
-      if (miss_lowers && log_odds_[flat] <= options_.log_odds_min && classes_[flat] == CellClass::kFree) return true;
       Update(cell, options_.log_odds_miss, &changes);
       return true;
     });

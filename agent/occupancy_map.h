@@ -98,9 +98,17 @@ class OccupancyMap {
 
  private:
   void EnsureContains(const CellBox& box);
-  // Out of line: IntegrateScan's beam loop tests saturated free cells itself
-  // and calls this only for the rest, so the loop keeps its registers.
-  [[gnu::noinline]] void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes);
+  // Adds `delta` to the cell's log-odds and records a class change. Most
+  // cells a beam crosses are saturated free, so that test is inline and the
+  // rest out of line: the beam loop makes no call for them and keeps its
+  // registers.
+  void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes) {
+    const int flat = classes_.box().Flat(cell);
+    // Saturated free cells stay free: skip the write to keep re-traced space cheap.
+    if (delta < 0.0f && log_odds_[flat] <= options_.log_odds_min && classes_[flat] == CellClass::kFree) return;
+    Apply(cell, flat, delta, changes);
+  }
+  [[gnu::noinline]] void Apply(const CellIndex& cell, int flat, float delta, std::vector<CellClassChange>* changes);
 
   const OccupancyMapOptions options_;
   GrowableGrid<float> log_odds_;
