@@ -100,6 +100,11 @@ TEST_CASE("campaign: every shipped campaign loads, and its runs are Table I's ru
       CHECK(run.config.robots == match->second->config.robots);
       CHECK(run.config.seed == match->second->config.seed);
       CHECK(run.config.method == match->second->config.method);
+      // The files copy Table I's cells: the paper's figures must not drift.
+      const CampaignCell& cell = plan.cells[run.cell];
+      const CampaignCell& table_cell = table.cells[match->second->cell];
+      CHECK(cell.environment == table_cell.environment);
+      CHECK(cell.paper == table_cell.paper);
     }
   }
   CHECK(loaded >= 4);
