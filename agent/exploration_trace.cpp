@@ -12,6 +12,23 @@ std::int64_t Key(const CellIndex& cell) {
   return (static_cast<std::int64_t>(cell.y) << 32) ^ static_cast<std::uint32_t>(cell.x);
 }
 
+CellBox BoundsOf(const std::vector<CellIndex>& cells) {
+  if (cells.empty()) return {};
+  int min_x = cells.front().x, max_x = min_x, min_y = cells.front().y, max_y = min_y;
+  for (const CellIndex& cell : cells) {
+    min_x = std::min(min_x, cell.x);
+    max_x = std::max(max_x, cell.x);
+    min_y = std::min(min_y, cell.y);
+    max_y = std::max(max_y, cell.y);
+  }
+  return {{min_x, min_y}, max_x - min_x + 1, max_y - min_y + 1};
+}
+
+bool Overlap(const CellBox& a, const CellBox& b) {
+  return a.min.x < b.min.x + b.width && b.min.x < a.min.x + a.width && a.min.y < b.min.y + b.height &&
+         b.min.y < a.min.y + a.height;
+}
+
 }  // namespace
 
 ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOptions& options)
@@ -34,7 +51,8 @@ ExplorationTrace ExplorationTrace::FromParts(double resolution_m, const Explorat
     trace.Stamp(pose.position, +1);
   }
   if (!poses.empty()) trace.last_pose_time_s_ = poses.back().time_s;
-  trace.virtual_frontiers_ = std::move(virtual_frontiers);
+  for (Frontier& frontier : virtual_frontiers) trace.AppendVirtualFrontier(std::move(frontier));
+  trace.clip_all_pending_ = true;
   return trace;
 }
 
@@ -43,10 +61,15 @@ CellIndex ExplorationTrace::CellOf(const Point2& point) const {
           static_cast<int>(std::floor(point.y() / resolution_m_))};
 }
 
-void ExplorationTrace::Stamp(const Point2& center, int delta) {
+CellBox ExplorationTrace::DiscBox(const Point2& center) const {
   const CellIndex cell = CellOf(center);
   const int reach = static_cast<int>(std::ceil(options_.footprint_radius_m / resolution_m_));
-  const CellBox needed{{cell.x - reach, cell.y - reach}, 2 * reach + 1, 2 * reach + 1};
+  return {{cell.x - reach, cell.y - reach}, 2 * reach + 1, 2 * reach + 1};
+}
+
+void ExplorationTrace::Stamp(const Point2& center, int delta) {
+  const CellIndex cell = CellOf(center);
+  const CellBox needed = DiscBox(center);
   if (!coverage_count_.box().Contains(needed)) {
     coverage_count_.Reshape(GrownToContain(coverage_count_.box(), needed));
   }
@@ -54,11 +77,14 @@ void ExplorationTrace::Stamp(const Point2& center, int delta) {
 }
 
 void ExplorationTrace::Update(double time_s, const Point2& position, const OccupancyMap& map) {
-  // The trace (and so the clipping) changes only when a pose comes or goes.
+  // The trace (and so the clipping) changes only when a pose comes or goes;
+  // only a pose that comes covers more.
   bool changed = false;
+  CellBox stamped;
   if (time_s - last_pose_time_s_ >= options_.pose_period_s - 1e-9) {
     remembered_.push_back({time_s, position});
     Stamp(position, +1);
+    stamped = DiscBox(position);
     last_pose_time_s_ = time_s;
     changed = true;
   }
@@ -68,11 +94,17 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
     forgotten_batch_.push_back(remembered_.front());
     remembered_.pop_front();
     if (static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
-      AddVirtualFrontiers(map);
+      AddVirtualFrontiers(map);  // Of uncovered cells only: nothing of them to clip.
       forgotten_batch_.clear();
     }
   }
-  if (changed) ClipVirtualFrontiers();
+  if (!changed) return;
+  if (clip_all_pending_) {
+    ClipVirtualFrontiers(coverage_count_.box());
+    clip_all_pending_ = false;
+  } else if (stamped.CellCount() > 0) {
+    ClipVirtualFrontiers(stamped);
+  }
 }
 
 void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this) {
@@ -148,8 +180,9 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
     // its own cells are grouped, and pieces shorter than the minimum go.
     for (Frontier& piece : Pieces(kept)) added.push_back(std::move(piece));
   }
-  for (Frontier& frontier : added) virtual_frontiers_.push_back(std::move(frontier));
-  ClipVirtualFrontiers();
+  for (Frontier& frontier : added) AppendVirtualFrontier(std::move(frontier));
+  ClipVirtualFrontiers(coverage_count_.box());
+  clip_all_pending_ = false;
 }
 
 void ExplorationTrace::AddVirtualFrontiers(const OccupancyMap& map) {
@@ -177,23 +210,44 @@ void ExplorationTrace::AddVirtualFrontiers(const OccupancyMap& map) {
                          !in_region({cell.x, cell.y + 1}) || !in_region({cell.x, cell.y - 1});
     if (on_edge) contour.push_back(cell);
   }
-  for (Frontier& piece : Pieces(contour)) virtual_frontiers_.push_back(std::move(piece));
+  for (Frontier& piece : Pieces(contour)) AppendVirtualFrontier(std::move(piece));
 }
 
-void ExplorationTrace::ClipVirtualFrontiers() {
-  std::vector<Frontier> clipped;
-  for (const Frontier& frontier : virtual_frontiers_) {
-    std::vector<CellIndex> kept;
-    for (const CellIndex& cell : frontier.cells) {
-      if (!Covers(cell)) kept.push_back(cell);
-    }
-    if (kept.size() == frontier.cells.size()) {
-      clipped.push_back(frontier);
+void ExplorationTrace::AppendVirtualFrontier(Frontier frontier) {
+  virtual_bounds_.push_back(BoundsOf(frontier.cells));
+  virtual_frontiers_.push_back(std::move(frontier));
+}
+
+void ExplorationTrace::ClipVirtualFrontiers(const CellBox& changed) {
+  const auto covered = [this](const CellIndex& cell) { return Covers(cell); };
+  const auto untouched = [&](size_t i) {
+    return !Overlap(virtual_bounds_[i], changed) ||
+           std::none_of(virtual_frontiers_[i].cells.begin(), virtual_frontiers_[i].cells.end(), covered);
+  };
+  size_t first = 0;
+  while (first < virtual_frontiers_.size() && untouched(first)) ++first;
+  if (first == virtual_frontiers_.size()) return;
+  // Each clipped frontier is replaced, in place, by its pieces.
+  std::vector<Frontier> frontiers;
+  std::vector<CellBox> bounds;
+  frontiers.reserve(virtual_frontiers_.size());
+  bounds.reserve(virtual_frontiers_.size());
+  for (size_t i = 0; i < virtual_frontiers_.size(); ++i) {
+    if (i < first || (i > first && untouched(i))) {
+      frontiers.push_back(std::move(virtual_frontiers_[i]));
+      bounds.push_back(virtual_bounds_[i]);
       continue;
     }
-    for (Frontier& piece : Pieces(kept)) clipped.push_back(std::move(piece));
+    std::vector<CellIndex> kept;
+    std::remove_copy_if(virtual_frontiers_[i].cells.begin(), virtual_frontiers_[i].cells.end(),
+                        std::back_inserter(kept), covered);
+    for (Frontier& piece : Pieces(kept)) {
+      bounds.push_back(BoundsOf(piece.cells));
+      frontiers.push_back(std::move(piece));
+    }
   }
-  virtual_frontiers_.swap(clipped);
+  virtual_frontiers_.swap(frontiers);
+  virtual_bounds_.swap(bounds);
 }
 
 std::vector<Frontier> ExplorationTrace::Pieces(const std::vector<CellIndex>& cells) const {

@@ -64,9 +64,15 @@ class ExplorationTrace {
 
  private:
   CellIndex CellOf(const Point2& point) const;
+  // The box around the disc of a pose at `center`.
+  CellBox DiscBox(const Point2& center) const;
   void Stamp(const Point2& center, int delta);
   void AddVirtualFrontiers(const OccupancyMap& map);
-  void ClipVirtualFrontiers();
+  void AppendVirtualFrontier(Frontier frontier);
+  // Removes the cells the trace covers from the virtual frontiers whose cells
+  // reach into `changed`, the only place where coverage grew since the last
+  // clip (after a clip no virtual frontier cell is covered).
+  void ClipVirtualFrontiers(const CellBox& changed);
   // Splits `cells` into 8-connected pieces at least the minimum length long.
   std::vector<Frontier> Pieces(const std::vector<CellIndex>& cells) const;
 
@@ -77,6 +83,9 @@ class ExplorationTrace {
   std::deque<TracePose> remembered_;
   std::vector<TracePose> forgotten_batch_;
   std::vector<Frontier> virtual_frontiers_;
+  std::vector<CellBox> virtual_bounds_;  // The box around each virtual frontier's cells.
+  // Set by FromParts: the received frontiers are clipped at the next change.
+  bool clip_all_pending_ = false;
   double last_pose_time_s_ = -1e300;
 };
 

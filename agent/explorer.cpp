@@ -82,7 +82,7 @@ std::optional<CellIndex> Explorer::SnapGoal(const Point2& centroid, const std::v
   return best;
 }
 
-void Explorer::AddCandidate(Frontier frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
+void Explorer::AddCandidate(const Frontier& frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
                             std::vector<Scored>* scored) {
   const bool by_path = options_.distance == FrontierDistance::kPath;
   // By path, the goal must be reachable; otherwise traversable is enough
@@ -108,17 +108,18 @@ void Explorer::AddCandidate(Frontier frontier, bool is_virtual, const Pose2& pos
     }
     candidate.distance_m = std::sqrt(nearest);
   }
-  scored->push_back({candidate, strategy_->Utility(candidate), std::move(frontier.cells)});
+  scored->push_back({candidate, strategy_->Utility(candidate), &frontier});
 }
 
 std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, double time_s, bool retry_all) {
   ScopedTimer timer(timing_, "frontier_extraction");
   if (options_.distance == FrontierDistance::kPath) planner_.ComputeCostsFrom(pose.position());
   std::vector<Scored> scored;
-  for (Frontier& frontier : frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m)) {
+  real_frontiers_ = frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m);
+  for (const Frontier& frontier : real_frontiers_) {
     // FBR: a real frontier whose centroid the trace covers was seen recently enough.
     if (trace_ && trace_->Covers(frontier.centroid)) continue;
-    AddCandidate(std::move(frontier), /*is_virtual=*/false, pose, time_s, retry_all, &scored);
+    AddCandidate(frontier, /*is_virtual=*/false, pose, time_s, retry_all, &scored);
   }
   if (trace_) {
     for (const Frontier& frontier : trace_->virtual_frontiers()) {
@@ -204,7 +205,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
     // The failed (or Dijkstra) search reached everything reachable: move the
     // goal to a reachable cell of the same frontier, or give the frontier up.
     const std::optional<CellIndex> reachable =
-        SnapGoal(scored[rank].candidate.centroid, scored[rank].cells, [&](const CellIndex& cell) {
+        SnapGoal(scored[rank].candidate.centroid, scored[rank].frontier->cells, [&](const CellIndex& cell) {
           return costmap_.IsComfortable(cell) && std::isfinite(planner_.CostTo(cell));
         });
     if (reachable && !IsBlacklisted(map_.CenterOf(*reachable), time_s, false)) {

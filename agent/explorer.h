@@ -121,10 +121,12 @@ class Explorer {
   struct Scored {
     FrontierCandidate candidate;
     double utility;
-    std::vector<CellIndex> cells;  // The frontier's cells.
+    // The frontier: one of real_frontiers_ or of the trace's virtual ones,
+    // both left alone until the next ScoreCandidates.
+    const Frontier* frontier;
   };
   // Scores `frontier` into `scored` unless it has no acceptable goal or is blacklisted.
-  void AddCandidate(Frontier frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
+  void AddCandidate(const Frontier& frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
                     std::vector<Scored>* scored);
   // `retry_all` ignores temporary blacklisting (used when nothing else is left).
   std::vector<Scored> ScoreCandidates(const Pose2& pose, double time_s, bool retry_all);
@@ -180,6 +182,7 @@ class Explorer {
   std::vector<Point2> path_;
   size_t path_index_ = 0;
   std::vector<BlacklistEntry> blacklist_;
+  std::vector<Frontier> real_frontiers_;  // The last ScoreCandidates' extraction.
   double next_reselect_time_s_ = 0.0;
   double best_goal_distance_m_ = 0.0;
   double last_progress_time_s_ = 0.0;

@@ -122,6 +122,45 @@ TEST_CASE("exploration trace: the trace clips virtual frontiers when the robot c
   CHECK(trace.virtual_frontiers().empty());
 }
 
+TEST_CASE("exploration trace: a new pose clips only the virtual frontiers under its disc, in place") {
+  const KnownRoom room;
+  ExplorationTrace trace(0.05, FastDecay(1));
+  trace.Update(0.0, {3.0, 6.0}, room.map);
+  trace.Update(2.0, {9.0, 6.0}, room.map);
+  trace.Update(10.5, {6.0, 10.0}, room.map);  // Forgets (3, 6): circle A.
+  trace.Update(12.5, {6.0, 10.0}, room.map);  // Forgets (9, 6): circle B.
+  REQUIRE(trace.virtual_frontiers().size() == 2u);
+  const std::vector<CellIndex> circle_a = trace.virtual_frontiers()[0].cells;
+  const double length_b = trace.virtual_frontiers()[1].length_m;
+  REQUIRE(trace.virtual_frontiers()[0].centroid.x() < 4.0);
+  // Beside B: part of B goes, A (4.5 m from this disc) stays as it was, first.
+  trace.Update(14.5, {7.8, 6.0}, room.map);
+  REQUIRE(trace.virtual_frontiers().size() >= 2u);
+  CHECK(trace.virtual_frontiers()[0].cells == circle_a);
+  double clipped_b = 0.0;
+  for (size_t i = 1; i < trace.virtual_frontiers().size(); ++i) {
+    const Frontier& piece = trace.virtual_frontiers()[i];
+    CHECK(piece.centroid.x() > 7.0);
+    clipped_b += piece.length_m;
+    for (const CellIndex& cell : piece.cells) CHECK_FALSE(trace.Covers(cell));
+  }
+  CHECK(clipped_b < length_b - 1.0);
+  CHECK(clipped_b > 0.0);
+
+  // Received with poses that cover part of it, A is clipped at the next
+  // change, though the new pose lies far from it.
+  ExplorationTrace received = ExplorationTrace::FromParts(0.05, FastDecay(1), {{20.0, {3.8, 6.0}}},
+                                                          {trace.virtual_frontiers()[0]});
+  received.Update(22.0, {9.0, 9.0}, room.map);
+  REQUIRE_FALSE(received.virtual_frontiers().empty());
+  size_t kept = 0;
+  for (const Frontier& piece : received.virtual_frontiers()) {
+    kept += piece.cells.size();
+    for (const CellIndex& cell : piece.cells) CHECK_FALSE(received.Covers(cell));
+  }
+  CHECK(kept < circle_a.size());
+}
+
 TEST_CASE("exploration trace: virtual frontiers lie in known free space only") {
   KnownRoom room;
   ExplorationTrace trace(0.05, FastDecay(1));
