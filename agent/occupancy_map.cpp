@@ -52,12 +52,13 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   for (int beam = 0; beam < static_cast<int>(scan.ranges.size()); ++beam) {
     const double range = std::min<double>(scan.ranges[beam], scan.range_max);
     const double angle = sensor_pose.theta + scan.AngleOf(beam);
-    const Point2 end = sensor_pose.position() + range * Point2(std::cos(angle), std::sin(angle));
+    const double direction_x = std::cos(angle), direction_y = std::sin(angle);
+    const Point2 end = sensor_pose.position() + range * Point2(direction_x, direction_y);
     const CellIndex end_cell = CellOf(end);
     // Every cell the beam crosses before its end cell gets a miss. Crossed
     // cells share edges, so even far out, where beams are further apart than
     // a cell, each beam leaves a 4-connected free line the planner can follow.
-    TraverseRay(frame, sensor_pose.position(), angle, range, [&](const CellIndex& cell) {
+    TraverseRay(frame, sensor_pose.position(), direction_x, direction_y, range, [&](const CellIndex& cell) {
       if (cell == end_cell) return false;
       Update(cell, options_.log_odds_miss, &changes);
       return true;

@@ -5,20 +5,21 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "common/grid.h"
 
 namespace rendezvous {
 
-// Calls `visit(cell)` for each cell from the one holding `origin` along
-// `angle`, until `visit` returns false or the ray has gone `max_range`
-// metres. Returns the distance at which the visited cell that stopped it was
-// entered (0 for the origin cell), or `max_range`. Only the limits'
-// resolution and origin are used: cells need not lie inside the grid.
+// Calls `visit(cell)` for each cell from the one holding `origin` along the
+// unit vector (`direction_x`, `direction_y`), until `visit` returns false or
+// the ray has gone `max_range` metres. Returns the distance at which the
+// visited cell that stopped it was entered (0 for the origin cell), or
+// `max_range`. Only the limits' resolution and origin are used: cells need
+// not lie inside the grid.
 template <typename Visit>
-double TraverseRay(const GridLimits& limits, const Point2& origin, double angle, double max_range,
-                   Visit&& visit) {
-  const double direction_x = std::cos(angle), direction_y = std::sin(angle);
+double TraverseRay(const GridLimits& limits, const Point2& origin, double direction_x, double direction_y,
+                   double max_range, Visit&& visit) {
   const Point2 start = (origin - limits.origin) / limits.resolution;  // In cell units.
   CellIndex cell{static_cast<int>(std::floor(start.x())), static_cast<int>(std::floor(start.y()))};
   const int step_x = direction_x > 0 ? 1 : -1, step_y = direction_y > 0 ? 1 : -1;
@@ -46,6 +47,13 @@ double TraverseRay(const GridLimits& limits, const Point2& origin, double angle,
     }
   }
   return max_range;
+}
+
+// The same along `angle` (radians).
+template <typename Visit>
+double TraverseRay(const GridLimits& limits, const Point2& origin, double angle, double max_range,
+                   Visit&& visit) {
+  return TraverseRay(limits, origin, std::cos(angle), std::sin(angle), max_range, std::forward<Visit>(visit));
 }
 
 }  // namespace rendezvous
