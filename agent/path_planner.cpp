@@ -8,6 +8,8 @@ namespace rendezvous {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr CellIndex kSteps[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+constexpr std::uint8_t kNoStep = 8;
 
 
 float Octile(const CellIndex& a, const CellIndex& b) {
@@ -20,10 +22,9 @@ float Octile(const CellIndex& a, const CellIndex& b) {
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
     : costmap_(costmap),
       options_(options),
-      visited_generation_(0),
-      closed_generation_(0),
+      stamp_(0),
       cost_(kInfinity),
-      parent_(-1) {}
+      parent_step_(kNoStep) {}
 
 bool PathPlanner::CanEnter(const CellIndex& cell) const {
   return costmap_.IsTraversable(cell) || (options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell));
@@ -35,11 +36,11 @@ double PathPlanner::CostFactor(const CellIndex& cell) const {
 
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
   const CellBox& box = costmap_.map().box();
-  visited_generation_.Reshape(box);
-  closed_generation_.Reshape(box);
+  stamp_.Reshape(box);
   cost_.Reshape(box);
-  parent_.Reshape(box);
+  parent_step_.Reshape(box);
   ++generation_;
+  const std::uint32_t open = open_stamp(), closed = closed_stamp();
   last_expansion_count_ = 0;
   last_search_exhausted_ = false;
   last_search_left_start_ = false;
@@ -53,13 +54,11 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     std::push_heap(heap.begin(), heap.end(), std::greater<OpenEntry>());
   };
   const int start_flat = box.Flat(start);
-  visited_generation_[start_flat] = generation_;
+  stamp_[start_flat] = open;
   cost_[start_flat] = 0.0f;
-  parent_[start_flat] = -1;
+  parent_step_[start_flat] = kNoStep;
   const float weight = static_cast<float>(options_.heuristic_weight);
   push({goal ? weight * Octile(start, *goal) : 0.0f, start_flat});
-  static constexpr CellIndex kSteps[] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
-                                         {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
   const int goal_flat = goal && box.Contains(*goal) ? box.Flat(*goal) : -1;
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), std::greater<OpenEntry>());
@@ -70,12 +69,13 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     const float heuristic = goal ? weight * Octile(cell, *goal) : 0.0f;
     // Each cell is expanded once (weighted A* without re-opening, which keeps
     // the suboptimality bound; with weight 1 the first expansion is optimal).
-    if (closed_generation_[entry.flat] == generation_ || entry.priority > cell_cost + heuristic + 1e-4f) continue;
-    closed_generation_[entry.flat] = generation_;
+    if (stamp_[entry.flat] == closed || entry.priority > cell_cost + heuristic + 1e-4f) continue;
+    stamp_[entry.flat] = closed;
     if (++last_expansion_count_ > max_expansions) return false;
     if (entry.flat != start_flat) last_search_left_start_ = true;
     if (entry.flat == goal_flat) return true;
-    for (const CellIndex& step : kSteps) {
+    for (std::uint8_t step_index = 0; step_index < kNoStep; ++step_index) {
+      const CellIndex& step = kSteps[step_index];
       const CellIndex next{cell.x + step.x, cell.y + step.y};
       if (!box.Contains(next)) continue;
       // The goal is enterable by definition (a search from a goal back to a
@@ -89,11 +89,12 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
       const float next_cost =
           cell_cost + step_length * static_cast<float>(CostFactor(next));
-      if (closed_generation_[next_flat] == generation_) continue;
-      if (visited_generation_[next_flat] == generation_ && cost_[next_flat] <= next_cost) continue;
-      visited_generation_[next_flat] = generation_;
+      const std::uint32_t next_stamp = stamp_[next_flat];
+      if (next_stamp == closed) continue;
+      if (next_stamp == open && cost_[next_flat] <= next_cost) continue;
+      stamp_[next_flat] = open;
       cost_[next_flat] = next_cost;
-      parent_[next_flat] = entry.flat;
+      parent_step_[next_flat] = step_index;
       push({next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat});
     }
   }
@@ -117,11 +118,13 @@ std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Poin
 
 PlannedPath PathPlanner::TracePath(const CellIndex& goal) const {
   const OccupancyMap& map = costmap_.map();
-  const CellBox& box = visited_generation_.box();
   PlannedPath path;
   path.cost = cost_.at(goal) * map.resolution();
-  for (int flat = box.Flat(goal); flat >= 0; flat = parent_[flat]) {
-    path.points.push_back(map.CenterOf(box.Unflat(flat)));
+  CellIndex cell = goal;
+  for (std::uint8_t step = parent_step_.at(cell);; step = parent_step_.at(cell)) {
+    path.points.push_back(map.CenterOf(cell));
+    if (step == kNoStep) break;
+    cell = {cell.x - kSteps[step].x, cell.y - kSteps[step].y};
   }
   std::reverse(path.points.begin(), path.points.end());
   return path;
@@ -137,8 +140,7 @@ void PathPlanner::ComputeCostsFrom(const Point2& start) {
 }
 
 double PathPlanner::CostTo(const CellIndex& cell) const {
-  const CellBox& box = visited_generation_.box();
-  if (!box.Contains(cell) || visited_generation_.at(cell) != generation_) {
+  if (stamp_.Get(cell) < open_stamp()) {
     return std::numeric_limits<double>::infinity();
   }
   return cost_.at(cell) * costmap_.map().resolution();

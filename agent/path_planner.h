@@ -82,14 +82,20 @@ class PathPlanner {
     }
   };
 
+  // This search's stamps: a cell stamped at least open_stamp() has a
+  // tentative cost this search, one stamped closed_stamp() was expanded.
+  // Stamps of earlier searches are smaller.
+  std::uint32_t open_stamp() const { return 2 * generation_; }
+  std::uint32_t closed_stamp() const { return 2 * generation_ + 1; }
+
   const Costmap& costmap_;
   const PathPlannerOptions options_;
   std::vector<OpenEntry> open_storage_;
   std::uint32_t generation_ = 0;
-  GrowableGrid<std::uint32_t> visited_generation_;  // Has a tentative cost this search.
-  GrowableGrid<std::uint32_t> closed_generation_;   // Expanded this search.
+  GrowableGrid<std::uint32_t> stamp_;
   GrowableGrid<float> cost_;
-  GrowableGrid<std::int32_t> parent_;
+  // The step (index into kSteps) that reached each cell; kNoStep at the start.
+  GrowableGrid<std::uint8_t> parent_step_;
   int last_expansion_count_ = 0;
   bool last_search_exhausted_ = false;
   bool last_search_left_start_ = false;
