@@ -74,23 +74,31 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     if (++last_expansion_count_ > max_expansions) return false;
     if (entry.flat != start_flat) last_search_left_start_ = true;
     if (entry.flat == goal_flat) return true;
+    // Whether each 4-neighbour can be entered, asked once: each is also a
+    // corner of two diagonal steps.
+    std::int8_t axis_enterable[4] = {-1, -1, -1, -1};
+    const auto can_enter_axis = [&](int index) {
+      if (axis_enterable[index] < 0) {
+        axis_enterable[index] = CanEnter({cell.x + kSteps[index].x, cell.y + kSteps[index].y});
+      }
+      return axis_enterable[index] != 0;
+    };
     for (std::uint8_t step_index = 0; step_index < kNoStep; ++step_index) {
       const CellIndex& step = kSteps[step_index];
       const CellIndex next{cell.x + step.x, cell.y + step.y};
       if (!box.Contains(next)) continue;
+      const int next_flat = box.Flat(next);
+      const std::uint32_t next_stamp = stamp_[next_flat];
+      if (next_stamp == closed) continue;
       // The goal is enterable by definition (a search from a goal back to a
       // robot pressed against a wall must still reach the robot).
-      const int next_flat = box.Flat(next);
-      if (next_flat != goal_flat && !CanEnter(next)) continue;
-      const bool diagonal = step.x != 0 && step.y != 0;
-      if (diagonal && (!CanEnter({cell.x + step.x, cell.y}) || !CanEnter({cell.x, cell.y + step.y}))) {
-        continue;
-      }
+      const bool diagonal = step_index >= 4;
+      if (next_flat != goal_flat && !(diagonal ? CanEnter(next) : can_enter_axis(step_index))) continue;
+      // No corner cutting.
+      if (diagonal && (!can_enter_axis(step.x > 0 ? 0 : 1) || !can_enter_axis(step.y > 0 ? 2 : 3))) continue;
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
       const float next_cost =
           cell_cost + step_length * static_cast<float>(CostFactor(next));
-      const std::uint32_t next_stamp = stamp_[next_flat];
-      if (next_stamp == closed) continue;
       if (next_stamp == open && cost_[next_flat] <= next_cost) continue;
       stamp_[next_flat] = open;
       cost_[next_flat] = next_cost;
