@@ -15,7 +15,9 @@ Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationSt
       costmap_(map_, options.costmap),
       frontier_detector_(map_),
       planner_(costmap_, options.planner) {
-  if (strategy_->uses_virtual_frontiers()) trace_.emplace(options.mapping.resolution_m, options.trace);
+  if (strategy_->uses_virtual_frontiers() || options.fbe_skips_traced_frontiers) {
+    trace_.emplace(options.mapping.resolution_m, options.trace);
+  }
 }
 
 std::vector<CellClassChange> Explorer::IntegrateScan(const Pose2& pose, const LaserScan& scan) {
@@ -121,7 +123,7 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
     if (trace_ && trace_->Covers(frontier.centroid)) continue;
     AddCandidate(frontier, /*is_virtual=*/false, pose, time_s, retry_all, &scored);
   }
-  if (trace_) {
+  if (strategy_->uses_virtual_frontiers()) {
     for (const Frontier& frontier : trace_->virtual_frontiers()) {
       AddCandidate(frontier, /*is_virtual=*/true, pose, time_s, retry_all, &scored);
     }
@@ -163,7 +165,7 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
   if (scored.empty()) {
     // FBE is done when no frontier is left; FBR never is: forgotten poses
     // keep turning into virtual frontiers, so it waits for the next ones.
-    if (!keep_current_if_close && !trace_) {
+    if (!keep_current_if_close && !strategy_->uses_virtual_frontiers()) {
       state_ = ExplorerState::kFinished;
       goal_.reset();
       path_.clear();

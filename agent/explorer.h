@@ -25,12 +25,17 @@ enum class FrontierDistance { kStraightLine, kPath };
 
 struct ExplorerOptions {
   OccupancyMapOptions mapping;
-  ExplorationTraceOptions trace;  // Used when the strategy uses virtual frontiers.
+  ExplorationTraceOptions trace;  // Used when the explorer keeps a trace (FBR).
   CostmapOptions costmap;
   PathPlannerOptions planner;
   double alpha = 0.25;  // Utility weight of frontier length against distance.
   // FBR only: virtual frontiers rank as if this much farther (0: the paper).
   double virtual_extra_distance_m = 0.0;
+  // FBE only, an ablation (not Yamauchi's FBE): keep an exploration trace as
+  // FBR does and skip the real frontiers whose centroid it covers, still
+  // ranking real frontiers only. Explore-first FBR is then this FBE until its
+  // real frontiers run out.
+  bool fbe_skips_traced_frontiers = false;
   double min_frontier_length_m = 1.5;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
   FrontierDistance distance = FrontierDistance::kStraightLine;
@@ -107,7 +112,7 @@ class Explorer {
   const FrontierDetector& frontiers() const { return frontier_detector_; }
   // The real frontiers at least min_frontier_length_m long, as ranking sees them.
   std::vector<Frontier> RealFrontiers() { return frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m); }
-  // The exploration trace, when the strategy uses virtual frontiers.
+  // The exploration trace: FBR's, or FBE's with fbe_skips_traced_frontiers.
   const std::optional<ExplorationTrace>& trace() const { return trace_; }
 
 

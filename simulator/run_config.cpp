@@ -177,6 +177,7 @@ class OptionTable {
     Number("mapping.resolution_m", e.mapping.resolution_m, 0.005, 1.0, false);
     Number("exploration.alpha", e.alpha, 0.0, 1.0, false);
     Number("exploration.virtual_extra_distance_m", e.virtual_extra_distance_m, 0.0, 1e6, false);
+    Boolean("exploration.fbe_skips_traced_frontiers", e.fbe_skips_traced_frontiers);
     Number("exploration.min_frontier_length_m", e.min_frontier_length_m, 0.0, 100.0, false);
     options_.push_back({"exploration.distance",
                         [&e](const json& value, const std::string& source) {

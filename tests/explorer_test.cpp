@@ -238,6 +238,82 @@ TEST_CASE("explorer: FBR with a large virtual-frontier handicap explores first a
   CHECK(explore_first.coverage >= 0.95);
 }
 
+TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped (FBR; FBE only when asked)") {
+  const GroundTruthMap world = SmallBuilding();
+  const Pose2 pose{2.0, 2.0, 0.0};
+  LidarOptions lidar;
+  lidar.range_m = 3.0;  // Leaves frontiers inside the building.
+  std::mt19937_64 rng(1);
+  const LaserScan scan = SimulateScan(world, pose, lidar, rng);
+  const auto first_goal = [&](const std::string& method, bool skip, const ExplorationTrace* teammate) {
+    ExplorerOptions options;
+    options.fbe_skips_traced_frontiers = skip;
+    Explorer explorer(options, MakeExplorationStrategy(method, 0.25, 10000.0));
+    explorer.IntegrateScan(pose, scan);
+    if (teammate) explorer.MergeTeammate(OccupancyMap(options.mapping), teammate, Pose2{});
+    explorer.Step(0.0, pose);
+    REQUIRE(explorer.goal().has_value());
+    return *explorer.goal();
+  };
+  const Point2 plain = first_goal("fbe", false, nullptr);
+  // The frontier plain FBE chose, and a teammate's trace over its centroid.
+  Explorer mapped(ExplorerOptions{}, MakeExplorationStrategy("fbe", 0.25));
+  mapped.IntegrateScan(pose, scan);
+  const std::vector<Frontier> frontiers = mapped.RealFrontiers();
+  REQUIRE(frontiers.size() >= 2u);
+  const auto distance_to = [&](const Frontier& frontier, const Point2& point) {
+    double best = 1e300;
+    for (const CellIndex& cell : frontier.cells) best = std::min(best, (mapped.map().CenterOf(cell) - point).norm());
+    return best;
+  };
+  const Frontier& chosen = *std::min_element(frontiers.begin(), frontiers.end(), [&](const Frontier& a, const Frontier& b) {
+    return distance_to(a, plain) < distance_to(b, plain);
+  });
+  REQUIRE(distance_to(chosen, plain) < 0.1);
+  const ExplorationTrace teammate =
+      ExplorationTrace::FromParts(0.05, ExplorationTraceOptions{}, {{0.0, chosen.centroid}}, {});
+
+  // Its own trace covers only the start: the same choice.
+  CHECK((first_goal("fbe", true, nullptr) - plain).norm() < 1e-9);
+  CHECK((first_goal("fbr", false, nullptr) - plain).norm() < 1e-9);
+  // Plain FBE keeps no trace and takes no teammate's.
+  CHECK((first_goal("fbe", false, &teammate) - plain).norm() < 1e-9);
+  // With the teammate's trace over it, that frontier is left for another.
+  for (const std::string method : {"fbe", "fbr"}) {
+    CAPTURE(method);
+    const Point2 other = first_goal(method, method == "fbe", &teammate);
+    CHECK(distance_to(chosen, other) > 0.5);
+  }
+}
+
+TEST_CASE("explorer: FBE that skips traced frontiers drives as explore-first FBR until FBR's first virtual goal") {
+  const GroundTruthMap world = Zigzag();
+  RunConfig config = OneRobot(1);
+  config.exploration.trace.decay_time_s = 20.0;
+  config.time_limit_s = 900.0;
+  config.starts.poses = {{1.0, 12.5, 0.0}};
+  config.method = "fbr";
+  config.exploration.virtual_extra_distance_m = 10000.0;
+  const RunOutcome fbr = RunBatch(config, world);
+  config.method = "fbe";
+  config.exploration.fbe_skips_traced_frontiers = true;
+  const RunOutcome fbe_traced = RunBatch(config, world);
+  REQUIRE(fbr.robots[0].stats.first_virtual_goal_time_s.has_value());
+  const double patrol_from = *fbr.robots[0].stats.first_virtual_goal_time_s;
+  const auto same_until = [](const RunOutcome& a, const RunOutcome& b) {
+    const auto& x = a.robots[0].trajectory;
+    const auto& y = b.robots[0].trajectory;
+    size_t i = 0;
+    while (i < x.size() && i < y.size() && (x[i].pose.position() - y[i].pose.position()).norm() < 1e-9) ++i;
+    return i < x.size() ? x[i].time_s : 1e300;
+  };
+  CAPTURE(patrol_from);
+  CHECK(same_until(fbr, fbe_traced) >= patrol_from);
+  // It is still FBE: no virtual goals, and it stops once no real frontier is left.
+  CHECK(fbe_traced.robots[0].stats.virtual_goals_selected == 0);
+  CHECK(fbe_traced.robots[0].finished_exploring);
+}
+
 TEST_CASE("explorer: a robot that its recoveries do not move tries a new direction each time") {
   // Something the map does not show (on Intel: a single unknown cell of the
   // SLAM map, 0.106 m from a robot of radius 0.105 m) holds the robot where

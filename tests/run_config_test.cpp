@@ -32,6 +32,7 @@ TEST_CASE("run config: defaults are the paper's parameters") {
   CHECK(config.lidar.beam_count == 360);
   CHECK(config.exploration.alpha == 0.25);
   CHECK(config.exploration.virtual_extra_distance_m == 0.0);  // The paper's FBR.
+  CHECK_FALSE(config.exploration.fbe_skips_traced_frontiers);  // Yamauchi's FBE.
   CHECK(config.exploration.min_frontier_length_m == 1.5);
   CHECK(config.exploration.progress_timeout_s == 15.0);
   CHECK(config.exploration.mapping.resolution_m == 0.05);
