@@ -148,14 +148,8 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   // look-up per teammate cell.
   CellBox near_box;
   if (!cells.empty()) {
-    int min_x = cells.front().x, max_x = min_x, min_y = cells.front().y, max_y = min_y;
-    for (const CellIndex& cell : cells) {
-      min_x = std::min(min_x, cell.x);
-      max_x = std::max(max_x, cell.x);
-      min_y = std::min(min_y, cell.y);
-      max_y = std::max(max_y, cell.y);
-    }
-    near_box = {{min_x - 2, min_y - 2}, max_x - min_x + 5, max_y - min_y + 5};
+    const CellBox held = BoundsOf(cells);
+    near_box = {{held.min.x - 2, held.min.y - 2}, held.width + 4, held.height + 4};
   }
   std::vector<std::uint8_t> near(static_cast<size_t>(near_box.CellCount()), 0);
   for (const CellIndex& cell : cells) {
