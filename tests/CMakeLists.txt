@@ -14,3 +14,5 @@ target_link_libraries(dds_probe PRIVATE rendezvous_transport)
 
 include(doctest)
 doctest_discover_tests(rendezvous_tests)
+add_test(NAME test_names_have_no_semicolon
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_names_check.sh $<TARGET_FILE:rendezvous_tests>)

@@ -412,7 +412,7 @@ TEST_CASE("cli: a tiny run explores two rooms and writes result.json and traject
   CHECK(dir.Entries(dir.File("out")) == std::vector<std::string>{"result.json", "trajectories.png"});
 }
 
-TEST_CASE("cli: --layers-at also writes layers.png; out of range it is a one-line error") {
+TEST_CASE("cli: --layers-at also writes layers.png, and out of range it is a one-line error") {
   TempDir dir;
   WriteMap(dir, "two_rooms", kTwoRooms);
   const std::string config = dir.Write(

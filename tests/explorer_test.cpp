@@ -238,7 +238,7 @@ TEST_CASE("explorer: FBR with a large virtual-frontier handicap explores first a
   CHECK(explore_first.coverage >= 0.95);
 }
 
-TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped (FBR; FBE only when asked)") {
+TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped by FBR, and by FBE only when asked") {
   const GroundTruthMap world = SmallBuilding();
   const Pose2 pose{2.0, 2.0, 0.0};
   LidarOptions lidar;

@@ -74,7 +74,7 @@ RunOutcome TwoRobotsJoiningAtHalfTime() {
   return outcome;
 }
 
-TEST_CASE("render backend: names parse and print; anything else is an InputError naming it") {
+TEST_CASE("render backend: names parse and print, and anything else is an InputError naming it") {
   for (const RenderBackend backend :
        {RenderBackend::kAuto, RenderBackend::kOsMesa, RenderBackend::kEgl}) {
     CHECK(RenderBackendFromName(RenderBackendName(backend)) == backend);
@@ -300,7 +300,7 @@ TEST_CASE("trajectory report: layers tint what the explorer knew, its trace more
   CHECK(NearAt(plain.image, plain.panels[0].PixelOf({2.0, 0.8}), kWhite));
 }
 
-TEST_CASE("trajectory report: written as PNG; comparison panels side by side") {
+TEST_CASE("trajectory report: written as PNG, comparison panels side by side") {
   const TempDir directory;
   const GroundTruthMap map = testing::TwoClosedRooms();
   TrajectoryReportOptions options;
@@ -433,7 +433,7 @@ Frame FindFrame(const cv::Mat& image) {
   return frame;
 }
 
-TEST_CASE("line plot: a mean marker at its pixel on a known axis range; NaN and empty series") {
+TEST_CASE("line plot: a mean marker at its pixel on a known axis range, NaN and empty series") {
   LinePlot plot{"Time to rendezvous", "robots", "time [s]", {}};
   // Means +- deviations span exactly [0, 100] in y and [0, 10] in x: round axis ends.
   plot.series.push_back({"FBR", {{10.0, 90.0, 10.0}, {0.0, 10.0, 10.0}, {5.0, 50.0, 5.0}}});
