@@ -91,9 +91,10 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
   while (!remembered_.empty() && time_s - remembered_.front().time_s > options_.decay_time_s) {
     changed = true;
     Stamp(remembered_.front().position, -1);
-    forgotten_batch_.push_back(remembered_.front());
+    if (options_.make_virtual_frontiers) forgotten_batch_.push_back(remembered_.front());
     remembered_.pop_front();
-    if (static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
+    if (options_.make_virtual_frontiers &&
+        static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
       AddVirtualFrontiers(map);  // Of uncovered cells only: nothing of them to clip.
       forgotten_batch_.clear();
     }
@@ -133,6 +134,7 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   std::merge(remembered_.begin(), remembered_.end(), mapped.begin(), mapped.end(), std::back_inserter(merged),
              [](const TracePose& a, const TracePose& b) { return a.time_s < b.time_s; });
   remembered_.swap(merged);
+  if (!options_.make_virtual_frontiers) return;
   // The teammate's virtual frontiers join this robot's as frontiers of their
   // own: F-bar of the cluster is the union of the robots' sets of virtual
   // frontiers, each still the contour of one forgotten batch. Regrouping all

@@ -27,6 +27,9 @@ struct ExplorationTraceOptions {
   double decay_time_s = 333.0;  // 1 / 0.003 in the authors' code.
   int poses_per_virtual_frontier = 9;
   double min_virtual_frontier_length_m = 1.5;
+  // False: a trace of poses only, which makes and takes no virtual frontiers
+  // (FBE's ablation in ExplorerOptions::fbe_skips_traced_frontiers).
+  bool make_virtual_frontiers = true;
 };
 
 struct TracePose {

@@ -16,7 +16,9 @@ Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationSt
       frontier_detector_(map_),
       planner_(costmap_, options.planner) {
   if (strategy_->uses_virtual_frontiers() || options.fbe_skips_traced_frontiers) {
-    trace_.emplace(options.mapping.resolution_m, options.trace);
+    ExplorationTraceOptions trace = options.trace;
+    trace.make_virtual_frontiers = strategy_->uses_virtual_frontiers();
+    trace_.emplace(options.mapping.resolution_m, trace);
   }
 }
 

@@ -161,6 +161,25 @@ TEST_CASE("exploration trace: a new pose clips only the virtual frontiers under 
   CHECK(kept < circle_a.size());
 }
 
+TEST_CASE("exploration trace: a trace of poses only forgets and covers as usual but makes and takes no virtual frontiers") {
+  const KnownRoom room;
+  ExplorationTraceOptions poses_only = FastDecay(1);
+  poses_only.make_virtual_frontiers = false;
+  ExplorationTrace full(0.05, FastDecay(1)), bare(0.05, poses_only);
+  for (ExplorationTrace* trace : {&full, &bare}) {
+    trace->Update(0.0, {4.0, 6.0}, room.map);
+    trace->Update(10.5, {8.0, 6.0}, room.map);
+  }
+  REQUIRE(full.virtual_frontiers().size() == 1u);
+  CHECK(bare.virtual_frontiers().empty());
+  REQUIRE(bare.remembered_poses().size() == 1u);
+  CHECK(bare.Covers(Point2(8.0, 7.4)));
+  CHECK_FALSE(bare.Covers(Point2(4.0, 6.0)));  // Forgotten.
+  bare.MergeFrom(full, Pose2{});
+  CHECK(bare.virtual_frontiers().empty());
+  CHECK(bare.remembered_poses().size() == 1u);  // The same pose, held once.
+}
+
 TEST_CASE("exploration trace: virtual frontiers lie in known free space only") {
   KnownRoom room;
   ExplorationTrace trace(0.05, FastDecay(1));
