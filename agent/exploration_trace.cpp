@@ -91,10 +91,11 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
   while (!remembered_.empty() && time_s - remembered_.front().time_s > options_.decay_time_s) {
     changed = true;
     Stamp(remembered_.front().position, -1);
-    if (options_.make_virtual_frontiers) forgotten_batch_.push_back(remembered_.front());
+    const TracePose forgotten = remembered_.front();
     remembered_.pop_front();
-    if (options_.make_virtual_frontiers &&
-        static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
+    if (!options_.make_virtual_frontiers) continue;
+    forgotten_batch_.push_back(forgotten);
+    if (static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
       AddVirtualFrontiers(map);  // Of uncovered cells only: nothing of them to clip.
       forgotten_batch_.clear();
     }
