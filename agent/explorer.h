@@ -33,8 +33,9 @@ struct ExplorerOptions {
   double virtual_extra_distance_m = 0.0;
   // FBE only, an ablation (not Yamauchi's FBE): keep an exploration trace as
   // FBR does and skip the real frontiers whose centroid it covers, still
-  // ranking real frontiers only. Explore-first FBR is then this FBE until its
-  // real frontiers run out.
+  // ranking real frontiers only. Explore-first FBR is then this FBE until no
+  // real frontier outside the trace is left; there this FBE finishes, even
+  // with frontiers under its trace, where FBR waits for virtual ones.
   bool fbe_skips_traced_frontiers = false;
   double min_frontier_length_m = 1.5;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
