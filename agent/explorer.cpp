@@ -115,14 +115,15 @@ void Explorer::AddCandidate(const Frontier& frontier, bool is_virtual, const Pos
   scored->push_back({candidate, strategy_->Utility(candidate), &frontier});
 }
 
-std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, double time_s, bool retry_all) {
+std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, double time_s, bool retry_all,
+                                                         bool skip_traced) {
   ScopedTimer timer(timing_, "frontier_extraction");
   if (options_.distance == FrontierDistance::kPath) planner_.ComputeCostsFrom(pose.position());
   std::vector<Scored> scored;
   real_frontiers_ = frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m);
   for (const Frontier& frontier : real_frontiers_) {
     // FBR: a real frontier whose centroid the trace covers was seen recently enough.
-    if (trace_ && trace_->Covers(frontier.centroid)) continue;
+    if (skip_traced && trace_ && trace_->Covers(frontier.centroid)) continue;
     AddCandidate(frontier, /*is_virtual=*/false, pose, time_s, retry_all, &scored);
   }
   if (strategy_->uses_virtual_frontiers()) {
@@ -160,10 +161,13 @@ void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal
 }
 
 bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close) {
-  std::vector<Scored> scored = ScoreCandidates(pose, time_s, false);
+  std::vector<Scored> scored = ScoreCandidates(pose, time_s, false, true);
   next_reselect_time_s_ = time_s + options_.reselect_period_s;
+  // FBE that skips traced frontiers takes them once no other is left.
+  const bool fbe_rule = options_.fbe_skips_traced_frontiers && !strategy_->uses_virtual_frontiers();
+  if (scored.empty() && !keep_current_if_close && fbe_rule) scored = ScoreCandidates(pose, time_s, false, false);
   // Nothing new to try: retry what failed before, until it fails for good.
-  if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, true);
+  if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, true, !fbe_rule);
   if (scored.empty()) {
     // FBE is done when no frontier is left; FBR never is: forgotten poses
     // keep turning into virtual frontiers, so it waits for the next ones.

@@ -33,9 +33,9 @@ struct ExplorerOptions {
   double virtual_extra_distance_m = 0.0;
   // FBE only, an ablation (not Yamauchi's FBE): keep an exploration trace as
   // FBR does and skip the real frontiers whose centroid it covers, still
-  // ranking real frontiers only. Explore-first FBR is then this FBE until no
-  // real frontier outside the trace is left; there this FBE finishes, even
-  // with frontiers under its trace, where FBR waits for virtual ones.
+  // ranking real frontiers only, until only frontiers under its trace are
+  // left: it takes those then, and finishes when no frontier is left. Until
+  // then it drives as explore-first FBR, which waits for virtual frontiers.
   bool fbe_skips_traced_frontiers = false;
   double min_frontier_length_m = 1.5;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
@@ -134,8 +134,9 @@ class Explorer {
   // Scores `frontier` into `scored` unless it has no acceptable goal or is blacklisted.
   void AddCandidate(const Frontier& frontier, bool is_virtual, const Pose2& pose, double time_s, bool retry_all,
                     std::vector<Scored>* scored);
-  // `retry_all` ignores temporary blacklisting (used when nothing else is left).
-  std::vector<Scored> ScoreCandidates(const Pose2& pose, double time_s, bool retry_all);
+  // `retry_all` ignores temporary blacklisting (used when nothing else is left);
+  // `skip_traced` leaves out the real frontiers whose centroid the trace covers.
+  std::vector<Scored> ScoreCandidates(const Pose2& pose, double time_s, bool retry_all, bool skip_traced);
   // The cell nearest the centroid that `accept` approves: one of the
   // frontier's own cells, or else a free cell within the snap radius.
   template <typename Accept>

@@ -284,6 +284,28 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     const Point2 other = first_goal(method, method == "fbe", &teammate);
     CHECK(distance_to(chosen, other) > 0.5);
   }
+
+  // With every frontier under the teammate's trace, FBR waits for virtual
+  // ones; FBE with the rule takes the best of the traced ones, as plain FBE.
+  std::vector<TracePose> everywhere;
+  for (const Frontier& frontier : frontiers) everywhere.push_back({0.0, frontier.centroid});
+  const ExplorationTrace covering = ExplorationTrace::FromParts(0.05, ExplorationTraceOptions{}, everywhere, {});
+  for (const std::string method : {"fbe", "fbr"}) {
+    CAPTURE(method);
+    ExplorerOptions options;
+    options.fbe_skips_traced_frontiers = method == "fbe";
+    Explorer explorer(options, MakeExplorationStrategy(method, 0.25, 10000.0));
+    explorer.IntegrateScan(pose, scan);
+    explorer.MergeTeammate(OccupancyMap(options.mapping), &covering, Pose2{});
+    explorer.Step(0.0, pose);
+    CHECK_FALSE(explorer.finished());
+    if (method == "fbr") {
+      CHECK_FALSE(explorer.goal().has_value());
+    } else {
+      REQUIRE(explorer.goal().has_value());
+      CHECK((*explorer.goal() - plain).norm() < 1e-9);
+    }
+  }
 }
 
 TEST_CASE("explorer: FBE that skips traced frontiers drives as explore-first FBR until FBR's first virtual goal") {
