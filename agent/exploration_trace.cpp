@@ -280,7 +280,7 @@ std::vector<Frontier> ExplorationTrace::Pieces(const std::vector<CellIndex>& cel
       }
     }
     if (cells.size() * resolution_m_ < options_.min_virtual_frontier_length_m) continue;
-    pieces.push_back(MakeFrontier(std::move(cells), resolution_m_));
+    pieces.push_back(MakeFrontier(std::move(cells), resolution_m_, options_.frontier_length));
   }
   return pieces;
 }

@@ -30,6 +30,7 @@ struct ExplorationTraceOptions {
   // False: a trace of poses only, which makes and takes no virtual frontiers
   // (FBE's ablation in ExplorerOptions::fbe_skips_traced_frontiers).
   bool make_virtual_frontiers = true;
+  FrontierLength frontier_length = FrontierLength::kCells;  // Set by the explorer.
 };
 
 struct TracePose {

@@ -18,6 +18,7 @@ Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationSt
   if (strategy_->uses_virtual_frontiers() || options.fbe_skips_traced_frontiers) {
     ExplorationTraceOptions trace = options.trace;
     trace.make_virtual_frontiers = strategy_->uses_virtual_frontiers();
+    trace.frontier_length = options.frontier_length;
     trace_.emplace(options.mapping.resolution_m, trace);
   }
 }
@@ -120,7 +121,7 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
   ScopedTimer timer(timing_, "frontier_extraction");
   if (options_.distance == FrontierDistance::kPath) planner_.ComputeCostsFrom(pose.position());
   std::vector<Scored> scored;
-  real_frontiers_ = frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m);
+  real_frontiers_ = RealFrontiers();
   for (const Frontier& frontier : real_frontiers_) {
     // FBR: a real frontier whose centroid the trace covers was seen recently enough.
     if (skip_traced && trace_ && trace_->Covers(frontier.centroid)) continue;

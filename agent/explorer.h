@@ -38,6 +38,8 @@ struct ExplorerOptions {
   // then it drives as explore-first FBR, which waits for virtual frontiers.
   bool fbe_skips_traced_frontiers = false;
   double min_frontier_length_m = 1.5;
+  // kCells: explore_lite's and the authors' measure; for real and virtual frontiers.
+  FrontierLength frontier_length = FrontierLength::kCells;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
   FrontierDistance distance = FrontierDistance::kStraightLine;
   double goal_snap_radius_m = 1.0;  // How far a centroid may move to a traversable cell.
@@ -112,7 +114,9 @@ class Explorer {
   const OccupancyMap& map() const { return map_; }
   const FrontierDetector& frontiers() const { return frontier_detector_; }
   // The real frontiers at least min_frontier_length_m long, as ranking sees them.
-  std::vector<Frontier> RealFrontiers() { return frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m); }
+  std::vector<Frontier> RealFrontiers() {
+    return frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m, options_.frontier_length);
+  }
   // The exploration trace: FBR's, or FBE's with fbe_skips_traced_frontiers.
   const std::optional<ExplorationTrace>& trace() const { return trace_; }
 

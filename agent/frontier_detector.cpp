@@ -1,6 +1,7 @@
 #include "agent/frontier_detector.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace rendezvous {
 namespace {
@@ -9,9 +10,18 @@ constexpr CellIndex kFourNeighbours[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
 
 }  // namespace
 
-Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m) {
+Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m, FrontierLength length) {
   Frontier frontier;
   frontier.length_m = cells.size() * resolution_m;
+  if (length == FrontierLength::kExtent && !cells.empty()) {
+    CellIndex low = cells.front(), high = cells.front();
+    for (const CellIndex& cell : cells) {
+      low = {std::min(low.x, cell.x), std::min(low.y, cell.y)};
+      high = {std::max(high.x, cell.x), std::max(high.y, cell.y)};
+    }
+    const double diagonal_m = std::hypot(high.x - low.x + 1, high.y - low.y + 1) * resolution_m;
+    frontier.length_m = std::min(frontier.length_m, diagonal_m);
+  }
   Point2 sum = Point2::Zero();
   for (const CellIndex& cell : cells) sum += Point2((cell.x + 0.5) * resolution_m, (cell.y + 0.5) * resolution_m);
   if (!cells.empty()) frontier.centroid = sum / static_cast<double>(cells.size());
@@ -58,7 +68,7 @@ void FrontierDetector::Update(const std::vector<CellClassChange>& changes) {
   }
 }
 
-std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) {
+std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m, FrontierLength length) {
   // Drop cells that stopped being frontier cells; sorting makes the grouping
   // (and so the whole run) independent of the order cells were listed in.
   listed_.erase(std::remove_if(listed_.begin(), listed_.end(),
@@ -94,7 +104,7 @@ std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m) {
       }
     }
     if (cells.size() * map_.resolution() < min_length_m) continue;
-    frontiers.push_back(MakeFrontier(std::move(cells), map_.resolution()));
+    frontiers.push_back(MakeFrontier(std::move(cells), map_.resolution(), length));
   }
   for (const CellIndex& cell : listed_) flags_.at(cell) |= kListed;
   return frontiers;

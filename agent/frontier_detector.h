@@ -14,17 +14,28 @@
 
 namespace rendezvous {
 
-struct Frontier {
-  std::vector<CellIndex> cells;
+// How a frontier's length is measured.
+enum class FrontierLength {
   // Cell count times resolution, as explore_lite and the authors' code
   // measure it; a jagged edge at the lidar's range counts up to ~2x its arc.
-  double length_m = 0.0;
+  kCells,
+  // The cell count capped by the diagonal of the cells' bounding box. A line
+  // measures as with kCells; an area seen only from afar, rays of free cells
+  // with unknown ones between them (every free cell there is a frontier
+  // cell), measures as its diagonal, not as the sum of its rays.
+  kExtent,
+};
+
+struct Frontier {
+  std::vector<CellIndex> cells;
+  double length_m = 0.0;  // As FrontierLength says.
   Point2 centroid = Point2::Zero();
 };
 
 // A frontier over `cells` (any order) of a map with the given resolution:
 // its length and centroid, measured the same way for real and virtual ones.
-Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m);
+Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m,
+                      FrontierLength length = FrontierLength::kCells);
 
 class FrontierDetector {
  public:
@@ -33,9 +44,10 @@ class FrontierDetector {
   // Applies the changes returned by OccupancyMap::IntegrateScan.
   void Update(const std::vector<CellClassChange>& changes);
 
-  // All frontiers at least `min_length_m` long, in a deterministic order.
+  // All frontiers of at least `min_length_m` cell count times resolution
+  // (whatever `length` measures), in a deterministic order.
   // Not const: it compacts the cell list.
-  std::vector<Frontier> ExtractFrontiers(double min_length_m);
+  std::vector<Frontier> ExtractFrontiers(double min_length_m, FrontierLength length = FrontierLength::kCells);
 
   // Whether `cell` is a frontier cell by definition (from the map, not the cache).
   bool IsFrontierCell(const CellIndex& cell) const;

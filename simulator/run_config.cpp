@@ -179,6 +179,17 @@ class OptionTable {
     Number("exploration.virtual_extra_distance_m", e.virtual_extra_distance_m, 0.0, 1e6, false);
     Boolean("exploration.fbe_skips_traced_frontiers", e.fbe_skips_traced_frontiers);
     Number("exploration.min_frontier_length_m", e.min_frontier_length_m, 0.0, 100.0, false);
+    options_.push_back({"exploration.frontier_length",
+                        [&e](const json& value, const std::string& source) {
+                          if (value == "cells") {
+                            e.frontier_length = FrontierLength::kCells;
+                          } else if (value == "extent") {
+                            e.frontier_length = FrontierLength::kExtent;
+                          } else {
+                            Fail(source, "exploration.frontier_length", value, "must be one of: cells, extent");
+                          }
+                        },
+                        [&e] { return json(e.frontier_length == FrontierLength::kExtent ? "extent" : "cells"); }});
     options_.push_back({"exploration.distance",
                         [&e](const json& value, const std::string& source) {
                           if (value == "straight_line") {

@@ -1,6 +1,8 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "agent/frontier_detector.h"
 #include "simulator/lidar.h"
@@ -47,6 +49,54 @@ TEST_CASE("frontier detector: a scan down a corridor leaves one frontier across 
   CHECK(frontiers[0].length_m < 5.0);
   CHECK(frontiers[0].centroid.x() == doctest::Approx(3.8).epsilon(0.05));
   CHECK(frontiers[0].centroid.y() == doctest::Approx(1.5).epsilon(0.1));
+}
+
+TEST_CASE("frontier length: extent caps the cell count by the bounding box diagonal") {
+  const double resolution = 0.05;
+  std::vector<CellIndex> line, rays;
+  for (int x = 0; x < 40; ++x) line.push_back({x, 7});
+  // Ten parallel rays of free cells, unknown cells between them.
+  for (int y = 0; y < 20; y += 2) {
+    for (int x = 0; x < 40; ++x) rays.push_back({x, y});
+  }
+  CHECK(MakeFrontier(line, resolution, FrontierLength::kCells).length_m == doctest::Approx(2.0));
+  CHECK(MakeFrontier(line, resolution, FrontierLength::kExtent).length_m == doctest::Approx(2.0));
+  CHECK(MakeFrontier(rays, resolution, FrontierLength::kCells).length_m == doctest::Approx(20.0));
+  CHECK(MakeFrontier(rays, resolution, FrontierLength::kExtent).length_m ==
+        doctest::Approx(std::hypot(40.0, 19.0) * resolution));
+  // The centroid does not depend on the length measure.
+  const Frontier cells = MakeFrontier(rays, resolution, FrontierLength::kCells);
+  const Frontier extent = MakeFrontier(rays, resolution, FrontierLength::kExtent);
+  CHECK((cells.centroid - extent.centroid).norm() == doctest::Approx(0.0));
+  CHECK(cells.cells == extent.cells);
+}
+
+TEST_CASE("frontier detector: far from the robot the lidar's rays leave an area of frontier cells, which extent measures by its size") {
+  // A 30 m square hall: beyond about 2.9 m from the robot, 360 beams are
+  // further apart than a 5 cm cell, so every free cell out there has an
+  // unknown neighbour.
+  std::vector<std::string> rows(62, "#" + std::string(60, '.') + "#");
+  rows.front() = rows.back() = std::string(62, '#');
+  const GroundTruthMap world = testing::WorldFromText(rows, 0.5);
+  MappedWorld mapped;
+  std::mt19937_64 rng(1);
+  LidarOptions options;
+  options.range_m = 10.0;
+  options.range_noise_stddev_m = 0.0;
+  options.beam_count = 360;
+  const Pose2 pose{15.5, 15.5, 0.0};
+  mapped.detector.Update(mapped.map.IntegrateScan(pose, SimulateScan(world, pose, options, rng)));
+  const auto longest = [&](FrontierLength length) {
+    double best = 0.0;
+    for (const Frontier& frontier : mapped.detector.ExtractFrontiers(1.0, length)) best = std::max(best, frontier.length_m);
+    return best;
+  };
+  const double by_cells = longest(FrontierLength::kCells), by_extent = longest(FrontierLength::kExtent);
+  CAPTURE(by_cells);
+  CAPTURE(by_extent);
+  CHECK(by_cells > 200.0);  // Hundreds of metres of "frontier" inside a 20 m disc.
+  CHECK(by_extent > 10.0);
+  CHECK(by_extent <= std::hypot(20.2, 20.2));
 }
 
 TEST_CASE("frontier detector: frontiers shorter than the minimum length are dropped") {

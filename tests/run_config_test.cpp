@@ -33,6 +33,7 @@ TEST_CASE("run config: defaults are the paper's parameters") {
   CHECK(config.exploration.alpha == 0.25);
   CHECK(config.exploration.virtual_extra_distance_m == 0.0);  // The paper's FBR.
   CHECK_FALSE(config.exploration.fbe_skips_traced_frontiers);  // Yamauchi's FBE.
+  CHECK(config.exploration.frontier_length == FrontierLength::kCells);  // explore_lite's.
   CHECK(config.exploration.min_frontier_length_m == 1.5);
   CHECK(config.exploration.progress_timeout_s == 15.0);
   CHECK(config.exploration.mapping.resolution_m == 0.05);
@@ -43,11 +44,12 @@ TEST_CASE("run config: defaults are the paper's parameters") {
 
 TEST_CASE("run config: nested keys and --set overrides are applied, derived fields follow") {
   const RunConfig config = ParseRunConfig({{"lidar", {{"range_m", 8.0}}}, {"robot", {{"radius_m", 0.2}}}},
-                                          "test.json", {"seed=42", "map=office", "exploration.distance=path"});
+                                          "test.json", {"seed=42", "map=office", "exploration.distance=path", "exploration.frontier_length=extent"});
   CHECK(config.lidar.range_m == 8.0);
   CHECK(config.seed == 42u);
   CHECK(config.map == "office");
   CHECK(config.exploration.distance == FrontierDistance::kPath);
+  CHECK(config.exploration.frontier_length == FrontierLength::kExtent);
   CHECK(config.exploration.costmap.robot_radius_m == 0.2);
 }
 
@@ -59,6 +61,8 @@ TEST_CASE("run config: unknown keys, wrong types and out-of-range values name th
   CHECK(ErrorOf({{"lidar", {{"range_m", -3}}}}) ==
         "test.json: key 'lidar.range_m': value -3 must be a number in (0, 100]");
   CHECK(ErrorOf({{"method", "random"}}) == "test.json: key 'method': value \"random\" must be one of: fbe, fbr");
+  CHECK(ErrorOf({{"exploration", {{"frontier_length", "area"}}}}) ==
+        "test.json: key 'exploration.frontier_length': value \"area\" must be one of: cells, extent");
   CHECK(ErrorOf({{"lidar", 5}}) == "test.json: key 'lidar': value 5 must be an object");
   CHECK(ErrorOf({{"seed", -1}}) == "test.json: key 'seed': value -1 must be a non-negative integer");
   CHECK(ErrorOf({{"team", {{"regroup_timeout_s", -1}}}}) ==
