@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <functional>
 #include <sstream>
+#include <utility>
 
 #include "common/input_error.h"
 
@@ -111,6 +112,29 @@ class OptionTable {
                         [&field] { return json(field); }});
   }
 
+  // A key whose value is one of `names`, each standing for an enumerator.
+  template <typename Enum>
+  void Choice(const std::string& key, Enum& field, std::vector<std::pair<std::string, Enum>> names) {
+    options_.push_back({key,
+                        [&field, key, names](const json& value, const std::string& source) {
+                          std::string list;
+                          for (const auto& [name, enumerator] : names) {
+                            if (value == name) {
+                              field = enumerator;
+                              return;
+                            }
+                            list += (list.empty() ? "" : ", ") + name;
+                          }
+                          Fail(source, key, value, "must be one of: " + list);
+                        },
+                        [&field, names] {
+                          for (const auto& [name, enumerator] : names) {
+                            if (enumerator == field) return json(name);
+                          }
+                          return json(nullptr);
+                        }});
+  }
+
   void Build(RunConfig& c) {
     Text("description", c.description, {}, /*may_be_empty=*/true);
     Text("map", c.map, {});
@@ -179,30 +203,10 @@ class OptionTable {
     Number("exploration.virtual_extra_distance_m", e.virtual_extra_distance_m, 0.0, 1e6, false);
     Boolean("exploration.fbe_skips_traced_frontiers", e.fbe_skips_traced_frontiers);
     Number("exploration.min_frontier_length_m", e.min_frontier_length_m, 0.0, 100.0, false);
-    options_.push_back({"exploration.frontier_length",
-                        [&e](const json& value, const std::string& source) {
-                          if (value == "cells") {
-                            e.frontier_length = FrontierLength::kCells;
-                          } else if (value == "extent") {
-                            e.frontier_length = FrontierLength::kExtent;
-                          } else {
-                            Fail(source, "exploration.frontier_length", value, "must be one of: cells, extent");
-                          }
-                        },
-                        [&e] { return json(e.frontier_length == FrontierLength::kExtent ? "extent" : "cells"); }});
-    options_.push_back({"exploration.distance",
-                        [&e](const json& value, const std::string& source) {
-                          if (value == "straight_line") {
-                            e.distance = FrontierDistance::kStraightLine;
-                          } else if (value == "path") {
-                            e.distance = FrontierDistance::kPath;
-                          } else {
-                            Fail(source, "exploration.distance", value, "must be one of: straight_line, path");
-                          }
-                        },
-                        [&e] {
-                          return json(e.distance == FrontierDistance::kPath ? "path" : "straight_line");
-                        }});
+    Choice("exploration.frontier_length", e.frontier_length,
+           {{"cells", FrontierLength::kCells}, {"extent", FrontierLength::kExtent}});
+    Choice("exploration.distance", e.distance,
+           {{"straight_line", FrontierDistance::kStraightLine}, {"path", FrontierDistance::kPath}});
     Number("exploration.goal_tolerance_m", e.goal_tolerance_m, 0.0, 10.0, true);
     Number("exploration.reselect_period_s", e.reselect_period_s, 0.0, 1e4, true);
     Number("exploration.progress_timeout_s", e.progress_timeout_s, 0.0, 1e4, true);
