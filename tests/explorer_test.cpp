@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "agent/exploration_strategy.h"
@@ -245,15 +246,23 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
   lidar.range_m = 3.0;  // Leaves frontiers inside the building.
   std::mt19937_64 rng(1);
   const LaserScan scan = SimulateScan(world, pose, lidar, rng);
-  const auto first_goal = [&](const std::string& method, bool skip, const ExplorationTrace* teammate) {
+  struct FirstStep {
+    std::optional<Point2> goal;
+    bool finished;
+  };
+  const auto first_step = [&](const std::string& method, bool skip, const ExplorationTrace* teammate) {
     ExplorerOptions options;
     options.fbe_skips_traced_frontiers = skip;
     Explorer explorer(options, MakeExplorationStrategy(method, 0.25, 10000.0));
     explorer.IntegrateScan(pose, scan);
     if (teammate) explorer.MergeTeammate(OccupancyMap(options.mapping), teammate, Pose2{});
     explorer.Step(0.0, pose);
-    REQUIRE(explorer.goal().has_value());
-    return *explorer.goal();
+    return FirstStep{explorer.goal(), explorer.finished()};
+  };
+  const auto first_goal = [&](const std::string& method, bool skip, const ExplorationTrace* teammate) {
+    const FirstStep step = first_step(method, skip, teammate);
+    REQUIRE(step.goal.has_value());
+    return *step.goal;
   };
   const Point2 plain = first_goal("fbe", false, nullptr);
   // The frontier plain FBE chose, and a teammate's trace over its centroid.
@@ -292,18 +301,13 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
   const ExplorationTrace covering = ExplorationTrace::FromParts(0.05, ExplorationTraceOptions{}, everywhere, {});
   for (const std::string method : {"fbe", "fbr"}) {
     CAPTURE(method);
-    ExplorerOptions options;
-    options.fbe_skips_traced_frontiers = method == "fbe";
-    Explorer explorer(options, MakeExplorationStrategy(method, 0.25, 10000.0));
-    explorer.IntegrateScan(pose, scan);
-    explorer.MergeTeammate(OccupancyMap(options.mapping), &covering, Pose2{});
-    explorer.Step(0.0, pose);
-    CHECK_FALSE(explorer.finished());
+    const FirstStep step = first_step(method, method == "fbe", &covering);
+    CHECK_FALSE(step.finished);
     if (method == "fbr") {
-      CHECK_FALSE(explorer.goal().has_value());
+      CHECK_FALSE(step.goal.has_value());
     } else {
-      REQUIRE(explorer.goal().has_value());
-      CHECK((*explorer.goal() - plain).norm() < 1e-9);
+      REQUIRE(step.goal.has_value());
+      CHECK((*step.goal - plain).norm() < 1e-9);
     }
   }
 }
