@@ -34,7 +34,7 @@ class Costmap {
 
   // Free and outside the inscribed zone: the robot fits here.
   bool IsTraversable(const CellIndex& cell) const {
-    return map_.IsFree(cell) && inscribed_count_.Get(cell) == 0;
+    return box().Contains(cell) && IsTraversableAt(box().Flat(cell));
   }
   // Traversable and outside the safety margin too: a good place for a goal.
   bool IsComfortable(const CellIndex& cell) const {
@@ -46,8 +46,18 @@ class Costmap {
   bool IsUnseenGap(const CellIndex& cell) const;
   // Cost multiplier (>= 1) for moving through a traversable cell.
   double CostFactor(const CellIndex& cell) const {
-    if (margin_count_.Get(cell) > 0) return options_.margin_cost_factor;
-    return caution_count_.Get(cell) > 0 ? options_.caution_cost_factor : 1.0;
+    return box().Contains(cell) ? CostFactorAt(box().Flat(cell)) : 1.0;
+  }
+
+  // The cells the costmap holds: after each Update, the map's box(). The
+  // same queries by flat index into it, for loops that already hold the index.
+  const CellBox& box() const { return inscribed_count_.box(); }
+  bool IsTraversableAt(int flat) const {
+    return map_.ClassAt(flat) == CellClass::kFree && inscribed_count_[flat] == 0;
+  }
+  double CostFactorAt(int flat) const {
+    if (margin_count_[flat] > 0) return options_.margin_cost_factor;
+    return caution_count_[flat] > 0 ? options_.caution_cost_factor : 1.0;
   }
 
   const OccupancyMap& map() const { return map_; }

@@ -11,7 +11,7 @@
 namespace rendezvous {
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options)
-    : options_(options), log_odds_(0.0f), classes_(CellClass::kUnknown) {}
+    : options_(options), log_odds_(0.0f), classes_(CellClass::kUnknown), saturated_free_(0) {}
 
 CellIndex OccupancyMap::CellOf(const Point2& point) const {
   return {static_cast<int>(std::floor(point.x() / options_.resolution_m)),
@@ -27,16 +27,22 @@ void OccupancyMap::EnsureContains(const CellBox& box) {
   const CellBox grown = GrownToContain(classes_.box(), box);
   log_odds_.Reshape(grown);
   classes_.Reshape(grown);
+  saturated_free_.Reshape(grown);
+}
+
+void OccupancyMap::Set(int flat, float log_odds, CellClass cell_class) {
+  log_odds_[flat] = log_odds;
+  classes_[flat] = cell_class;
+  saturated_free_[flat] = cell_class == CellClass::kFree && log_odds <= options_.log_odds_min;
 }
 
 void OccupancyMap::Apply(const CellIndex& cell, int flat, float delta, std::vector<CellClassChange>* changes) {
-  float& log_odds = log_odds_[flat];
   const CellClass before = classes_[flat];
-  log_odds = std::clamp(log_odds + delta, options_.log_odds_min, options_.log_odds_max);
+  const float log_odds = std::clamp(log_odds_[flat] + delta, options_.log_odds_min, options_.log_odds_max);
   const CellClass after = log_odds > 0.0f ? CellClass::kOccupied : CellClass::kFree;
+  Set(flat, log_odds, after);
   if (after == before) return;
   if (before == CellClass::kUnknown) ++known_cell_count_;
-  classes_[flat] = after;
   changes->push_back({cell, before, after});
 }
 
@@ -121,8 +127,8 @@ OccupancyMap OccupancyMap::FromCells(const OccupancyMapOptions& options, const C
   for (int flat = 0; flat < box.CellCount(); ++flat) {
     const CellIndex cell = box.Unflat(flat);
     if (classes[flat] == CellClass::kUnknown) continue;
-    map.log_odds_.at(cell) = std::clamp(log_odds[flat], options.log_odds_min, options.log_odds_max);
-    map.classes_.at(cell) = classes[flat];
+    map.Set(map.box().Flat(cell), std::clamp(log_odds[flat], options.log_odds_min, options.log_odds_max),
+            classes[flat]);
     ++map.known_cell_count_;
   }
   return map;

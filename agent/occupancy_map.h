@@ -83,6 +83,8 @@ class OccupancyMap {
   CellClass ClassOf(const CellIndex& cell) const { return classes_.Get(cell); }
   bool IsFree(const CellIndex& cell) const { return ClassOf(cell) == CellClass::kFree; }
   bool IsKnown(const CellIndex& cell) const { return ClassOf(cell) != CellClass::kUnknown; }
+  // The class by flat index into box(), for loops that already hold the index.
+  CellClass ClassAt(int flat) const { return classes_[flat]; }
   // Whether no cell this map holds occupied lies on the segment (unknown
   // cells do not block): what the robot would expect to see from `from`.
   bool ClearLine(const Point2& from, const Point2& to) const;
@@ -98,6 +100,8 @@ class OccupancyMap {
 
  private:
   void EnsureContains(const CellBox& box);
+  // Writes a cell's log-odds and class, keeping saturated_free_ in step.
+  void Set(int flat, float log_odds, CellClass cell_class);
   // Adds `delta` to the cell's log-odds and records a class change. Most
   // cells a beam crosses are saturated free, so that test is inline and the
   // rest out of line: the beam loop makes no call for them and keeps its
@@ -105,7 +109,7 @@ class OccupancyMap {
   void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes) {
     const int flat = classes_.box().Flat(cell);
     // Saturated free cells stay free: skip the write to keep re-traced space cheap.
-    if (delta < 0.0f && log_odds_[flat] <= options_.log_odds_min && classes_[flat] == CellClass::kFree) return;
+    if (delta < 0.0f && saturated_free_[flat]) return;
     Apply(cell, flat, delta, changes);
   }
   [[gnu::noinline]] void Apply(const CellIndex& cell, int flat, float delta, std::vector<CellClassChange>* changes);
@@ -113,6 +117,10 @@ class OccupancyMap {
   const OccupancyMapOptions options_;
   GrowableGrid<float> log_odds_;
   GrowableGrid<CellClass> classes_;
+  // 1 where the cell is free at the minimum log-odds, where a miss changes
+  // nothing: the beam loop's test then reads one byte a cell instead of a
+  // float and a byte, which keeps more of the map in cache.
+  GrowableGrid<std::uint8_t> saturated_free_;
   int known_cell_count_ = 0;
 };
 

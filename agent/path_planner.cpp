@@ -1,6 +1,7 @@
 #include "agent/path_planner.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <functional>
 
@@ -26,16 +27,22 @@ PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& optio
       cost_(kInfinity),
       parent_step_(kNoStep) {}
 
-bool PathPlanner::CanEnter(const CellIndex& cell) const {
-  return costmap_.IsTraversable(cell) || (options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell));
+bool PathPlanner::CanEnter(const CellIndex& cell, int flat) const {
+  if (flat >= 0) {
+    if (costmap_.IsTraversableAt(flat)) return true;
+    if (costmap_.map().ClassAt(flat) != CellClass::kUnknown) return false;  // Seen, so not a gap.
+  }
+  return options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell);
 }
 
-double PathPlanner::CostFactor(const CellIndex& cell) const {
-  return costmap_.map().IsKnown(cell) ? costmap_.CostFactor(cell) : options_.unknown_cost_factor;
+double PathPlanner::CostFactor(int flat) const {
+  return costmap_.map().ClassAt(flat) != CellClass::kUnknown ? costmap_.CostFactorAt(flat)
+                                                              : options_.unknown_cost_factor;
 }
 
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
   const CellBox& box = costmap_.map().box();
+  assert(costmap_.box() == box);  // Costmap::Update follows every map change.
   stamp_.Reshape(box);
   cost_.Reshape(box);
   parent_step_.Reshape(box);
@@ -79,7 +86,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     std::int8_t axis_enterable[4] = {-1, -1, -1, -1};
     const auto can_enter_axis = [&](int index) {
       if (axis_enterable[index] < 0) {
-        axis_enterable[index] = CanEnter({cell.x + kSteps[index].x, cell.y + kSteps[index].y});
+        const CellIndex next{cell.x + kSteps[index].x, cell.y + kSteps[index].y};
+        axis_enterable[index] = CanEnter(next, box.Contains(next) ? box.Flat(next) : -1);
       }
       return axis_enterable[index] != 0;
     };
@@ -93,12 +101,12 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       // The goal is enterable by definition (a search from a goal back to a
       // robot pressed against a wall must still reach the robot).
       const bool diagonal = step_index >= 4;
-      if (next_flat != goal_flat && !(diagonal ? CanEnter(next) : can_enter_axis(step_index))) continue;
+      if (next_flat != goal_flat && !(diagonal ? CanEnter(next, next_flat) : can_enter_axis(step_index))) continue;
       // No corner cutting.
       if (diagonal && (!can_enter_axis(step.x > 0 ? 0 : 1) || !can_enter_axis(step.y > 0 ? 2 : 3))) continue;
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
       const float next_cost =
-          cell_cost + step_length * static_cast<float>(CostFactor(next));
+          cell_cost + step_length * static_cast<float>(CostFactor(next_flat));
       if (next_stamp == open && cost_[next_flat] <= next_cost) continue;
       stamp_[next_flat] = open;
       cost_[next_flat] = next_cost;

@@ -69,8 +69,9 @@ class PathPlanner {
   // (Dijkstra). After `max_expansions` it gives up (false, not exhausted).
   bool Search(const CellIndex& start, const std::optional<CellIndex>& goal,
               int max_expansions = std::numeric_limits<int>::max());
-  bool CanEnter(const CellIndex& cell) const;
-  double CostFactor(const CellIndex& cell) const;
+  // `flat` indexes the map's box, -1 for a cell outside it.
+  bool CanEnter(const CellIndex& cell, int flat) const;
+  double CostFactor(int flat) const;
   // Follows parents from `goal` (visited by the last search) to the start.
   PlannedPath TracePath(const CellIndex& goal) const;
 
