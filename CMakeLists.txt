@@ -64,7 +64,8 @@ add_library(rendezvous_simulator STATIC
   simulator/run_config.cpp
   simulator/start_poses.cpp
   simulator/statistics.cpp
-  simulator/team.cpp)
+  simulator/team.cpp
+  simulator/world_analyses.cpp)
 target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json
                                            PRIVATE yaml-cpp opencv)
 target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

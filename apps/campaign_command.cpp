@@ -23,6 +23,7 @@
 #include "simulator/batch_run.h"
 #include "simulator/campaign.h"
 #include "simulator/map_io.h"
+#include "simulator/world_analyses.h"
 #include "visualizer/line_plot.h"
 #include "visualizer/trajectory_report.h"
 
@@ -224,6 +225,7 @@ int CampaignCommand(const CampaignOptions& options) {
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
   MapCache maps;
+  WorldAnalyses analyses;  // After `maps`, whose maps it points to.
   std::mutex output_mutex;
   std::atomic<size_t> next{0};
   int finished = 0;
@@ -255,7 +257,8 @@ int CampaignCommand(const CampaignOptions& options) {
         const std::string map_path = ResolveMapPath(run.config);
         const std::shared_ptr<const GroundTruthMap> map = maps.Get(map_path);
         const RunOutcome outcome = RunBatch(
-            run.config, *map, nullptr, [](double, double) { if (interrupted) throw Interrupted{}; }, 10.0);
+            run.config, *map, nullptr, [](double, double) { if (interrupted) throw Interrupted{}; }, 10.0,
+            std::nullopt, &analyses);
         WriteTextAtomically(RunPath(directory, run), ResultJson(run.config, map_path, outcome).dump(1) + "\n");
         char text[200];
         std::snprintf(text, sizeof text, "%s: %s at %.0f s (%.1f s wall)", run.id.c_str(),

@@ -44,10 +44,11 @@ LayerSnapshot TakeLayers(double time_s, const RunConfig& config, const LiveWorld
 }  // namespace
 
 RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing,
-                    const ProgressCallback& progress, double progress_period_s, std::optional<double> layers_at_s) {
+                    const ProgressCallback& progress, double progress_period_s, std::optional<double> layers_at_s,
+                    WorldAnalyses* analyses) {
   const auto wall_start = std::chrono::steady_clock::now();
   // The world and the agents, as in a deployment, with the bus for DDS.
-  LiveWorld world(config, map, CoverageSource::kAgentMaps, timing);
+  LiveWorld world(config, map, CoverageSource::kAgentMaps, timing, analyses);
   Team team(config, timing);
   const int robots = config.robots;
   double next_progress_s = 0.0;

@@ -14,6 +14,7 @@
 #include "simulator/ground_truth_map.h"
 #include "simulator/run_config.h"
 #include "simulator/cluster_tracker.h"
+#include "simulator/world_analyses.h"
 
 namespace rendezvous {
 
@@ -83,9 +84,11 @@ using ProgressCallback = std::function<void(double time_s, double coverage)>;
 // Throws InputError when the robots cannot be placed.
 // With `layers_at_s`, the outcome also holds a LayerSnapshot taken at the
 // first step at or after that simulated time (at the end if it ends before).
+// `analyses` (nullable) shares the one-off analyses with other runs on `map`
+// (world_analyses.h); the outcome is the same either way.
 RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing = nullptr,
                     const ProgressCallback& progress = nullptr, double progress_period_s = 60.0,
-                    std::optional<double> layers_at_s = std::nullopt);
+                    std::optional<double> layers_at_s = std::nullopt, WorldAnalyses* analyses = nullptr);
 
 // result.json: the outcome with the config, map and seed that produced it.
 nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,

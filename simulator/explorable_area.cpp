@@ -8,19 +8,19 @@
 
 namespace rendezvous {
 
-std::vector<std::uint8_t> ExplorableCells(const GroundTruthMap& map, const Point2& start,
-                                          const ExplorableAreaOptions& options) {
+ReachableRegion ExplorableFromLattice(const GroundTruthMap& map, const Point2& start,
+                                      const ExplorableAreaOptions& options) {
   const GridLimits& limits = map.limits();
   const DiscFootprint robot(map, options.robot_radius_m);
-  std::vector<std::uint8_t> reachable(limits.CellCount(), 0);
-  std::vector<std::uint8_t> explorable(limits.CellCount(), 0);
+  ReachableRegion region{std::vector<std::uint8_t>(limits.CellCount(), 0),
+                         std::vector<std::uint8_t>(limits.CellCount(), 0)};
   const CellIndex start_cell = limits.CellOf(start);
-  if (!limits.Contains(start_cell)) return explorable;
+  if (!limits.Contains(start_cell)) return region;
 
   // Cells the robot's centre can reach, 8-connected.
   std::deque<CellIndex> queue{start_cell};
-  reachable[limits.Flat(start_cell)] = 1;
-  std::vector<CellIndex> samples{start_cell};
+  region.reachable[limits.Flat(start_cell)] = 1;
+  std::vector<CellIndex> samples;
   const int spacing = std::max(1, static_cast<int>(std::lround(options.sample_spacing_m / limits.resolution)));
   while (!queue.empty()) {
     const CellIndex cell = queue.front();
@@ -29,26 +29,37 @@ std::vector<std::uint8_t> ExplorableCells(const GroundTruthMap& map, const Point
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const CellIndex next{cell.x + dx, cell.y + dy};
-        if (!limits.Contains(next) || reachable[limits.Flat(next)]) continue;
+        if (!limits.Contains(next) || region.reachable[limits.Flat(next)]) continue;
         if (!map.IsFree(next) || !robot.FitsAt(limits.CenterOf(next))) continue;
-        reachable[limits.Flat(next)] = 1;
+        region.reachable[limits.Flat(next)] = 1;
         queue.push_back(next);
       }
     }
   }
+  for (const CellIndex& sample : samples) AddExplorableFrom(map, sample, options, &region.explorable);
+  return region;
+}
 
-  // Every free cell a beam from a sample crosses before it is blocked.
+void AddExplorableFrom(const GroundTruthMap& map, const CellIndex& cell, const ExplorableAreaOptions& options,
+                       std::vector<std::uint8_t>* explorable) {
+  // Every free cell a beam from the cell's centre crosses before it is blocked.
+  const GridLimits& limits = map.limits();
+  const Point2 origin = limits.CenterOf(cell);
   const double step = 2.0 * M_PI / options.lidar.beam_count;
-  for (const CellIndex& sample : samples) {
-    const Point2 origin = limits.CenterOf(sample);
-    for (int beam = 0; beam < options.lidar.beam_count; ++beam) {
-      TraverseRay(limits, origin, beam * step, options.lidar.range_m, [&](const CellIndex& cell) {
-        if (!map.IsFree(cell)) return false;
-        explorable[limits.Flat(cell)] = 1;
-        return true;
-      });
-    }
+  for (int beam = 0; beam < options.lidar.beam_count; ++beam) {
+    TraverseRay(limits, origin, beam * step, options.lidar.range_m, [&](const CellIndex& crossed) {
+      if (!map.IsFree(crossed)) return false;
+      (*explorable)[limits.Flat(crossed)] = 1;
+      return true;
+    });
   }
+}
+
+std::vector<std::uint8_t> ExplorableCells(const GroundTruthMap& map, const Point2& start,
+                                          const ExplorableAreaOptions& options) {
+  std::vector<std::uint8_t> explorable = ExplorableFromLattice(map, start, options).explorable;
+  const CellIndex start_cell = map.limits().CellOf(start);
+  if (map.limits().Contains(start_cell)) AddExplorableFrom(map, start_cell, options, &explorable);
   return explorable;
 }
 

@@ -23,4 +23,21 @@ struct ExplorableAreaOptions {
 std::vector<std::uint8_t> ExplorableCells(const GroundTruthMap& map, const Point2& start,
                                           const ExplorableAreaOptions& options);
 
+// The two parts ExplorableCells joins, for callers that share the first
+// between starts (WorldAnalyses): per cell, where the robot's centre can
+// reach from `start` (`reachable`), and what the lidar sees from the
+// lattice positions among those (`explorable`). For a start the robot fits
+// on, both are the same for every start in its connected free space.
+// ExplorableCells(map, start, options) is `explorable` plus what the lidar
+// sees from `start` itself (AddExplorableFrom).
+struct ReachableRegion {
+  std::vector<std::uint8_t> reachable;
+  std::vector<std::uint8_t> explorable;
+};
+ReachableRegion ExplorableFromLattice(const GroundTruthMap& map, const Point2& start,
+                                      const ExplorableAreaOptions& options);
+// Marks in `explorable` the free cells the lidar sees from `cell`'s centre.
+void AddExplorableFrom(const GroundTruthMap& map, const CellIndex& cell, const ExplorableAreaOptions& options,
+                       std::vector<std::uint8_t>* explorable);
+
 }  // namespace rendezvous

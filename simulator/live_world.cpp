@@ -15,7 +15,7 @@ long StepsPer(double period_s, double step_s) { return std::max(1L, std::lround(
 }  // namespace
 
 LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map, CoverageSource coverage,
-                     TimingStats* timing)
+                     TimingStats* timing, WorldAnalyses* analyses)
     : config_(config),
       map_(map),
       coverage_source_(coverage),
@@ -38,7 +38,9 @@ LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map, Coverag
   explorable.lidar = config.lidar;
   {
     ScopedTimer timer(timing_, "explorable_area");
-    coverage_.emplace(map, ExplorableCells(map, starts.front().position(), explorable));
+    const Point2 first = starts.front().position();
+    coverage_.emplace(map, analyses ? analyses->ExplorableCells(map, first, explorable)
+                                    : ExplorableCells(map, first, explorable));
   }
   std::vector<Point2> positions;
   for (int id = 0; id < config.robots; ++id) {
@@ -52,7 +54,9 @@ LiveWorld::LiveWorld(const RunConfig& config, const GroundTruthMap& map, Coverag
   }
   if (config.robots > 1) {
     ScopedTimer timer(timing_, "oracle_meeting");
-    oracle_ = ComputeOracleMeeting(map, positions, config.robot.radius_m, config.robot.max_speed_mps);
+    const double radius_m = config.robot.radius_m, speed_mps = config.robot.max_speed_mps;
+    oracle_ = analyses ? analyses->Oracle(map, positions, radius_m, speed_mps)
+                       : ComputeOracleMeeting(map, positions, radius_m, speed_mps);
   }
 }
 

@@ -21,6 +21,7 @@
 #include "simulator/oracle_meeting.h"
 #include "simulator/robot_motion.h"
 #include "simulator/run_config.h"
+#include "simulator/world_analyses.h"
 #include "common/timing_stats.h"
 
 namespace rendezvous {
@@ -35,9 +36,10 @@ class LiveWorld {
  public:
   // Places the robots for `config`'s seed (the same starts in batch mode and
   // a deployment). Throws InputError when they cannot be placed. `timing`
-  // (optional) gets the lidar, coverage and one-off analyses.
+  // (optional) gets the lidar, coverage and one-off analyses; `analyses`
+  // (optional) shares those with other runs on `map`.
   LiveWorld(const RunConfig& config, const GroundTruthMap& map, CoverageSource coverage = CoverageSource::kScans,
-            TimingStats* timing = nullptr);
+            TimingStats* timing = nullptr, WorldAnalyses* analyses = nullptr);
 
   int robot_count() const { return static_cast<int>(robots_.size()); }
   double time_s() const { return step_ * config_.simulation.step_s; }

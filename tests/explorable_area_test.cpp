@@ -15,15 +15,8 @@ namespace {
 
 // Two closed 5 x 5 m rooms side by side at 0.05 m per cell: A has x in
 // [0.5, 5.5], B x in [6.0, 11.0], y in [0.5, 5.5] for both; the 0.5 m wall
-// between them (cells x 110..119) has a gap of `gap_cells` cells centred on
-// y = 3.0 (none when 0).
-GroundTruthMap TwoRoomsWithGap(int gap_cells) {
-  GroundTruthMap map = testing::TwoClosedRooms();
-  for (int y = 60 - gap_cells / 2; y < 60 - gap_cells / 2 + gap_cells; ++y) {
-    for (int x = 110; x < 120; ++x) map.cells.at(x, y) = TerrainCell::kFree;
-  }
-  return map;
-}
+// between them has a gap of `gap_cells` cells centred on y = 3.0.
+using testing::TwoRoomsWithGap;
 
 // Fraction of the free cells with centres in [x_min, x_max] that are explorable.
 double ExplorableFraction(const GroundTruthMap& map, const std::vector<std::uint8_t>& explorable, double x_min,

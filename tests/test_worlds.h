@@ -69,6 +69,16 @@ inline GroundTruthMap TwoClosedRooms() {
                        0.5);
 }
 
+// TwoClosedRooms() with a gap of `gap_cells` cells in the wall between
+// them (cells x 110..119), centred on y = 3.0 (none when 0).
+inline GroundTruthMap TwoRoomsWithGap(int gap_cells) {
+  GroundTruthMap map = TwoClosedRooms();
+  for (int y = 60 - gap_cells / 2; y < 60 - gap_cells / 2 + gap_cells; ++y) {
+    for (int x = 110; x < 120; ++x) map.cells.at(x, y) = TerrainCell::kFree;
+  }
+  return map;
+}
+
 // Four rooms around a corridor, 20 x 16 m (1 m per character), at 0.1 m cells.
 inline GroundTruthMap FourRoomBuilding() {
   return WorldFromText({"####################",
