@@ -102,7 +102,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
   LinePlotOptions plot_options;
   plot_options.backend = backend;
   index += "## Time until the largest cluster has i robots (Fig. 4, left)\n\n"
-           "Mean over the runs that reached i, band: one standard deviation.\n\n";
+           "Mean over the runs that reached i, band: one standard deviation (cut at 0).\n\n";
   std::map<std::string, std::vector<const CellSummary*>> by_environment;
   for (const CellSummary& cell : cells) {
     by_environment[cell.cell->environment].push_back(&cell);
@@ -111,6 +111,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     plot.x_label = "largest cluster size i";
     plot.whole_x = true;
     plot.y_label = "t_i (s)";
+    plot.y_min = 0.0;
     for (size_t m = 0; m < plan.methods.size(); ++m) {
       PlotSeries series{UpperCase(plan.methods[m]), {}};
       const std::vector<SampleSummary>& times = cell.methods[m].cluster_times_s;
@@ -129,6 +130,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
     plot.x_label = "robots m";
     plot.whole_x = true;
     plot.y_label = "t (s)";
+    plot.y_min = 0.0;
     for (size_t m = 0; m < plan.methods.size(); ++m) {
       PlotSeries series{UpperCase(plan.methods[m]), {}};
       for (const CellSummary* row : rows) series.points.push_back(PointOf(row->cell->robots, row->methods[m].time_s));

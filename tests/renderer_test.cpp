@@ -394,6 +394,23 @@ TEST_CASE("line plot: an axis of counts gets whole-number ticks only") {
   CHECK(whole.x_ticks == std::vector<double>{1.0, 2.0, 3.0});
 }
 
+TEST_CASE("line plot: with a floor, neither the band nor the y axis goes below it") {
+  LinePlot plot;
+  plot.series = {{"FBR", {{1.0, 10.0, 30.0}, {2.0, 40.0, 30.0}}}};  // The band reaches -20.
+  LinePlotOptions options;
+  options.backend = RenderBackend::kOsMesa;
+  const PlotImage unbounded = RenderLinePlot(plot, options);
+  REQUIRE_FALSE(unbounded.y_ticks.empty());
+  CHECK(unbounded.y_ticks.front() < 0.0);
+  plot.y_min = 0.0;
+  const PlotImage floored = RenderLinePlot(plot, options);
+  REQUIRE_FALSE(floored.y_ticks.empty());
+  CHECK(floored.y_ticks.front() == 0.0);
+  // The band still fills down to the floor.
+  const cv::Vec3b band = PixelAt(floored.image, floored.axes.PixelOf({1.3, 5.0}));
+  CHECK(band[0] > band[2]);
+}
+
 // Finds the plot frame: the longest run of dark grey pixels along a row (the
 // x axis) starting at the longest such run along a column (the y axis).
 struct Frame {

@@ -116,7 +116,7 @@ PlotImage RenderLinePlot(const LinePlot& plot, const LinePlotOptions& options) {
       const double spread = std::isfinite(point.stddev) ? std::abs(point.stddev) : 0.0;
       x_lo = std::min(x_lo, point.x);
       x_hi = std::max(x_hi, point.x);
-      y_lo = std::min(y_lo, point.mean - spread);
+      y_lo = std::min(y_lo, std::max(plot.y_min, point.mean - spread));
       y_hi = std::max(y_hi, point.mean + spread);
     }
   }
@@ -168,7 +168,7 @@ PlotImage RenderLinePlot(const LinePlot& plot, const LinePlotOptions& options) {
         strip.clear();
         continue;
       }
-      strip.emplace_back(point.x, point.mean - std::abs(point.stddev));
+      strip.emplace_back(point.x, std::max(plot.y_min, point.mean - std::abs(point.stddev)));
       strip.emplace_back(point.x, point.mean + std::abs(point.stddev));
     }
     canvas.FillTriangleStrip(strip, band);

@@ -5,6 +5,8 @@
 // so is the band where the deviation is not finite.
 #pragma once
 
+#include <cmath>
+
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -31,6 +33,9 @@ struct LinePlot {
   std::string y_label;
   std::vector<PlotSeries> series;
   bool whole_x = false;  // x counts things (robots): ticks only at whole numbers.
+  // No value lies below this (times: 0), so neither the band nor the y axis
+  // goes below it, whatever the deviation.
+  double y_min = -INFINITY;
 };
 
 struct LinePlotOptions {
