@@ -8,6 +8,7 @@
 // class changes, so its cost follows the newly seen area, not the map size.
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +54,7 @@ class Costmap {
   // same queries by flat index into it, for loops that already hold the index.
   const CellBox& box() const { return inscribed_count_.box(); }
   bool IsTraversableAt(int flat) const {
+    assert(box() == map_.box());
     return map_.ClassAt(flat) == CellClass::kFree && inscribed_count_[flat] == 0;
   }
   double CostFactorAt(int flat) const {

@@ -1,7 +1,6 @@
 #include "agent/path_planner.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <functional>
 
@@ -42,7 +41,6 @@ double PathPlanner::CostFactor(int flat) const {
 
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
   const CellBox& box = costmap_.map().box();
-  assert(costmap_.box() == box);  // Costmap::Update follows every map change.
   stamp_.Reshape(box);
   cost_.Reshape(box);
   parent_step_.Reshape(box);
