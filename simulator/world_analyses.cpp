@@ -5,6 +5,7 @@
 namespace rendezvous {
 namespace {
 
+// The options ExplorableCells reads (not the lidar's noise).
 bool SameOptions(const ExplorableAreaOptions& a, const ExplorableAreaOptions& b) {
   return a.robot_radius_m == b.robot_radius_m && a.sample_spacing_m == b.sample_spacing_m &&
          a.lidar.range_m == b.lidar.range_m && a.lidar.beam_count == b.lidar.beam_count;

@@ -13,10 +13,7 @@
 namespace rendezvous {
 namespace {
 
-// Two closed 5 x 5 m rooms side by side at 0.05 m per cell: A has x in
-// [0.5, 5.5], B x in [6.0, 11.0], y in [0.5, 5.5] for both; the 0.5 m wall
-// between them has a gap of `gap_cells` cells centred on y = 3.0.
-using testing::TwoRoomsWithGap;
+using testing::TwoRoomsWithGap;  // Rooms A (x 0.5-5.5 m) and B (x 6-11 m), a gap at y = 3 m.
 
 // Fraction of the free cells with centres in [x_min, x_max] that are explorable.
 double ExplorableFraction(const GroundTruthMap& map, const std::vector<std::uint8_t>& explorable, double x_min,
