@@ -55,6 +55,7 @@ add_library(rendezvous_simulator STATIC
   simulator/communication_links.cpp
   simulator/coverage_tracker.cpp
   simulator/explorable_area.cpp
+  simulator/floor_plan_tracer.cpp
   simulator/lidar.cpp
   simulator/live_world.cpp
   simulator/map_description.cpp

@@ -36,6 +36,22 @@ struct GenerateMapOptions {
 };
 int GenerateMapCommand(const GenerateMapOptions& options);
 
+struct TraceMapOptions {
+  std::string image_path;
+  // "RRGGBB=X,Y" (a robot drawn in that colour stands at X, Y metres) or
+  // "RRGGBB" (located only, e.g. to read start poses off the picture).
+  std::vector<std::string> markers;
+  double pixels_per_metre = 0.0;
+  double resolution_m = 0.05;
+  std::vector<std::string> check_points;  // "X,Y": world positions to check and draw.
+  std::string output_yaml;
+  std::string overlay_png;  // Optional.
+  std::string report_json;  // Optional: the fit, markers, areas.
+};
+// Traces a floor-plan picture into a ROS map (simulator/floor_plan_tracer.h)
+// and prints the fit and its residual.
+int TraceMapCommand(const TraceMapOptions& options);
+
 // `map` is a shipped map name or a YAML path.
 int DescribeMapCommand(const std::string& map, bool as_json);
 

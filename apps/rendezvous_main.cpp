@@ -34,6 +34,20 @@ int main(int argc, char** argv) {
   generate_command->add_option("--seed", generate.seed, "Layout seed");
   generate_command->add_option("--resolution", generate.resolution_m, "Metres per cell");
   generate_command->add_option("--out", generate.output_yaml, "Output ROS map YAML (PGM beside it)")->required();
+  TraceMapOptions trace;
+  CLI::App* trace_command =
+      map_command->add_subcommand("trace", "Trace a floor-plan picture (free/outside/wall colours) into a ROS map");
+  trace_command->add_option("image", trace.image_path, "Picture (PNG, ...)")->required();
+  trace_command->add_option("--marker", trace.markers,
+                            "RRGGBB=X,Y: the robot drawn in this colour stands at X,Y m (fits scale and offset); "
+                            "RRGGBB: only locate it");
+  trace_command->add_option("--pixels-per-metre", trace.pixels_per_metre,
+                            "Scale, when fewer than two markers have a position");
+  trace_command->add_option("--resolution", trace.resolution_m, "Metres per cell (default 0.05)");
+  trace_command->add_option("--check", trace.check_points, "X,Y: a world position to check for free space and draw");
+  trace_command->add_option("--overlay", trace.overlay_png, "Also write the picture with the trace laid over it");
+  trace_command->add_option("--report", trace.report_json, "Also write the fit, markers and areas as JSON");
+  trace_command->add_option("--out", trace.output_yaml, "Output ROS map YAML (PGM beside it)")->required();
   std::string describe_map;
   bool describe_json = false;
   CLI::App* describe_command = map_command->add_subcommand("describe", "Size, free area, components, rooms");
@@ -110,6 +124,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_command) return RunCommand(run);
     if (*generate_command) return GenerateMapCommand(generate);
+    if (*trace_command) return TraceMapCommand(trace);
     if (*describe_command) return DescribeMapCommand(describe_map, describe_json);
     if (*bench_command) return BenchCommand(bench);
     if (*campaign_command) return CampaignCommand(campaign);

@@ -332,13 +332,19 @@ std::string ShippedMapsDirectory() {
 }
 
 std::vector<std::string> ShippedMapNames() {
-  return {"ring", "office", "intel", "campus-1", "campus-2"};
+  return {"ring",          "office",        "intel",           "campus-1",         "campus-2",
+          "authors-ring", "authors-office", "authors-intel", "authors-campus-1", "authors-campus-2"};
 }
 
 std::string ResolveMapPath(const RunConfig& config) {
   const std::vector<std::string> names = ShippedMapNames();
   if (std::find(names.begin(), names.end(), config.map) != names.end()) {
     const std::string directory = ShippedMapsDirectory();
+    // The authors' buildings, traced from their result videos, are in maps/authors/.
+    const std::string authors = "authors-";
+    if (config.map.compare(0, authors.size(), authors) == 0) {
+      return directory + "/authors/" + config.map.substr(authors.size()) + ".yaml";
+    }
     return config.map == "intel" ? directory + "/intel/intel.yaml" : directory + "/" + config.map + ".yaml";
   }
   std::filesystem::path path(config.map);
