@@ -127,31 +127,35 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds,
   const auto set_by_campaign = [](const std::string& key) {
     return key == "robots" || key == "method" || key == "seed";
   };
-  std::vector<std::string> common_overrides;
-  if (campaign.contains("set")) {
-    const json& set = campaign["set"];
-    if (!set.is_object()) Fail(path, "set", set, "must be an object of config keys and values");
+  // A "set" object (the campaign's or a cell's) as overrides, each checked
+  // alone so an error names this file and the key rather than a --set.
+  // `robots`: the team size the keys are checked with (starts.poses needs one pose per robot).
+  const auto read_set = [&](const json& set, const std::string& name, int robots, std::vector<std::string>* out) {
+    if (!set.is_object()) Fail(path, name, set, "must be an object of config keys and values");
     for (const auto& [key, value] : set.items()) {
       if (set_by_campaign(key)) {
-        Fail(path, "set." + key, value, "is set by the campaign itself (cells, methods, seeds)");
+        Fail(path, name + "." + key, value, "is set by the campaign itself (cells, methods, seeds)");
       }
-      common_overrides.push_back(key + "=" + value.dump());
-      try {  // Checked alone, so the error names this file rather than a --set.
-        ParseRunConfig(json::object(), path, {common_overrides.back()});
+      out->push_back(key + "=" + value.dump());
+      try {
+        ParseRunConfig(json{{"robots", robots}}, path, {out->back()});
       } catch (const InputError& error) {
         const std::string message = error.what();
         const size_t detail = message.find(": key '");
-        throw InputError(path + ": set" + (detail == std::string::npos ? ": " + message : message.substr(detail)));
+        throw InputError(path + ": " + name + (detail == std::string::npos ? ": " + message : message.substr(detail)));
       }
     }
-  }
+  };
+  std::vector<std::string> common_overrides;
+  if (campaign.contains("set")) read_set(campaign["set"], "set", 1, &common_overrides);
+  std::vector<std::string> command_line_overrides;
   for (const std::string& assignment : overrides) {
     const std::string key = assignment.substr(0, assignment.find('='));
     if (set_by_campaign(key)) {
       throw InputError("--set " + assignment + ": key '" + key +
                        "' is set by the campaign itself (cells, methods, seeds)");
     }
-    common_overrides.push_back(assignment);
+    command_line_overrides.push_back(assignment);
   }
 
   if (!campaign.contains("cells") || !campaign["cells"].is_array() || campaign["cells"].empty()) {
@@ -162,7 +166,7 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds,
     const json& entry = campaign["cells"][c];
     const std::string prefix = "cells[" + std::to_string(c) + "].";
     if (!entry.is_object()) Fail(path, "cells[" + std::to_string(c) + "]", entry, "must be an object");
-    RejectUnknownKeys(entry, {"environment", "config", "robots", "paper"}, path, prefix);
+    RejectUnknownKeys(entry, {"environment", "config", "robots", "set", "paper"}, path, prefix);
     for (const char* key : {"environment", "config"}) {
       if (!entry.contains(key) || !entry[key].is_string() || entry[key].get<std::string>().empty()) {
         Fail(path, prefix + key, entry.value(key, json()), "must be a non-empty string");
@@ -177,11 +181,15 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds,
     if (!std::filesystem::is_regular_file(config_path)) {
       Fail(path, prefix + "config", entry["config"], "names no config file (looked for " + config_path + ")");
     }
+    // The campaign's keys, then the cell's, then the command line's.
+    std::vector<std::string> cell_overrides = common_overrides;
+    if (entry.contains("set")) read_set(entry["set"], prefix + "set", cell.robots, &cell_overrides);
+    cell_overrides.insert(cell_overrides.end(), command_line_overrides.begin(), command_line_overrides.end());
     plan.cells.push_back(cell);
     for (int s = 0; s < seed_count; ++s) {
       const std::uint64_t seed = static_cast<std::uint64_t>(first_seed) + s;
       for (const std::string& method : plan.methods) {
-        std::vector<std::string> overrides = common_overrides;
+        std::vector<std::string> overrides = cell_overrides;
         overrides.push_back("robots=" + std::to_string(cell.robots));
         overrides.push_back("method=\"" + method + "\"");
         overrides.push_back("seed=" + std::to_string(seed));

@@ -42,7 +42,8 @@ struct CampaignPlan {
 
 // Reads a campaign file. `seeds` (when set) replaces the file's seed count;
 // `overrides` ("key=value", as `run --set`) apply to every run after the
-// file's own "set", e.g. a parameter of one method that the other ignores.
+// file's own "set" and each cell's "set" (e.g. the cell's map and fixed
+// starts), e.g. a parameter of one method that the other ignores.
 // Every run's config is loaded and validated here, so a bad campaign fails
 // before anything runs. Throws InputError naming the file, key and value.
 CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds = std::nullopt,

@@ -78,6 +78,31 @@ TEST_CASE("campaign: a plan has every cell x seed x method, paired by seed, with
   for (const CampaignRun& run : plan.runs) CHECK(run.config.exploration.virtual_extra_distance_m == 0.0);
 }
 
+TEST_CASE("campaign: a cell's set applies after the campaign's and before the command line's") {
+  TempDir dir;
+  const std::string path = WriteCampaign(
+      dir,
+      R"([{"environment": "Ring", "config": "base.json", "robots": 3,
+           "set": {"lidar.range_m": 8, "starts.poses": [[1, 2, 0], [3, 4, 0], [5, 6, 0]]}},
+          {"environment": "Office", "config": "base.json", "robots": 3}])",
+      R"("seeds": 1, "set": {"lidar.range_m": 9, "write_png": false},)");
+  const CampaignPlan plan = LoadCampaign(path);
+  REQUIRE(plan.runs.size() == 4u);
+  CHECK(plan.runs[0].config.lidar.range_m == 8.0);
+  REQUIRE(plan.runs[0].config.starts.poses.size() == 3u);
+  CHECK(plan.runs[0].config.starts.poses[2].x == 5.0);
+  CHECK(plan.runs[2].config.lidar.range_m == 9.0);
+  CHECK(plan.runs[2].config.starts.poses.empty());
+  const CampaignPlan overridden = LoadCampaign(path, std::nullopt, {"lidar.range_m=7", "starts.poses=[]"});
+  for (const CampaignRun& run : overridden.runs) {
+    CHECK(run.config.lidar.range_m == 7.0);
+    CHECK(run.config.starts.poses.empty());
+  }
+  CheckCampaignError(WriteCampaign(dir, R"([{"environment": "Ring", "config": "base.json", "robots": 3,
+                                             "set": {"lidar.range_m": -2}}])"),
+                     {"cells[0].set", "lidar.range_m", "-2"});
+}
+
 TEST_CASE("campaign: every shipped campaign loads, and its runs are Table I's runs by id") {
   const std::string directory = RENDEZVOUS_SOURCE_DIR "/config/campaigns";
   const CampaignPlan table = LoadCampaign(directory + "/table1.json");
