@@ -5,6 +5,14 @@
 #include <limits>
 
 namespace rendezvous {
+namespace {
+
+// GoalHandling::kAuthors: with no frontier left, the turn on the spot before
+// the one retry (move_controller.py turns at -1.3 rad/s and waits 3 s).
+constexpr double kAuthorsTurnS = 3.0;
+constexpr double kAuthorsTurnRateRps = -1.3;
+
+}  // namespace
 
 Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationStrategy> strategy,
                    TimingStats* timing)
@@ -92,16 +100,31 @@ void Explorer::AddCandidate(const Frontier& frontier, bool is_virtual, const Pos
   const bool by_path = options_.distance == FrontierDistance::kPath;
   // By path, the goal must be reachable; otherwise traversable is enough
   // here and reachability is settled when planning.
-  const std::optional<CellIndex> goal_cell = SnapGoal(frontier.centroid, frontier.cells, [&](const CellIndex& cell) {
+  const auto accept = [&](const CellIndex& cell) {
     return costmap_.IsComfortable(cell) && (!by_path || std::isfinite(planner_.CostTo(cell)));
-  });
+  };
+  std::optional<CellIndex> goal_cell;
+  if (authors()) {
+    // The centroid (none near it: move_base could not go there), unless the
+    // robot is or was there: a frontier around the robot (a ring seen from
+    // open space) has its centroid where the robot stands, and driving there
+    // again would show nothing; then a cell of the frontier, as ours.
+    const std::optional<CellIndex> centroid_cell = SnapGoal(frontier.centroid, {}, accept);
+    if (!centroid_cell) return;
+    const Point2 centre = map_.CenterOf(*centroid_cell);
+    if ((centre - pose.position()).norm() >= options_.goal_tolerance_m && !IsBlacklisted(centre, time_s, retry_all)) {
+      goal_cell = centroid_cell;
+    }
+  }
+  if (!goal_cell) goal_cell = SnapGoal(frontier.centroid, frontier.cells, accept);
   if (!goal_cell) return;
   FrontierCandidate candidate;
   candidate.goal = map_.CenterOf(*goal_cell);
   candidate.centroid = frontier.centroid;
   candidate.length_m = frontier.length_m;
   candidate.is_virtual = is_virtual;
-  if (IsBlacklisted(candidate.goal, time_s, retry_all) || IsBlacklisted(candidate.centroid, time_s, retry_all)) {
+  if (IsBlacklisted(candidate.goal, time_s, retry_all) ||
+      (!authors() && IsBlacklisted(candidate.centroid, time_s, retry_all))) {
     return;
   }
   if (by_path) {
@@ -129,6 +152,8 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
   }
   if (strategy_->uses_virtual_frontiers()) {
     for (const Frontier& frontier : trace_->virtual_frontiers()) {
+      // The authors skip any candidate under the trace; ours clips virtual frontiers by it instead.
+      if (skip_traced && authors() && trace_->Covers(frontier.centroid)) continue;
       AddCandidate(frontier, /*is_virtual=*/true, pose, time_s, retry_all, &scored);
     }
   }
@@ -150,6 +175,11 @@ void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal
     if (is_virtual && !stats_.first_virtual_goal_time_s) stats_.first_virtual_goal_time_s = time_s;
     best_goal_distance_m_ = (goal - pose.position()).norm();
     last_progress_time_s_ = time_s;
+    if (authors() && state_ != ExplorerState::kDriving) {
+      // Standing still counts while driving only (not while waiting or following).
+      stuck_reference_ = pose.position();
+      stuck_reference_time_s_ = last_moved_time_s_ = time_s;
+    }
   }
   goal_ = goal;
   goal_candidate_ = candidate_goal;
@@ -164,26 +194,37 @@ void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal
 bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if_close) {
   std::vector<Scored> scored = ScoreCandidates(pose, time_s, false, true);
   next_reselect_time_s_ = time_s + options_.reselect_period_s;
-  // FBE that skips traced frontiers takes them once no other is left.
-  const bool fbe_rule = options_.fbe_skips_traced_frontiers && !strategy_->uses_virtual_frontiers();
-  if (scored.empty() && !keep_current_if_close && fbe_rule) scored = ScoreCandidates(pose, time_s, false, false);
+  reselect_requested_ = false;
+  // Frontiers under the trace are left while anything else is there, but
+  // taken rather than standing idle: a robot starting in open space sees its
+  // first frontier as a ring around it, centroid under its own trace.
+  if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, false, false);
   // Nothing new to try: retry what failed before, until it fails for good.
-  if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, true, !fbe_rule);
+  if (scored.empty() && !keep_current_if_close && !authors()) scored = ScoreCandidates(pose, time_s, true, false);
   if (scored.empty()) {
+    if (keep_current_if_close) return false;
+    if (authors()) {
+      // Turn on the spot, try once more, then stop (move_controller.py).
+      if (turned_for_frontiers_) {
+        stats_.stopped_without_frontiers = true;
+        Finish();
+      } else {
+        turned_for_frontiers_ = true;
+        turn_end_time_s_ = time_s + kAuthorsTurnS;
+      }
+      return false;
+    }
     // FBE is done when no frontier is left; FBR never is: forgotten poses
     // keep turning into virtual frontiers, so it waits for the next ones.
-    if (!keep_current_if_close && !strategy_->uses_virtual_frontiers()) {
-      state_ = ExplorerState::kFinished;
-      goal_.reset();
-      path_.clear();
-    }
+    if (!strategy_->uses_virtual_frontiers()) Finish();
     return false;
   }
   if (keep_current_if_close && goal_) {
     // Keep the current goal while its frontier exists and nothing clearly better appeared.
     for (const Scored& entry : scored) {
       if ((entry.candidate.goal - goal_candidate_).norm() > 1.0) continue;
-      if (scored.front().utility < entry.utility + options_.switch_margin) return true;
+      // The authors switch to whatever ranks first.
+      if (scored.front().utility < entry.utility + (authors() ? 0.0 : options_.switch_margin)) return true;
       break;
     }
   }
@@ -207,14 +248,15 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
         return false;
       }
       if (!exhausted) {  // The goal itself was not enterable; the next plan may exhaust.
-        stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, false);
+        stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, authors());
         continue;
       }
     }
     // The failed (or Dijkstra) search reached everything reachable: move the
-    // goal to a reachable cell of the same frontier, or give the frontier up.
+    // goal to a reachable cell of the same frontier (not with the authors'
+    // centroid goals), or give the frontier up.
     const std::optional<CellIndex> reachable =
-        SnapGoal(scored[rank].candidate.centroid, scored[rank].frontier->cells, [&](const CellIndex& cell) {
+        authors() ? std::nullopt : SnapGoal(scored[rank].candidate.centroid, scored[rank].frontier->cells, [&](const CellIndex& cell) {
           return costmap_.IsComfortable(cell) && std::isfinite(planner_.CostTo(cell));
         });
     if (reachable && !IsBlacklisted(map_.CenterOf(*reachable), time_s, false)) {
@@ -222,9 +264,15 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
                    *planner_.PathFromLastSearch(*reachable), scored[rank].utility, scored[rank].candidate.is_virtual);
       return true;
     }
-    stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, false);
+    stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, authors());
   }
   return false;
+}
+
+void Explorer::Finish() {
+  state_ = ExplorerState::kFinished;
+  goal_.reset();
+  path_.clear();
 }
 
 bool Explorer::PathStillTraversable() const {
@@ -265,6 +313,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
     ScopedTimer timer(timing_, "exploration_trace");
     trace_->Update(time_s, pose.position(), map_);
   }
+  if (time_s < turn_end_time_s_) return {0.0, kAuthorsTurnRateRps};
   if (state_ == ExplorerState::kRecovering) {
     if (time_s < recovery_end_time_s_) return DriveToward(pose, recovery_target_);
     state_ = ExplorerState::kSelecting;
@@ -287,9 +336,9 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         last_progress_time_s_ = time_s;
       }
       if (time_s - last_progress_time_s_ > options_.progress_timeout_s) {
-        stats_.goals_blacklisted_no_progress += Blacklist(*goal_, time_s, false);
+        stats_.goals_blacklisted_no_progress += Blacklist(*goal_, time_s, authors());
         state_ = ExplorerState::kSelecting;
-      } else if (time_s >= next_reselect_time_s_) {
+      } else if (authors() ? reselect_requested_ : time_s >= next_reselect_time_s_) {
         SelectGoal(time_s, pose, /*keep_current_if_close=*/true);
       } else if (path_needs_check_ && !PathStillTraversable()) {
         ScopedTimer timer(timing_, "planning");
@@ -298,7 +347,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         if (path) {
           StartDriving(time_s, pose, *goal_, goal_candidate_, std::move(*path), goal_utility_, goal_is_virtual_);
         } else {
-          stats_.goals_blacklisted_unreachable += Blacklist(*goal_, time_s, false);
+          stats_.goals_blacklisted_unreachable += Blacklist(*goal_, time_s, authors());
           state_ = ExplorerState::kSelecting;
         }
       }
@@ -317,6 +366,17 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   if ((pose.position() - stuck_reference_).norm() > options_.stuck_distance_m) {
     stuck_reference_ = pose.position();
     stuck_reference_time_s_ = time_s;
+    last_moved_time_s_ = time_s;
+  } else if (authors()) {
+    if (time_s - last_moved_time_s_ > options_.stuck_for_good_s) {
+      stats_.stopped_stuck = true;
+      Finish();
+      return {};
+    }
+    if (time_s - stuck_reference_time_s_ > options_.stand_still_timeout_s) {
+      reselect_requested_ = true;
+      stuck_reference_time_s_ = time_s;
+    }
   } else if (time_s - stuck_reference_time_s_ > options_.stuck_timeout_s) {
     StartRecovery(time_s, pose);
     return DriveToward(pose, recovery_target_);
@@ -344,6 +404,7 @@ void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* tr
   }
   path_needs_check_ = true;
   next_reselect_time_s_ = 0.0;  // The goal may now be known: re-rank at once.
+  reselect_requested_ = true;
 }
 
 VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2& target, double distance_m) {
@@ -380,6 +441,7 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
 
 void Explorer::Hold(double time_s, const Pose2& pose) {
   last_progress_time_s_ = time_s;
+  last_moved_time_s_ = time_s;
   stuck_reference_ = pose.position();
   stuck_reference_time_s_ = time_s;
 }

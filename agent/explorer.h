@@ -23,6 +23,27 @@ namespace rendezvous {
 
 enum class FrontierDistance { kStraightLine, kPath };
 
+// How goals are chosen and kept.
+//  * kOurs: the goal is the frontier's cell nearest its centroid; frontiers
+//    are re-ranked every reselect_period_s (a new goal must win by
+//    switch_margin); failures get strikes and are retried later; a robot that
+//    does not move for stuck_timeout_s makes a recovery manoeuvre; with no
+//    frontier left FBE finishes and FBR waits for virtual frontiers.
+//  * kAuthors, as the authors' scripts/move_controller.py: the goal is the
+//    frontier's centroid (the nearest comfortable cell within the snap
+//    radius; none: the frontier is left out; where the robot is or was, as a
+//    ring seen from open space has it: a cell as ours); kept until reached,
+//    unreachable, without progress for progress_timeout_s (all three banned
+//    for good), a merge, or stand_still_timeout_s without moving (re-ranked);
+//    no periodic re-ranking. Every candidate whose centroid the trace covers
+//    is skipped, virtual ones too. No recovery manoeuvre: a robot that has
+//    not moved for stuck_for_good_s stops for good. With no frontier left the
+//    robot turns on the spot for 3 s, tries once more, then stops for good
+//    (FBR too).
+// Both: a frontier under the trace is taken when nothing else is left, so no
+// robot stands idle while it knows a frontier (the authors' code would ban it).
+enum class GoalHandling { kOurs, kAuthors };
+
 struct ExplorerOptions {
   OccupancyMapOptions mapping;
   ExplorationTraceOptions trace;  // Used when the explorer keeps a trace (FBR).
@@ -42,6 +63,9 @@ struct ExplorerOptions {
   FrontierLength frontier_length = FrontierLength::kCells;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
   FrontierDistance distance = FrontierDistance::kStraightLine;
+  GoalHandling goal_handling = GoalHandling::kOurs;
+  double stand_still_timeout_s = 10.0;  // kAuthors.
+  double stuck_for_good_s = 60.0;       // kAuthors.
   double goal_snap_radius_m = 1.0;  // How far a centroid may move to a traversable cell.
   double goal_tolerance_m = 0.3;
   double reselect_period_s = 2.0;   // How often a driving robot re-ranks frontiers.
@@ -77,6 +101,10 @@ struct ExplorerStats {
   int plans = 0;
   int virtual_goals_selected = 0;
   std::optional<double> first_virtual_goal_time_s;  // When a virtual frontier was first chosen (FBR).
+  // kAuthors: stopped for good, having not moved for stuck_for_good_s (a
+  // permanent navigation failure), or with no frontier left after its retry.
+  bool stopped_stuck = false;
+  bool stopped_without_frontiers = false;
 };
 
 class Explorer {
@@ -180,7 +208,15 @@ class Explorer {
   PathPlanner planner_;
   std::optional<ExplorationTrace> trace_;
 
+  bool authors() const { return options_.goal_handling == GoalHandling::kAuthors; }
+  // Stops the robot for good (kFinished).
+  void Finish();
+
   ExplorerState state_ = ExplorerState::kSelecting;
+  bool reselect_requested_ = false;  // kAuthors: re-rank at the next step (a merge, standing still).
+  bool turned_for_frontiers_ = false;  // kAuthors: the one turn with no frontier left was made.
+  double turn_end_time_s_ = -1.0;
+  double last_moved_time_s_ = 0.0;  // kAuthors: when the robot last moved stuck_distance_m.
   bool has_scan_ = false;
   bool path_needs_check_ = false;
   bool selection_failed_ = false;  // The last selection found no goal to drive to.

@@ -135,6 +135,8 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
         {"frame_corrections", robot.frame_corrections ? json(*robot.frame_corrections) : json(nullptr)},
         {"first_virtual_goal_time_s",
          robot.stats.first_virtual_goal_time_s ? json(*robot.stats.first_virtual_goal_time_s) : json(nullptr)},
+        {"stopped_stuck", robot.stats.stopped_stuck},
+        {"stopped_without_frontiers", robot.stats.stopped_without_frontiers},
         {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},
         {"trajectory", trajectory},
     });

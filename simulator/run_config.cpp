@@ -207,6 +207,10 @@ class OptionTable {
            {{"cells", FrontierLength::kCells}, {"extent", FrontierLength::kExtent}});
     Choice("exploration.distance", e.distance,
            {{"straight_line", FrontierDistance::kStraightLine}, {"path", FrontierDistance::kPath}});
+    Choice("exploration.goal_handling", e.goal_handling,
+           {{"ours", GoalHandling::kOurs}, {"authors", GoalHandling::kAuthors}});
+    Number("exploration.stand_still_timeout_s", e.stand_still_timeout_s, 0.0, 1e4, true);
+    Number("exploration.stuck_for_good_s", e.stuck_for_good_s, 0.0, 1e6, true);
     Number("exploration.goal_tolerance_m", e.goal_tolerance_m, 0.0, 10.0, true);
     Number("exploration.reselect_period_s", e.reselect_period_s, 0.0, 1e4, true);
     Number("exploration.progress_timeout_s", e.progress_timeout_s, 0.0, 1e4, true);

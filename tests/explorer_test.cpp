@@ -294,8 +294,9 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     CHECK(distance_to(chosen, other) > 0.5);
   }
 
-  // With every frontier under the teammate's trace, FBR waits for virtual
-  // ones; FBE with the rule takes the best of the traced ones, as plain FBE.
+  // With every frontier under the teammate's trace (and no virtual frontier
+  // yet), FBR and FBE with the rule take the best of the traced ones, as
+  // plain FBE: no robot stands idle while it knows a frontier.
   std::vector<TracePose> everywhere;
   for (const Frontier& frontier : frontiers) everywhere.push_back({0.0, frontier.centroid});
   const ExplorationTrace covering = ExplorationTrace::FromParts(0.05, ExplorationTraceOptions{}, everywhere, {});
@@ -303,11 +304,41 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     CAPTURE(method);
     const FirstStep step = first_step(method, method == "fbe", &covering);
     CHECK_FALSE(step.finished);
-    if (method == "fbr") {
-      CHECK_FALSE(step.goal.has_value());
-    } else {
-      REQUIRE(step.goal.has_value());
-      CHECK((*step.goal - plain).norm() < 1e-9);
+    REQUIRE(step.goal.has_value());
+    CHECK((*step.goal - plain).norm() < 1e-9);
+  }
+}
+
+// A 30 x 30 m hall at 0.1 m cells: free inside a 0.3 m wall.
+GroundTruthMap OpenHall() {
+  GridLimits limits;
+  limits.resolution = 0.1;
+  limits.width = limits.height = 300;
+  GroundTruthMap map{Grid<TerrainCell>(limits, TerrainCell::kOccupied), "hall"};
+  for (int y = 3; y < 297; ++y) {
+    for (int x = 3; x < 297; ++x) map.cells.at(x, y) = TerrainCell::kFree;
+  }
+  return map;
+}
+
+TEST_CASE("explorer: a robot starting in open space explores, whatever its method and goal handling") {
+  // Its first frontier is the ring at lidar range around it, whose centroid
+  // lies under its own trace: FBR once skipped it and, with no virtual
+  // frontier for 333 s, stood still.
+  const GroundTruthMap world = OpenHall();
+  for (const std::string method : {"fbr", "fbe"}) {
+    for (const std::string handling : {"ours", "authors"}) {
+      CAPTURE(method);
+      CAPTURE(handling);
+      RunConfig config = ParseRunConfig(
+          {{"robots", 1}, {"method", method}, {"time_limit_s", 120}, {"starts", {{"poses", {{15.0, 15.0, 0.0}}}}},
+           {"exploration", {{"goal_handling", handling}}}},
+          "test");
+      const RunOutcome outcome = RunBatch(config, world);
+      REQUIRE(outcome.robots.size() == 1u);
+      CHECK(outcome.robots[0].stats.goals_selected >= 1);
+      CHECK(outcome.robots[0].distance_m > 5.0);
+      CHECK(outcome.coverage > 0.6);
     }
   }
 }

@@ -92,7 +92,7 @@ TEST_CASE("floor plan tracer: a one-pixel wall is at least two cells thick, diag
   CHECK(trace.map.IsFree(b));
 }
 
-TEST_CASE("floor plan tracer: a fixed scale places the picture; bad markers are errors naming them") {
+TEST_CASE("floor plan tracer: a fixed scale places the picture, and bad markers are errors naming them") {
   FloorPlanTraceOptions options;
   options.markers = {{kBlue, std::nullopt}};
   options.pixels_per_metre = 10.0;

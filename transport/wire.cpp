@@ -478,6 +478,8 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.bytes_sent = status.bytes_sent;
   sample.merges = status.merges;
   sample.first_virtual_goal_time_s = status.stats.first_virtual_goal_time_s.value_or(-1.0);
+  sample.stopped_stuck = status.stats.stopped_stuck;
+  sample.stopped_without_frontiers = status.stats.stopped_without_frontiers;
   std::vector<rendezvous_msg_MateFrame> mate_frames;
   for (const auto& [robot, frame] : status.mate_frames) mate_frames.push_back({robot, ToPose2D(frame)});
   sample.mate_frames = View<dds_sequence_rendezvous_msg_MateFrame>(mate_frames);
@@ -507,6 +509,8 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   if (Finite(sample.first_virtual_goal_time_s, "first_virtual_goal_time_s") >= 0.0) {
     status.stats.first_virtual_goal_time_s = sample.first_virtual_goal_time_s;
   }
+  status.stats.stopped_stuck = sample.stopped_stuck;
+  status.stats.stopped_without_frontiers = sample.stopped_without_frontiers;
   CheckLength(sample.mate_frames, kMaxRobots, "mate_frames");
   for (std::uint32_t index = 0; index < sample.mate_frames._length; ++index) {
     const rendezvous_msg_MateFrame& in = sample.mate_frames._buffer[index];
