@@ -96,6 +96,9 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
     if (!options_.make_virtual_frontiers) continue;
     forgotten_batch_.push_back(forgotten);
     if (static_cast<int>(forgotten_batch_.size()) == options_.poses_per_virtual_frontier) {
+      if (options_.geometry == VirtualFrontierGeometry::kAuthors) {
+        forgotten_batch_.erase(forgotten_batch_.begin(), forgotten_batch_.end() - 1);  // This forgetting's disc only.
+      }
       AddVirtualFrontiers(map);  // Of uncovered cells only: nothing of them to clip.
       forgotten_batch_.clear();
     }
@@ -199,13 +202,22 @@ void ExplorationTrace::AddVirtualFrontiers(const OccupancyMap& map) {
   const auto in_region = [&region](const CellIndex& cell) {
     return std::binary_search(region.begin(), region.end(), Key(cell));
   };
+  const bool authors = options_.geometry == VirtualFrontierGeometry::kAuthors;
   std::vector<CellIndex> contour;
   for (const std::int64_t key : region) {
     const CellIndex cell{static_cast<int>(static_cast<std::uint32_t>(key)), static_cast<int>(key >> 32)};
+    const CellIndex neighbours[] = {{cell.x + 1, cell.y}, {cell.x - 1, cell.y}, {cell.x, cell.y + 1}, {cell.x, cell.y - 1}};
+    if (authors) {
+      // The remaining trace's edge: next to a covered cell.
+      if (std::any_of(std::begin(neighbours), std::end(neighbours), [this](const CellIndex& n) { return Covers(n); })) {
+        contour.push_back(cell);
+      }
+      continue;
+    }
     if (!map.IsFree(cell)) continue;
-    const bool on_edge = !in_region({cell.x + 1, cell.y}) || !in_region({cell.x - 1, cell.y}) ||
-                         !in_region({cell.x, cell.y + 1}) || !in_region({cell.x, cell.y - 1});
-    if (on_edge) contour.push_back(cell);
+    if (std::any_of(std::begin(neighbours), std::end(neighbours), [&](const CellIndex& n) { return !in_region(n); })) {
+      contour.push_back(cell);
+    }
   }
   for (Frontier& piece : Pieces(contour)) AppendVirtualFrontier(std::move(piece));
 }

@@ -21,12 +21,22 @@
 
 namespace rendezvous {
 
+// Where virtual frontiers come from.
+//  * kBatchContour (ours): every poses_per_virtual_frontier forgotten poses,
+//    the contour of their discs minus the remaining trace, in known free space.
+//  * kAuthors (scripts/blob_area.py): on every poses_per_virtual_frontier-th
+//    forgetting, only the disc forgotten then: the remaining trace's edge
+//    inside it (an arc of a few metres; here the uncovered cells of the disc
+//    next to a covered one), not masked by the map.
+enum class VirtualFrontierGeometry { kBatchContour, kAuthors };
+
 struct ExplorationTraceOptions {
   double pose_period_s = 2.0;
   double footprint_radius_m = 1.5;
   double decay_time_s = 333.0;  // 1 / 0.003 in the authors' code.
   int poses_per_virtual_frontier = 9;
   double min_virtual_frontier_length_m = 1.5;
+  VirtualFrontierGeometry geometry = VirtualFrontierGeometry::kBatchContour;
   // False: a trace of poses only, which makes and takes no virtual frontiers
   // (FBE's ablation in ExplorerOptions::fbe_skips_traced_frontiers).
   bool make_virtual_frontiers = true;

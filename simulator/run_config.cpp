@@ -245,6 +245,8 @@ class OptionTable {
     Number("trace.decay_time_s", trace.decay_time_s, 0.0, 1e6, true);
     Integer("trace.poses_per_virtual_frontier", trace.poses_per_virtual_frontier, 1, 100000);
     Number("trace.min_virtual_frontier_length_m", trace.min_virtual_frontier_length_m, 0.0, 100.0, false);
+    Choice("trace.virtual_frontier_geometry", trace.geometry,
+           {{"ours", VirtualFrontierGeometry::kBatchContour}, {"authors", VirtualFrontierGeometry::kAuthors}});
   }
 
   std::vector<Option> options_;

@@ -90,6 +90,50 @@ TEST_CASE("exploration trace: one forgotten pose leaves the crescent's contour a
   CHECK(frontier.centroid.x() < forgotten.x());  // The long arc lies away from the kept pose.
 }
 
+TEST_CASE("exploration trace: the authors' geometry keeps only the kept disc's arc inside the forgotten one") {
+  const KnownRoom room;
+  ExplorationTraceOptions options = FastDecay(1);
+  options.geometry = VirtualFrontierGeometry::kAuthors;
+  ExplorationTrace trace(0.05, options);
+  const Point2 forgotten(5.0, 6.0), kept(7.0, 6.0);
+  trace.Update(0.0, forgotten, room.map);
+  trace.Update(8.0, kept, room.map);
+  trace.Update(10.5, kept, room.map);
+  REQUIRE(trace.virtual_frontiers().size() == 1u);
+  const Frontier& frontier = trace.virtual_frontiers()[0];
+  // The kept disc's arc inside the forgotten one: 96.4 deg of r = 1.5, 2.5 m
+  // (4-connected cells count up to about 1.4x that).
+  CHECK(frontier.length_m > 2.0);
+  CHECK(frontier.length_m < 4.0);
+  for (const CellIndex& cell : frontier.cells) {
+    const Point2 centre((cell.x + 0.5) * 0.05, (cell.y + 0.5) * 0.05);
+    CHECK((centre - forgotten).norm() <= 1.5 + 0.04);
+    CHECK(std::abs((centre - kept).norm() - 1.5) < 0.1);  // Just outside the kept disc.
+    CHECK_FALSE(trace.Covers(cell));
+  }
+  // The arc runs from x = 5.5 (the kept circle's leftmost point) to the
+  // circles' crossing at x = 6.
+  CHECK(frontier.centroid.x() > 5.5);
+  CHECK(frontier.centroid.x() < 6.0);
+}
+
+TEST_CASE("exploration trace: with the authors' geometry only every n-th forgotten disc makes a frontier") {
+  const KnownRoom room;
+  ExplorationTraceOptions options = FastDecay(3);
+  options.geometry = VirtualFrontierGeometry::kAuthors;
+  ExplorationTrace trace(0.05, options);
+  // A walk along x, poses 1 m apart: of the three forgotten discs only the
+  // third (x = 4.5) counts, and in it the edge of the oldest kept disc (x = 5.5).
+  for (int step = 0; step <= 6; ++step) trace.Update(2.0 * step, {2.5 + step, 6.0}, room.map);
+  trace.Update(14.5, {8.5, 6.0}, room.map);  // Poses at t = 0, 2, 4 forgotten.
+  REQUIRE(trace.virtual_frontiers().size() == 1u);
+  for (const CellIndex& cell : trace.virtual_frontiers()[0].cells) {
+    const Point2 centre((cell.x + 0.5) * 0.05, (cell.y + 0.5) * 0.05);
+    CHECK((centre - Point2(4.5, 6.0)).norm() <= 1.5 + 0.04);  // The third disc only.
+    CHECK(std::abs((centre - Point2(5.5, 6.0)).norm() - 1.5) < 0.1);  // The oldest kept disc's edge.
+  }
+}
+
 TEST_CASE("exploration trace: virtual frontiers appear only once a batch of poses is forgotten") {
   const KnownRoom room;
   ExplorationTrace trace(0.05, FastDecay(3));
