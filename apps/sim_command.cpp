@@ -242,7 +242,7 @@ int SimCommand(const SimOptions& options) {
     }
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
-        if (!agents[id].present) continue;
+        if (!agents[id].present || world.Vanished(id)) continue;
         wire::ToWire(world.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
           agents[id].scan->Write(sample, sizeof(sample) + sample.ranges._length * sizeof(float));
         });

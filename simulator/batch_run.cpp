@@ -80,6 +80,7 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
 
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
+        if (world.Vanished(id)) continue;
         const StampedScan scan = world.Scan(id);
         world.RecordAgentMap(id, team.agent(id).explorer().map(), team.OnScan(scan));
       }

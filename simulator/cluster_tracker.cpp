@@ -33,11 +33,14 @@ ClusterUpdate ClusterTracker::Update(double time_s, const GroundTruthMap& map, c
   const auto absent = [&present](const std::pair<int, int>& link) {
     return !present.empty() && (!present[link.first] || !present[link.second]);
   };
-  for (const std::pair<int, int>& link : ComputeLinks(map, positions, options_)) {
+  const bool authors = options_.model == ClusterModel::kAuthors;
+  for (const std::pair<int, int>& link :
+       authors ? ComputeLeaderLinks(map, positions, clusters_, options_) : ComputeLinks(map, positions, options_)) {
     if (!absent(link)) link_up_s_[link] = time_s;
   }
   for (auto it = link_up_s_.begin(); it != link_up_s_.end();) {
-    if (absent(it->first) || time_s - it->second > options_.hold_s) {
+    // The authors' links never break.
+    if (absent(it->first) || (!authors && time_s - it->second > options_.hold_s)) {
       it = link_up_s_.erase(it);
     } else {
       update.links.push_back(it->first);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <numeric>
 
 #include "simulator/lidar.h"
@@ -25,6 +26,27 @@ std::vector<std::pair<int, int>> ComputeLinks(const GroundTruthMap& map,
       links.emplace_back(i, j);
     }
   }
+  return links;
+}
+
+std::vector<std::pair<int, int>> ComputeLeaderLinks(const GroundTruthMap& map, const std::vector<Point2>& positions,
+                                                    const std::vector<std::vector<int>>& clusters,
+                                                    const LinkOptions& options) {
+  const auto range = [&options](size_t size) {
+    return options.range_m * std::sqrt((2.0 * static_cast<double>(size) - 2.0 + M_PI) / M_PI);
+  };
+  std::vector<std::pair<int, int>> links;
+  for (size_t a = 0; a < clusters.size(); ++a) {
+    for (size_t b = a + 1; b < clusters.size(); ++b) {
+      const int i = std::min(clusters[a].front(), clusters[b].front());
+      const int j = std::max(clusters[a].front(), clusters[b].front());
+      const double reach = std::max(range(clusters[a].size()), range(clusters[b].size()));
+      if ((positions[j] - positions[i]).squaredNorm() > reach * reach) continue;
+      if (options.require_line_of_sight && !HasLineOfSight(map, positions[i], positions[j])) continue;
+      links.emplace_back(i, j);
+    }
+  }
+  std::sort(links.begin(), links.end());
   return links;
 }
 

@@ -12,7 +12,21 @@
 
 namespace rendezvous {
 
+// Who links, and whether clusters last.
+//  * kOurs: every pair within range_m (and sight); clusters are the connected
+//    components of the links up now, so they split when robots part.
+//  * kAuthors (scripts/cluster_controller.py): only cluster leaders (lowest
+//    ids) are tested, the range of a leader whose cluster has n robots
+//    growing to range_m * sqrt((2 n - 2 + pi) / pi) (a pair takes the larger);
+//    links never break, so clusters never split; and followers leave the
+//    world follower_vanish_s after joining (the authors delete their robots
+//    5 s after they join). Line of sight is tested on the true map (theirs:
+//    on the leader's own map).
+enum class ClusterModel { kOurs, kAuthors };
+
 struct LinkOptions {
+  ClusterModel model = ClusterModel::kOurs;
+  double follower_vanish_s = 5.0;  // kAuthors.
   // The paper's communication range d.
   double range_m = 2.7;
   // Walls block the radio as in the paper; off, only the range counts.
@@ -32,6 +46,13 @@ struct LinkOptions {
 std::vector<std::pair<int, int>> ComputeLinks(const GroundTruthMap& map,
                                               const std::vector<Point2>& positions,
                                               const LinkOptions& options);
+
+// ClusterModel::kAuthors: pairs (i, j), i < j, of the leaders (first
+// members) of `clusters` within the grown range of either, and in sight if
+// required. Sorted by i, then j.
+std::vector<std::pair<int, int>> ComputeLeaderLinks(const GroundTruthMap& map, const std::vector<Point2>& positions,
+                                                    const std::vector<std::vector<int>>& clusters,
+                                                    const LinkOptions& options);
 
 // Connected components of the link graph over robots 0..robot_count-1: links
 // relay, so robots talk multi-hop. Each cluster is sorted ascending and the

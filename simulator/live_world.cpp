@@ -95,6 +95,14 @@ LinkState LiveWorld::UpdateLinks(const std::vector<bool>& present) {
   state.time_s = time_s();
   state.links = update.links;
   state.cluster_of = tracker_.cluster_of();
+  follower_since_s_.resize(robots_.size());
+  for (size_t robot = 0; robot < robots_.size(); ++robot) {
+    if (state.cluster_of[robot] == static_cast<int>(robot)) {
+      follower_since_s_[robot].reset();
+    } else if (!follower_since_s_[robot]) {
+      follower_since_s_[robot] = time_s();
+    }
+  }
   for (const auto& [a, b] : update.meetings) {
     Meeting meeting;
     meeting.epoch = epoch_;
@@ -130,10 +138,15 @@ void LiveWorld::MarkFinished(int robot) {
   outcome.finish_time_s = time_s();
 }
 
+bool LiveWorld::Vanished(int robot) const {
+  return config_.team.links.model == ClusterModel::kAuthors && robot < static_cast<int>(follower_since_s_.size()) &&
+         follower_since_s_[robot] && time_s() - *follower_since_s_[robot] >= config_.team.links.follower_vanish_s - 1e-9;
+}
+
 void LiveWorld::Step(const std::vector<VelocityCommand>& commands, const std::vector<bool>& moving) {
   if (step_ % coverage_every_ == 0) coverage_series_.emplace_back(time_s(), coverage_->coverage());
   for (int id = 0; id < robot_count(); ++id) {
-    if (!moving[id]) continue;
+    if (!moving[id] || Vanished(id)) continue;
     Robot& robot = robots_[id];
     const Point2 before = robot.world_pose.position();
     motion_.Step(commands[id], config_.simulation.step_s, noise_rng_, &robot.world_pose);

@@ -61,7 +61,11 @@ class LiveWorld {
   // Recomputes links and clusters (robots with present[i] false, e.g.
   // crashed, have no links) and measures each new meeting.
   LinkState UpdateLinks(const std::vector<bool>& present);
-  // Advances one step: robot i drives with commands[i] when moving[i].
+  // ClusterModel::kAuthors: whether `robot` has left the world (a follower
+  // for follower_vanish_s): it neither moves nor scans any more.
+  bool Vanished(int robot) const;
+  // Advances one step: robot i drives with commands[i] when moving[i] (and
+  // it has not vanished).
   void Step(const std::vector<VelocityCommand>& commands, const std::vector<bool>& moving);
 
   const ClusterTracker& clusters() const { return tracker_; }
@@ -89,6 +93,7 @@ class LiveWorld {
   OccupancyMap sensed_;  // Every scan, in the world frame: the team's union map.
   ClusterTracker tracker_;
   std::vector<Meeting> meetings_;
+  std::vector<std::optional<double>> follower_since_s_;  // Per robot: a follower since (kAuthors).
   std::uint32_t epoch_ = 0;
   std::vector<std::pair<double, double>> coverage_series_;
   long step_ = 0;

@@ -221,6 +221,8 @@ class OptionTable {
     Number("exploration.stuck_timeout_s", e.stuck_timeout_s, 0.0, 1e4, true);
 
     TeamOptions& team = c.team;
+    Choice("team.cluster_model", team.links.model, {{"ours", ClusterModel::kOurs}, {"authors", ClusterModel::kAuthors}});
+    Number("team.follower_vanish_s", team.links.follower_vanish_s, 0.0, 1e6, false);
     Number("team.comm_range_m", team.links.range_m, 0.0, 1000.0, true);
     Boolean("team.line_of_sight", team.links.require_line_of_sight);
     Number("team.link_period_s", team.link_period_s, 0.0, 60.0, true);

@@ -329,6 +329,52 @@ TEST_CASE("clusters: a link survives a break of up to hold_s, but a new link nee
   CHECK(near.links.empty());
 }
 
+TEST_CASE("clusters: the authors' model links leaders only, with a range that grows with the cluster, and never splits") {
+  const GroundTruthMap world = Loop();
+  LinkOptions options;
+  options.model = ClusterModel::kAuthors;
+  ClusterTracker tracker(3, options);
+  // 0 and 1 meet at 2 m; 2 is 3.3 m from 1 but 4.4 m from 0, the leader.
+  tracker.Update(0.0, world, {{4.0, 1.5}, {6.0, 1.5}, {9.3, 1.5}});
+  REQUIRE(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
+  // Leader 0's range with two robots is 2.7 * sqrt((2 + pi) / pi) = 3.46 m.
+  tracker.Update(0.5, world, {{4.0, 1.5}, {6.0, 1.5}, {7.2, 1.5}});  // 3.2 m from 0.
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1, 2}});
+  // Apart, around the block: still one cluster, no split recorded.
+  const ClusterUpdate later = tracker.Update(60.0, world, {{4.0, 1.5}, {18.5, 7.0}, {18.5, 12.0}});
+  CHECK(later.links.size() == 2u);
+  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1, 2}});
+  for (const ClusterEvent& event : tracker.events()) CHECK(event.kind == "merge");
+  // A lone pair at 3 m: the plain range 2.7 m, no link.
+  ClusterTracker fresh(2, options);
+  fresh.Update(0.0, world, {{4.0, 1.5}, {7.0, 1.5}});
+  CHECK(fresh.clusters().size() == 2u);
+}
+
+TEST_CASE("team: with the authors' cluster model a follower stops and stops scanning 5 s after it joins") {
+  const GroundTruthMap world = Loop();
+  RunConfig config = ParseRunConfig({{"robots", 2},
+                                     {"method", "fbe"},
+                                     {"time_limit_s", 60},
+                                     {"starts", {{"poses", {{4.0, 1.5, 0.0}, {6.0, 1.5, 0.0}}}}},
+                                     {"team", {{"cluster_model", "authors"}}}},
+                                    "test");
+  LiveWorld live(config, world);
+  live.UpdateLinks({true, true});
+  REQUIRE(live.clusters().clusters().size() == 1u);
+  CHECK_FALSE(live.Vanished(1));
+  const std::vector<VelocityCommand> forward(2, VelocityCommand{0.3, 0.0});
+  const auto position = [&](int robot) { return live.Odometry(robot).pose.position(); };
+  while (live.time_s() < 4.9) live.Step(forward, {true, true});
+  CHECK_FALSE(live.Vanished(1));
+  const Point2 before = position(1);
+  while (live.time_s() < 7.0) live.Step(forward, {true, true});
+  CHECK(live.Vanished(1));
+  CHECK_FALSE(live.Vanished(0));  // The leader stays.
+  CHECK((position(1) - before).norm() < 0.1 * 0.3 + 1e-9);  // At most the step before it vanished.
+  CHECK(position(0).x() > 1.8);
+}
+
 TEST_CASE("team: a follower keeps up with its leader through a door") {
   // Two 4 x 4 m rooms joined by a 1 m door in a 0.25 m wall at x = 4.
   const GroundTruthMap rooms = testing::WorldFromText({"##################################",
