@@ -247,6 +247,9 @@ std::optional<RunRecord> RecordFromResult(const CampaignRun& run, const json& re
     if (!result.at("oracle_time_s").is_null()) record.oracle_time_s = result["oracle_time_s"].get<double>();
     record.sim_time_s = result.at("sim_time_s").get<double>();
     record.wall_time_s = result.at("wall_time_s").get<double>();
+    for (const json& robot : result.value("robot_results", json::array())) {
+      record.navigation_failure |= robot.value("stopped_stuck", false);
+    }
   } catch (const json::exception& error) {
     throw InputError(source + ": malformed result (" + error.what() + ")");
   }
@@ -272,15 +275,17 @@ std::vector<CellSummary> SummarizeCampaign(const CampaignPlan& plan, const std::
     std::vector<std::vector<std::optional<double>>> censored = times, areas = times;
     for (size_t m = 0; m < plan.methods.size(); ++m) {
       MethodSummary method;
-      std::vector<double> met, all, over_oracle, area;
+      std::vector<double> met, met_paper_rule, all, over_oracle, area;
       std::vector<std::vector<double>> cluster(plan.cells[c].robots);
       for (const RunRecord& record : records) {
         if (record.cell != static_cast<int>(c) || record.method != plan.methods[m]) continue;
         ++method.runs;
+        method.navigation_failures += record.navigation_failure;
         const int index = seed_slot[record.seed];
         if (record.time_s) {
           ++method.rendezvous;
           met.push_back(*record.time_s);
+          if (!record.navigation_failure) met_paper_rule.push_back(*record.time_s);
           times[m][index] = record.time_s;
           if (record.oracle_time_s && *record.oracle_time_s > 0) over_oracle.push_back(*record.time_s / *record.oracle_time_s);
         }
@@ -299,6 +304,11 @@ std::vector<CellSummary> SummarizeCampaign(const CampaignPlan& plan, const std::
       }
       method.time_s = Summarize(met);
       method.time_censored_s = Summarize(all);
+      method.time_paper_rule_s = Summarize(met_paper_rule);
+      if (method.runs > method.navigation_failures) {
+        method.success_rate_paper_rule =
+            static_cast<double>(met_paper_rule.size()) / (method.runs - method.navigation_failures);
+      }
       method.time_over_oracle = Summarize(over_oracle);
       method.area_m2 = Summarize(area);
       for (const std::vector<double>& samples : cluster) method.cluster_times_s.push_back(Summarize(samples));
@@ -381,6 +391,21 @@ std::string CampaignMarkdown(const CampaignPlan& plan, const std::vector<CellSum
         << Number(first.time_over_oracle.mean, "%.1f") << " | " << Number(second.time_over_oracle.mean, "%.1f")
         << " |\n";
   }
+  out << "\n## Which runs each averaging rule keeps\n\n"
+         "t (the table above) averages the runs that met; censored t counts every run, one that never met at "
+         "the time limit; the paper's rule leaves out runs with a permanent navigation failure (a robot stopped "
+         "for good, stuck: goal handling \"authors\" only) and averages the others that met.\n\n";
+  out << "| Environment | m | " << A << " not met | " << A << " nav. failures | " << A << " t, paper's rule | " << A
+      << " R, paper's rule | " << B << " not met | " << B << " nav. failures | " << B << " t, paper's rule | " << B
+      << " R, paper's rule |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const CellSummary& cell : cells) {
+    out << "| " << cell.cell->environment << " | " << cell.cell->robots;
+    for (const MethodSummary& method : cell.methods) {
+      out << " | " << method.runs - method.rendezvous << " | " << method.navigation_failures << " | "
+          << Number(method.time_paper_rule_s.mean) << " | " << Format("%.2f", method.success_rate_paper_rule);
+    }
+    out << " |\n";
+  }
   return out.str();
 }
 
@@ -388,7 +413,8 @@ std::string CampaignCsv(const CampaignPlan& plan, const std::vector<CellSummary>
   std::ostringstream out;
   out << "environment,robots,method,runs,rendezvous,R,R_ci95_low,R_ci95_high,t_mean_s,t_stddev_s,t_ci95_low_s,"
          "t_ci95_high_s,t_censored_mean_s,t_over_oracle_mean,area_mean_m2,delta_t,delta_t_ci95_low,"
-         "delta_t_ci95_high,delta_t_censored,area_difference_percent\n";
+         "delta_t_ci95_high,delta_t_censored,area_difference_percent,navigation_failures,t_paper_rule_mean_s,"
+         "R_paper_rule\n";
   const auto cell_text = [](const std::optional<double>& value) { return value ? Format("%.6g", *value) : ""; };
   for (const CellSummary& cell : cells) {
     for (size_t m = 0; m < cell.methods.size(); ++m) {
@@ -404,7 +430,9 @@ std::string CampaignCsv(const CampaignPlan& plan, const std::vector<CellSummary>
           << cell_text(method.area_m2.mean) << "," << cell_text(cell.delta_t) << ","
           << cell_text(cell.delta_t_ci95 ? std::optional<double>(cell.delta_t_ci95->low) : std::nullopt) << ","
           << cell_text(cell.delta_t_ci95 ? std::optional<double>(cell.delta_t_ci95->high) : std::nullopt) << ","
-          << cell_text(cell.delta_t_censored) << "," << cell_text(cell.area_difference_percent.mean) << "\n";
+          << cell_text(cell.delta_t_censored) << "," << cell_text(cell.area_difference_percent.mean) << ","
+          << method.navigation_failures << "," << cell_text(method.time_paper_rule_s.mean) << ","
+          << Format("%.6g", method.success_rate_paper_rule) << "\n";
     }
   }
   return out.str();
@@ -428,6 +456,9 @@ json CampaignJson(const CampaignPlan& plan, const std::vector<CellSummary>& cell
                                   {"R_ci95", {method.success_rate_ci95.low, method.success_rate_ci95.high}},
                                   {"t_s", SummaryJson(method.time_s)},
                                   {"t_censored_s", SummaryJson(method.time_censored_s)},
+                                  {"navigation_failures", method.navigation_failures},
+                                  {"t_paper_rule_s", SummaryJson(method.time_paper_rule_s)},
+                                  {"R_paper_rule", method.success_rate_paper_rule},
                                   {"t_over_oracle", SummaryJson(method.time_over_oracle)},
                                   {"area_m2", SummaryJson(method.area_m2)},
                                   {"cluster_times_s", cluster}};
@@ -453,7 +484,8 @@ json CampaignJson(const CampaignPlan& plan, const std::vector<CellSummary>& cell
 
 std::string RunsCsv(const CampaignPlan& plan, const std::vector<RunRecord>& records) {
   std::ostringstream out;
-  out << "environment,robots,method,seed,rendezvous,end_reason,time_s,oracle_time_s,area_m2,sim_time_s,wall_time_s";
+  out << "environment,robots,method,seed,rendezvous,end_reason,navigation_failure,time_s,oracle_time_s,area_m2,"
+         "sim_time_s,wall_time_s";
   int most_robots = 0;
   for (const CampaignCell& cell : plan.cells) most_robots = std::max(most_robots, cell.robots);
   for (int i = 1; i <= most_robots; ++i) out << ",t_" << i << "_s";
@@ -462,6 +494,7 @@ std::string RunsCsv(const CampaignPlan& plan, const std::vector<RunRecord>& reco
     const CampaignCell& cell = plan.cells[record.cell];
     out << cell.environment << "," << cell.robots << "," << record.method << "," << record.seed << ","
         << (record.rendezvous ? "true" : "false") << "," << record.end_reason << ","
+        << (record.navigation_failure ? "true" : "false") << ","
         << (record.time_s ? Format("%.6g", *record.time_s) : "") << ","
         << (record.oracle_time_s ? Format("%.6g", *record.oracle_time_s) : "") << ","
         << Format("%.6g", record.area_m2) << "," << Format("%.6g", record.sim_time_s) << ","

@@ -64,6 +64,9 @@ struct RunRecord {
   double area_m2 = 0.0;
   std::optional<double> oracle_time_s;
   double time_limit_s = 0.0;
+  // A robot stopped for good, stuck (goal handling "authors"): the paper
+  // leaves such runs out.
+  bool navigation_failure = false;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
 };
@@ -80,6 +83,11 @@ struct MethodSummary {
   Interval success_rate_ci95;
   SampleSummary time_s;                 // Over runs that met (the paper's t).
   SampleSummary time_censored_s;        // Every run, a run that never met counted at the time limit.
+  // The paper's rule: runs with a permanent navigation failure left out;
+  // t over the others that met, R over the others.
+  int navigation_failures = 0;
+  SampleSummary time_paper_rule_s;
+  double success_rate_paper_rule = 0.0;
   SampleSummary time_over_oracle;       // t / t_oracle over runs that met.
   SampleSummary area_m2;
   std::vector<SampleSummary> cluster_times_s;  // t_i for i = 1..robots, over runs that reached i.

@@ -107,8 +107,10 @@ TEST_CASE("campaign: every shipped campaign loads, and its runs are Table I's ru
   const std::string directory = RENDEZVOUS_SOURCE_DIR "/config/campaigns";
   const CampaignPlan table = LoadCampaign(directory + "/table1.json");
   REQUIRE(table.runs.size() == 180u);
+  // With seeds up to 50, as the largest shipped campaign.
+  const CampaignPlan wide = LoadCampaign(directory + "/table1.json", 50);
   std::map<std::string, const CampaignRun*> by_id;
-  for (const CampaignRun& run : table.runs) by_id[run.id] = &run;
+  for (const CampaignRun& run : wide.runs) by_id[run.id] = &run;
   int loaded = 0;
   for (const auto& entry : std::filesystem::directory_iterator(directory)) {
     if (entry.path().extension() != ".json") continue;
@@ -121,13 +123,15 @@ TEST_CASE("campaign: every shipped campaign loads, and its runs are Table I's ru
       CAPTURE(run.id);
       const auto match = by_id.find(run.id);
       REQUIRE(match != by_id.end());
-      CHECK(run.config.map == match->second->config.map);
+      // The authors'-setup grids run the same cells on the authors' buildings.
+      const bool authors = plan.name.rfind("table1-authors", 0) == 0;
+      CHECK(run.config.map == (authors ? "authors-" : "") + match->second->config.map);
       CHECK(run.config.robots == match->second->config.robots);
       CHECK(run.config.seed == match->second->config.seed);
       CHECK(run.config.method == match->second->config.method);
       // The files copy Table I's cells: the paper's figures must not drift.
       const CampaignCell& cell = plan.cells[run.cell];
-      const CampaignCell& table_cell = table.cells[match->second->cell];
+      const CampaignCell& table_cell = wide.cells[match->second->cell];
       CHECK(cell.environment == table_cell.environment);
       CHECK(cell.paper == table_cell.paper);
     }
@@ -242,6 +246,8 @@ TEST_CASE("campaign: the table's t, R, Delta_t and area difference on hand-made 
   for (size_t i = 0; i < plan.runs.size(); ++i) {
     json result = ResultFor(plan.runs[i], times[i]);
     result["area_m2"] = plan.runs[i].method == "fbr" ? 90.0 : 100.0;
+    // Seed 2's FBR run met, but one robot had stopped for good, stuck.
+    if (i == 2) result["robot_results"] = {{{"stopped_stuck", false}}, {{"stopped_stuck", true}}};
     records.push_back(*RecordFromResult(plan.runs[i], result, "r.json"));
   }
   const std::vector<CellSummary> cells = SummarizeCampaign(plan, records);
@@ -263,6 +269,13 @@ TEST_CASE("campaign: the table's t, R, Delta_t and area difference on hand-made 
   REQUIRE(fbe.cluster_times_s.size() == 2u);
   CHECK(fbe.cluster_times_s[1].count == 1);
   CHECK(*fbe.cluster_times_s[1].mean == 300.0);
+  // The paper's rule leaves out the run with the navigation failure.
+  CHECK(fbr.navigation_failures == 1);
+  CHECK(fbr.time_paper_rule_s.count == 1);
+  CHECK(*fbr.time_paper_rule_s.mean == 100.0);
+  CHECK(fbr.success_rate_paper_rule == 1.0);
+  CHECK(fbe.navigation_failures == 0);
+  CHECK(fbe.success_rate_paper_rule == 0.5);
 
   const std::string markdown = CampaignMarkdown(plan, cells);
   CHECK(markdown.find("| Ring | 2 | ours (2+2 runs) | 150.0 | 70.7 | 1.00 | 300.0 | - | 0.50 | 1.00 |") !=
@@ -276,7 +289,9 @@ TEST_CASE("campaign: the table's t, R, Delta_t and area difference on hand-made 
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);
   const std::string runs = RunsCsv(plan, records);
   CHECK(std::count(runs.begin(), runs.end(), '\n') == 5);
-  CHECK(runs.find("Ring,2,fbe,2,false,time_limit,,50") != std::string::npos);
+  CHECK(runs.find("Ring,2,fbe,2,false,time_limit,false,,50") != std::string::npos);
+  CHECK(runs.find("Ring,2,fbr,2,true,rendezvous,true,200") != std::string::npos);
+  CHECK(markdown.find("| Ring | 2 | 0 | 1 | 100.0 | 1.00 | 1 | 0 | 300.0 | 0.50 |") != std::string::npos);
 }
 
 }  // namespace
