@@ -118,6 +118,9 @@ int CountFreeComponents(cv::Mat* free_mask, int min_cells, bool drop_small) {
 
 FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& options) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw InputError("the picture is empty or not an 8-bit colour image");
+  if (!(options.pixels_per_metre >= 0.0) || !std::isfinite(options.pixels_per_metre)) {
+    throw InputError("--pixels-per-metre: value " + std::to_string(options.pixels_per_metre) + " must be > 0");
+  }
   if (!(options.resolution_m > 0.0)) {
     throw InputError("--resolution: value " + std::to_string(options.resolution_m) + " must be > 0");
   }

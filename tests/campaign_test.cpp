@@ -137,7 +137,7 @@ TEST_CASE("campaign: every shipped campaign loads, and its runs are Table I's ru
     }
   }
   CHECK(loaded >= 4);
-  // The README's first grid: Table I's runs with explore_lite's weights and
+  // The explore-first generalisation grid: Table I's runs with alpha 0.87 and
   // virtual frontiers ranked 150 m farther, nothing else changed.
   const CampaignPlan explore_first = LoadCampaign(directory + "/table1-explore-first.json");
   REQUIRE(explore_first.runs.size() == table.runs.size());

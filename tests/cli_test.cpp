@@ -315,6 +315,41 @@ TEST_CASE("cli: map generate with an unknown --kind exits 2 with one line naming
   CHECK_FALSE(fs::exists(dir.File("nope.pgm")));
 }
 
+TEST_CASE("cli: map trace turns the authors' Office frame into a map, an overlay and a report") {
+  TempDir dir;
+  const std::string frame = RENDEZVOUS_SOURCE_DIR "/maps/authors/frames/office.png";
+  const CliResult result =
+      RunCli({"map", "trace", frame, "--marker", "1f77b4=-13,14", "--marker", "ff7f0e=18,-5", "--marker",
+              "2ca02c=-16,-28", "--check", "36,-30", "--out", dir.File("office.yaml"), "--overlay",
+              dir.File("overlay.png"), "--report", dir.File("report.json")});
+  INFO("stderr: " << result.err);
+  REQUIRE(result.exit_code == 0);
+  CHECK(Contains(result.out, "fit residual"));
+  CHECK(Contains(result.out, "check (36.00, -30.00): free"));
+  for (const char* file : {"office.yaml", "office.pgm", "overlay.png"}) CHECK(fs::exists(dir.File(file)));
+  const json report = json::parse(ReadFile(dir.File("report.json")));
+  CHECK(report["rms_residual_m"].get<double>() < 0.05);
+  CHECK(report["pixels_per_metre"].get<double>() == doctest::Approx(11.24).epsilon(0.01));
+  // The traced map loads as any map does; its frame is the authors' world frame.
+  const CliResult described = RunCli({"map", "describe", dir.File("office.yaml"), "--json"});
+  REQUIRE(described.exit_code == 0);
+  CHECK(json::parse(described.out)["free_area_m2"].get<double>() > 1500.0);
+}
+
+TEST_CASE("cli: map trace with a bad marker exits 2 with one line naming it and writes nothing") {
+  TempDir dir;
+  const std::string frame = RENDEZVOUS_SOURCE_DIR "/maps/authors/frames/office.png";
+  const std::string out = dir.File("plan.yaml");
+  CheckInputError(RunCli({"map", "trace", frame, "--marker", "12345=1,2", "--out", out}), {"--marker", "'12345=1,2'"});
+  CheckInputError(RunCli({"map", "trace", frame, "--marker", "ff00ff=1,2", "--marker", "1f77b4=0,0", "--out", out}),
+                  {frame, "ff00ff", "appears nowhere"});
+  CheckInputError(RunCli({"map", "trace", frame, "--marker", "1f77b4", "--out", out}), {"at least two markers"});
+  CheckInputError(RunCli({"map", "trace", dir.File("missing.png"), "--pixels-per-metre", "10", "--out", out}),
+                  {"missing.png"});
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(dir.File("plan.pgm")));
+}
+
 TEST_CASE("cli: map describe on a shipped map name prints its size and free area") {
   const CliResult result = RunCli({"map", "describe", "intel"});
   INFO("stderr: " << result.err);
