@@ -56,7 +56,8 @@ struct ExplorerOptions {
   // FBR does and skip the real frontiers whose centroid it covers, still
   // ranking real frontiers only, until only frontiers under its trace are
   // left: it takes those then, and finishes when no frontier is left. Until
-  // then it drives as explore-first FBR, which waits for virtual frontiers.
+  // then it drives as explore-first FBR, which takes a virtual frontier over
+  // a traced real one when it has one.
   bool fbe_skips_traced_frontiers = false;
   double min_frontier_length_m = 1.5;
   // kCells: explore_lite's and the authors' measure; for real and virtual frontiers.
