@@ -192,6 +192,15 @@ int TraceMapCommand(const TraceMapOptions& options) {
   for (const std::string& text : options.check_points) checks.push_back(ParsePoint("--check", text));
   std::error_code error;
   if (!fs::is_regular_file(options.image_path, error)) throw InputError(options.image_path + ": not a readable file");
+  // Every output's directory must exist before anything is traced or written.
+  for (const auto& [option, path] : {std::pair<const char*, const std::string&>{"--out", options.output_yaml},
+                                     {"--overlay", options.overlay_png},
+                                     {"--report", options.report_json}}) {
+    const fs::path directory = fs::path(path).parent_path();
+    if (!path.empty() && !directory.empty() && !fs::is_directory(directory, error)) {
+      throw InputError(std::string(option) + ": directory '" + directory.string() + "' of '" + path + "' does not exist");
+    }
+  }
   const cv::Mat image = cv::imread(options.image_path, cv::IMREAD_COLOR);
   if (image.empty()) throw InputError(options.image_path + ": not a picture OpenCV can decode");
   FloorPlanTrace trace;

@@ -346,6 +346,10 @@ TEST_CASE("cli: map trace with a bad marker exits 2 with one line naming it and 
   CheckInputError(RunCli({"map", "trace", frame, "--marker", "1f77b4", "--out", out}), {"at least two markers"});
   CheckInputError(RunCli({"map", "trace", dir.File("missing.png"), "--pixels-per-metre", "10", "--out", out}),
                   {"missing.png"});
+  // An overlay into a missing directory fails before the map is written.
+  CheckInputError(RunCli({"map", "trace", frame, "--marker", "1f77b4=-13,14", "--marker", "ff7f0e=18,-5", "--out", out,
+                          "--overlay", dir.File("no/such/dir/overlay.png")}),
+                  {"--overlay", "does not exist"});
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(dir.File("plan.pgm")));
 }
