@@ -225,9 +225,8 @@ int TraceMapCommand(const TraceMapOptions& options) {
               1.0 / trace.metres_per_pixel, trace.metres_per_pixel, trace.offset.x(), trace.offset.y());
   for (size_t i = 0; i < trace.markers.size(); ++i) {
     const TracedMarker& marker = trace.markers[i];
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "%02x%02x%02x", marker.colour[0], marker.colour[1], marker.colour[2]);
-    std::printf("  marker %s at pixel (%.1f, %.1f): world (%.2f, %.2f)", hex, marker.pixel.x(), marker.pixel.y(),
+    const std::string hex = HexOf(marker.colour);
+    std::printf("  marker %s at pixel (%.1f, %.1f): world (%.2f, %.2f)", hex.c_str(), marker.pixel.x(), marker.pixel.y(),
                 marker.world.x(), marker.world.y());
     if (marker.residual_m) std::printf(", residual %.2f m", *marker.residual_m);
     if (marker.rim_pixels_not_free > 0) {

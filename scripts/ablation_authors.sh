@@ -16,6 +16,13 @@ run() {  # factor name, campaign file, then --set options
   shift 2
   "$bin" campaign --config "$file" --seeds "$seeds" --out "out/ablation/$name" --quiet "$@"
 }
+# The all-authors cells are the authors'-setup grid's 3-robot cells: reuse
+# that grid's runs when it has been run (same configs, so the campaign takes
+# them as done).
+mkdir -p out/ablation/authors/runs
+for run in out/table1-authors/runs/*-m3-*.json; do
+  [ -e "$run" ] && cp -n "$run" out/ablation/authors/runs/
+done
 run authors "$authors"
 run starts "$authors" --set 'starts.poses=[]'
 run goal_handling "$authors" --set exploration.goal_handling=ours

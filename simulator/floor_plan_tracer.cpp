@@ -16,12 +16,6 @@ namespace {
 
 enum PixelClass : std::uint8_t { kFreePixel = 0, kOutsidePixel = 1, kWallPixel = 2 };
 
-std::string HexOf(const Rgb& colour) {
-  char text[8];
-  std::snprintf(text, sizeof text, "%02x%02x%02x", colour[0], colour[1], colour[2]);
-  return text;
-}
-
 int SquaredDistance(const cv::Vec3b& bgr, const Rgb& rgb) {
   const int dr = bgr[2] - rgb[0], dg = bgr[1] - rgb[1], db = bgr[0] - rgb[2];
   return dr * dr + dg * dg + db * db;
@@ -115,6 +109,12 @@ int CountFreeComponents(cv::Mat* free_mask, int min_cells, bool drop_small) {
 }
 
 }  // namespace
+
+std::string HexOf(const Rgb& colour) {
+  char text[8];
+  std::snprintf(text, sizeof text, "%02x%02x%02x", colour[0], colour[1], colour[2]);
+  return text;
+}
 
 FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& options) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw InputError("the picture is empty or not an 8-bit colour image");

@@ -22,6 +22,7 @@
 
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "common/geometry.h"
@@ -34,6 +35,9 @@ class Mat;
 namespace rendezvous {
 
 using Rgb = std::array<int, 3>;
+
+// "rrggbb", as --marker takes it.
+std::string HexOf(const Rgb& colour);
 
 struct FloorPlanMarker {
   Rgb colour{};
