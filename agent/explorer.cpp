@@ -219,12 +219,29 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
     if (!strategy_->uses_virtual_frontiers()) Finish();
     return false;
   }
-  if (keep_current_if_close && goal_) {
+  if (keep_current_if_close && goal_ && authors()) {
+    // move_controller.py's updateGoal(), called only on these events: the
+    // top candidate replaces the goal unless it is the same frontier (same
+    // centroid); the same one that got no nearer since the previous call and
+    // has not for progress_timeout_s is banned.
+    const Scored& top = scored.front();
+    const bool same = top.candidate.centroid == goal_centroid_;
+    if (!same || top.candidate.distance_m < goal_frontier_distance_m_) {
+      goal_frontier_distance_m_ = top.candidate.distance_m;
+      last_progress_time_s_ = time_s;
+    }
+    if (same && time_s - last_progress_time_s_ > options_.progress_timeout_s) {
+      stats_.goals_blacklisted_no_progress += Blacklist(top.candidate.goal, time_s, /*for_good=*/true);
+      state_ = ExplorerState::kSelecting;
+      return false;
+    }
+    if (same) return true;
+  } else if (keep_current_if_close && goal_) {
     // Keep the current goal while its frontier exists and nothing clearly better appeared.
     for (const Scored& entry : scored) {
       if ((entry.candidate.goal - goal_candidate_).norm() > 1.0) continue;
       // The authors switch to whatever ranks first.
-      if (scored.front().utility < entry.utility + (authors() ? 0.0 : options_.switch_margin)) return true;
+      if (scored.front().utility < entry.utility + options_.switch_margin) return true;
       break;
     }
   }
@@ -238,8 +255,9 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
       std::optional<PlannedPath> path = planner_.PlanPath(pose.position(), scored[rank].candidate.goal);
       if (path) {
         StartDriving(time_s, pose, scored[rank].candidate.goal, scored[rank].candidate.goal, std::move(*path),
-                     scored[rank].utility,
-                     scored[rank].candidate.is_virtual);
+                     scored[rank].utility, scored[rank].candidate.is_virtual);
+        goal_centroid_ = scored[rank].candidate.centroid;
+        goal_frontier_distance_m_ = scored[rank].candidate.distance_m;
         return true;
       }
       exhausted = planner_.last_search_exhausted();
@@ -262,6 +280,8 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
     if (reachable && !IsBlacklisted(map_.CenterOf(*reachable), time_s, false)) {
       StartDriving(time_s, pose, map_.CenterOf(*reachable), scored[rank].candidate.goal,
                    *planner_.PathFromLastSearch(*reachable), scored[rank].utility, scored[rank].candidate.is_virtual);
+      goal_centroid_ = scored[rank].candidate.centroid;
+      goal_frontier_distance_m_ = scored[rank].candidate.distance_m;
       return true;
     }
     stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, authors());
@@ -335,7 +355,8 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
         best_goal_distance_m_ = goal_distance;
         last_progress_time_s_ = time_s;
       }
-      if (time_s - last_progress_time_s_ > options_.progress_timeout_s) {
+      // kAuthors checks progress only when it re-ranks (SelectGoal).
+      if (!authors() && time_s - last_progress_time_s_ > options_.progress_timeout_s) {
         stats_.goals_blacklisted_no_progress += Blacklist(*goal_, time_s, authors());
         state_ = ExplorerState::kSelecting;
       } else if (authors() ? reselect_requested_ : time_s >= next_reselect_time_s_) {

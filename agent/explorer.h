@@ -32,10 +32,14 @@ enum class FrontierDistance { kStraightLine, kPath };
 //  * kAuthors, as the authors' scripts/move_controller.py: the goal is the
 //    frontier's centroid (the nearest comfortable cell within the snap
 //    radius; none: the frontier is left out; where the robot is or was, as a
-//    ring seen from open space has it: a cell as ours); kept until reached,
-//    unreachable, without progress for progress_timeout_s (all three banned
-//    for good), a merge, or stand_still_timeout_s without moving (re-ranked);
-//    no periodic re-ranking. Every candidate whose centroid the trace covers
+//    ring seen from open space has it: a cell as ours); kept until reached
+//    or unreachable (both banned for good); no periodic re-ranking. It is
+//    re-ranked only on a merge or after stand_still_timeout_s without
+//    moving, as updateGoal() is called: the top candidate replaces it unless
+//    it is the same frontier (same centroid), which is banned for good when
+//    the robot is no nearer to it than at the previous re-rank and has not
+//    been for progress_timeout_s. A robot that drives on, or whose goal
+//    frontier changes, is never banned for lack of progress. Every candidate whose centroid the trace covers
 //    is skipped, virtual ones too. No recovery manoeuvre: a robot that has
 //    not moved for stuck_for_good_s stops for good. With no frontier left the
 //    robot turns on the spot for 3 s, tries once more, then stops for good
@@ -225,6 +229,10 @@ class Explorer {
   // The candidate goal the current goal was chosen for: re-ranking keeps the
   // goal while that candidate stays best, without planning to it again.
   Point2 goal_candidate_ = Point2::Zero();
+  // kAuthors: the goal frontier's centroid, and the robot's distance to the
+  // frontier when SelectGoal last re-ranked (progress is judged then only).
+  Point2 goal_centroid_ = Point2::Zero();
+  double goal_frontier_distance_m_ = 0.0;
   double goal_utility_ = 0.0;
   bool goal_is_virtual_ = false;
   std::vector<Point2> path_;

@@ -21,6 +21,32 @@ int SquaredDistance(const cv::Vec3b& bgr, const Rgb& rgb) {
   return dr * dr + dg * dg + db * db;
 }
 
+// A pixel this close (squared, per-channel units) to the segment between the
+// wall and free colours is an anti-aliased wall edge (wall below halfway,
+// free above), unless it is that close to the outside colour too.
+constexpr int kBlendMaxSquaredDistance = 8 * 8;
+
+// Where `bgr` lies between the wall (0) and free (1) colours, when it lies
+// within kBlendMaxSquaredDistance of the segment between them.
+std::optional<double> WallFreeBlend(const cv::Vec3b& bgr, const FloorPlanTraceOptions& options) {
+  double along = 0.0, length_squared = 0.0;
+  for (int channel = 0; channel < 3; ++channel) {
+    const double axis = options.free_colour[channel] - options.wall_colour[channel];
+    along += (bgr[2 - channel] - options.wall_colour[channel]) * axis;
+    length_squared += axis * axis;
+  }
+  if (length_squared == 0.0) return std::nullopt;
+  const double t = std::clamp(along / length_squared, 0.0, 1.0);
+  double squared = 0.0;
+  for (int channel = 0; channel < 3; ++channel) {
+    const double on_segment =
+        options.wall_colour[channel] + t * (options.free_colour[channel] - options.wall_colour[channel]);
+    squared += (bgr[2 - channel] - on_segment) * (bgr[2 - channel] - on_segment);
+  }
+  if (squared > kBlendMaxSquaredDistance) return std::nullopt;
+  return t;
+}
+
 // The largest 8-connected blob of pixels within the tolerance of `colour`.
 TracedMarker LocateMarker(const cv::Mat& bgr, const Rgb& colour, int tolerance) {
   cv::Mat mask(bgr.rows, bgr.cols, CV_8U, cv::Scalar(0));
@@ -138,8 +164,13 @@ FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& o
       const int free = SquaredDistance(p, options.free_colour);
       const int outside = std::min(SquaredDistance(p, options.outside_colour), SquaredDistance(p, white));
       const int wall = SquaredDistance(p, options.wall_colour);
-      classes.at<std::uint8_t>(v, u) =
-          free <= outside && free <= wall ? kFreePixel : (outside <= wall ? kOutsidePixel : kWallPixel);
+      const std::optional<double> blend = WallFreeBlend(p, options);
+      if (blend && SquaredDistance(p, options.outside_colour) > kBlendMaxSquaredDistance) {
+        classes.at<std::uint8_t>(v, u) = *blend < 0.5 ? kWallPixel : kFreePixel;
+      } else {
+        classes.at<std::uint8_t>(v, u) =
+            free <= outside && free <= wall ? kFreePixel : (outside <= wall ? kOutsidePixel : kWallPixel);
+      }
     }
   }
   for (TracedMarker& marker : trace.markers) {
@@ -217,12 +248,14 @@ FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& o
   const int min_cells = static_cast<int>(std::ceil(options.min_free_component_m2 / (resolution * resolution)));
   trace.free_components_before = CountFreeComponents(&free_mask, min_cells, /*drop_small=*/true);
   // Walls: wall pixels, and outside cells touching free space (a dropped free
-  // island is outside); then one more cell into the free space.
+  // island is outside); then one more cell into the free space toward +x and
+  // -y (a 2 x 2 dilation): every wall at least two cells thick, no diagonal
+  // gap, and a doorway one cell narrower.
   const cv::Mat ring = cv::getStructuringElement(cv::MORPH_RECT, {3, 3});
   cv::Mat near_free, near_wall;
   cv::dilate(free_mask, near_free, ring);
   const cv::Mat walls = (cell_class == kWallPixel) / 255 | ((cell_class == kOutsidePixel) / 255 & near_free);
-  cv::dilate(walls, near_wall, ring);
+  cv::dilate(walls, near_wall, cv::getStructuringElement(cv::MORPH_RECT, {2, 2}));
   const cv::Mat thick_walls = walls | (free_mask & near_wall);
   free_mask &= 1 - near_wall;
   trace.free_components_after = CountFreeComponents(&free_mask, min_cells, /*drop_small=*/false);

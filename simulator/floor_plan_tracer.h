@@ -4,20 +4,23 @@
 // in the picture's world frame.
 //
 // Each pixel is classed by its nearest reference colour (free, outside, wall;
-// white counts as outside). The world frame comes from markers: the largest
+// white counts as outside), except the anti-aliased edges of walls: a grey
+// close to the segment between the wall and free colours (and not to the
+// outside colour) is wall below halfway and free above, so doorways keep
+// their drawn width. The world frame comes from markers: the largest
 // blob of each marker colour is a robot drawn at a known world position, and
 // scale and offset (x = a u + b_x, y = -a v + b_y, one scale for both axes,
 // image rows growing downward) are fitted to them by least squares, with the
 // residual reported; without world positions a fixed scale may be given
 // instead. Markers are painted over as free space (a robot stands on free
-// floor; a marker touching a wall is reported). The picture is then resampled at the map resolution (each cell
-// takes its centre's pixel), free islands smaller than a minimum area are
-// dropped, outside cells that touch free space become walls, and every wall
-// is thickened by one cell into the free space, so that a wall drawn one
-// pixel wide is at least two cells thick and diagonal walls have no gaps a
-// ray or a robot could slip through. Doorways lose one cell per side; the
-// free components are counted before and after, so a doorway the thickening
-// closed shows up.
+// floor; a marker touching a wall is reported). The picture is then
+// resampled at the map resolution (each cell takes its centre's pixel), free
+// islands smaller than a minimum area are dropped, outside cells that touch
+// free space become walls, and every wall grows by one cell toward +x and -y
+// (a 2 x 2 dilation into the free space), so that a wall drawn one pixel
+// wide is at least two cells thick and diagonal walls have no gaps a ray or
+// a robot could slip through. Doorways lose one cell; the free components
+// are counted before and after, so a doorway the thickening closed shows up.
 #pragma once
 
 #include <array>

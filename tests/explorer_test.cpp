@@ -343,6 +343,32 @@ TEST_CASE("explorer: a robot starting in open space explores, whatever its metho
   }
 }
 
+TEST_CASE("explorer: the authors' goal handling judges progress only when it re-ranks") {
+  // move_controller.py checks a goal's progress in updateGoal(), which runs
+  // on a merge or after 10 s standing still, not while the robot drives: a
+  // robot creeping toward its goal at 1 cm/s (0.15 m per progress timeout,
+  // short of the 0.2 m our handling asks) keeps it; one that cannot move
+  // stops for good after 60 s.
+  for (const double speed : {0.01, 0.0}) {
+    CAPTURE(speed);
+    RunConfig config = OneRobot(1);
+    config.time_limit_s = 120.0;
+    config.exploration.goal_handling = GoalHandling::kAuthors;
+    config.exploration.max_speed_mps = speed;
+    const RunOutcome outcome = RunBatch(config, SmallBuilding());
+    const ExplorerStats& stats = outcome.robots[0].stats;
+    if (speed > 0.0) {
+      CHECK(stats.goals_blacklisted_no_progress == 0);
+      CHECK(stats.goals_selected == 1);
+      CHECK_FALSE(stats.stopped_stuck);
+      CHECK(outcome.robots[0].distance_m > 0.5);
+    } else {
+      CHECK(stats.stopped_stuck);
+      CHECK(stats.goals_reached == 0);
+    }
+  }
+}
+
 TEST_CASE("explorer: FBE that skips traced frontiers drives as explore-first FBR until FBR's first virtual goal") {
   const GroundTruthMap world = Zigzag();
   RunConfig config = OneRobot(1);

@@ -54,10 +54,11 @@ TEST_CASE("floor plan tracer: the markers fit scale and offset, and the hall com
   for (const TracedMarker& marker : trace.markers) {
     CHECK(trace.map.IsFree(marker.world));  // Painted over: the robot stands on free floor.
   }
-  // The hall is 20 x 10 m; walls take about 0.1 m along its 60 m outline and
-  // 0.2-0.3 m along the 9 m middle wall and the 5.7 m diagonal.
-  CHECK(trace.free_area_m2 > 200.0 - 0.1 * 60 - 0.3 * 15);
-  CHECK(trace.free_area_m2 < 200.0 - 0.05 * 60 - 0.15 * 15);
+  // The hall is 20 x 10 m; the thickening takes 0.05 m along half its 60 m
+  // outline (it grows toward +x and -y), and walls 0.1-0.25 m along the 9 m
+  // middle wall and the 5.7 m diagonal.
+  CHECK(trace.free_area_m2 > 200.0 - 0.05 * 60 - 0.25 * 15);
+  CHECK(trace.free_area_m2 < 200.0 - 0.02 * 60 - 0.1 * 15);
   // The free island is not part of the map; the door stays open.
   CHECK(trace.free_components_before == 1);
   CHECK(trace.free_components_after == 1);
@@ -90,6 +91,26 @@ TEST_CASE("floor plan tracer: a one-pixel wall is at least two cells thick, diag
   CHECK(changes == 2);
   CHECK(trace.map.IsFree(a));
   CHECK(trace.map.IsFree(b));
+}
+
+TEST_CASE("floor plan tracer: a doorway's anti-aliased jambs are split, not taken for outside, and a doorway loses one cell") {
+  // The middle wall's 1 m door (v = 95..104) gets jambs in two greys between
+  // the wall and free colours, as a rasterised wall edge has them: the darker
+  // one is wall, the lighter one free. Nearest-colour classing would take
+  // both for the outside colour (98, 114, 114), hence walls.
+  cv::Mat picture = Picture();
+  picture.at<cv::Vec3b>(94, 150) = cv::Vec3b(99, 102, 100);   // 0.54 of the way to free.
+  picture.at<cv::Vec3b>(105, 150) = cv::Vec3b(70, 72, 71);    // 0.38: wall.
+  picture.at<cv::Vec3b>(120, 120) = cv::Vec3b(114, 114, 98);  // The outside colour stays outside.
+  const FloorPlanTrace trace = TraceFloorPlan(picture, Options());
+  const GridLimits& limits = trace.map.limits();
+  int free_cells = 0;
+  for (double y = World(0, 110).y() + 0.025; y < World(0, 89).y(); y += 0.05) {
+    free_cells += trace.map.IsFree(Point2(World(150.25, 0).x(), y));
+  }
+  // Pixels v = 94..104 are free (1.1 m, 22 cells); the 2 x 2 thickening takes one.
+  CHECK(free_cells == 21);
+  CHECK(trace.map.cells.at(limits.CellOf(World(120.5, 120.5))) == TerrainCell::kOccupied);
 }
 
 TEST_CASE("floor plan tracer: a fixed scale places the picture, and bad markers are errors naming them") {

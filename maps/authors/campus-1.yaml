@@ -1,6 +1,6 @@
 image: campus-1.pgm
 resolution: 0.05
-origin: [-13.950000000000001, -2.4000000000000004, 0.0]
+origin: [-13.950000000000001, -2.5, 0.0]
 negate: 0
 occupied_thresh: 0.65
 free_thresh: 0.196
