@@ -19,6 +19,7 @@
 #include "apps/commands.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/json_input.h"
 #include "common/text.h"
 #include "simulator/batch_run.h"
 #include "simulator/campaign.h"
@@ -48,7 +49,7 @@ std::optional<RunRecord> ReadRecord(const std::string& directory, const Campaign
   const std::string path = RunPath(directory, run);
   std::ifstream file(path);
   if (!file) return std::nullopt;
-  json parsed = json::parse(file, nullptr, /*allow_exceptions=*/false);
+  json parsed = ParseJsonChecked(file, path);
   if (parsed.is_discarded()) return std::nullopt;  // Not ours (writes are atomic): redo it.
   std::optional<RunRecord> record = RecordFromResult(run, parsed, path);
   if (record && result) *result = std::move(parsed);
@@ -152,7 +153,7 @@ std::string WritePictures(const CampaignPlan& plan, const std::vector<CellSummar
       if (!first) first = &run;
       const std::string path = RunPath(directory, run);
       std::ifstream file(path);
-      outcomes.push_back(OutcomeFromResultJson(json::parse(file, nullptr, /*allow_exceptions=*/false), path));
+      outcomes.push_back(OutcomeFromResultJson(ParseJsonChecked(file, path), path));
     }
     report_options.seed = first->seed;
     const std::string name = "reports/" + Slug(plan.cells[c]) + "-s" + std::to_string(first->seed) + ".png";

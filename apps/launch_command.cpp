@@ -26,6 +26,7 @@
 #include "apps/commands.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/json_input.h"
 #include "common/text.h"
 #include "simulator/batch_run.h"
 #include "simulator/map_io.h"
@@ -246,7 +247,7 @@ int LaunchCommand(const LaunchOptions& options) {
   nlohmann::json result;
   {
     std::ifstream in(result_path);
-    result = nlohmann::json::parse(in, nullptr, false);
+    result = ParseJsonChecked(in, result_path.string());
   }
   if (result.is_discarded()) throw InputError(result_path.string() + ": the simulator's result is not JSON");
   result["deployment"]["processes"] = processes;

@@ -12,6 +12,18 @@ int main(int argc, char** argv) {
   using namespace rendezvous;
   CLI::App app{"rendezvous: multi-robot frontier-based exploration and rendezvous (FBE, FBR)"};
   app.require_subcommand(1);
+  const CLI::Range kCounts(1, 1000000);
+  // Cyclone DDS maps domain d to UDP ports 7400 + 250 d + ..., so 232 is the last.
+  const CLI::Range kDomainIds(0, 232);
+  // A partition name: no DDS wildcards ('*', '?') that would match another deployment's.
+  const CLI::Validator kPrefixes(
+      [](std::string& prefix) -> std::string {
+        const bool ok = !prefix.empty() && prefix.size() <= 64 &&
+                        prefix.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+                            std::string::npos;
+        return ok ? std::string() : "value '" + prefix + "' must be 1-64 letters, digits, '_' or '-'";
+      },
+      "PREFIX");
 
   RunCommandOptions run;
   CLI::App* run_command = app.add_subcommand("run", "Run one experiment in simulated time (batch mode)");
@@ -59,7 +71,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("bench", "Simulation speed and per-component medians (default: one robot on Ring)");
   bench_command->add_option("--config", bench.config_path, "JSON config instead of the built-in run");
   bench_command->add_option("--set", bench.overrides, "Override a config key: key=value");
-  bench_command->add_option("--repeats", bench.repeats, "Runs to take medians over");
+  bench_command->add_option("--repeats", bench.repeats, "Runs to take medians over")->check(kCounts);
   bench_command->add_option("--json", bench.json_path, "Also write the figures as JSON");
 
   CampaignOptions campaign;
@@ -69,8 +81,10 @@ int main(int argc, char** argv) {
       ->required();
   campaign_command->add_option("--out", campaign.output_directory,
                                "Output directory (default out/<campaign>); holds runs/ and the tables");
-  campaign_command->add_option("--jobs", campaign.jobs, "Runs in parallel (default: one per core)");
-  campaign_command->add_option("--seeds", campaign.seeds, "Seeds per cell instead of the file's count");
+  campaign_command->add_option("--jobs", campaign.jobs, "Runs in parallel (default: one per core)")
+      ->check(kCounts);
+  campaign_command->add_option("--seeds", campaign.seeds, "Seeds per cell instead of the file's count")
+      ->check(kCounts);
   campaign_command->add_option("--set", campaign.overrides,
                                "Override a config key in every run (after the file's \"set\"): key=value");
   campaign_command->add_option("--shard", campaign.shard, "Run only shard i of n (i/n, 1-based), e.g. 2/4");
@@ -86,8 +100,9 @@ int main(int argc, char** argv) {
   sim_command->add_option("--config", sim.config_path, "JSON config (see config/)")->required();
   sim_command->add_option("--set", sim.overrides, "Override a config key: key=value");
   sim_command->add_option("--out", sim.output_directory, "Directory for result.json")->required();
-  sim_command->add_option("--domain", sim.address.domain, "DDS domain id");
-  sim_command->add_option("--prefix", sim.address.prefix, "Partition prefix of this deployment");
+  sim_command->add_option("--domain", sim.address.domain, "DDS domain id")->check(kDomainIds);
+  sim_command->add_option("--prefix", sim.address.prefix, "Partition prefix of this deployment")
+      ->check(kPrefixes);
   sim_command->add_option("--rtf", sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
   sim_command->add_option("--agent-timeout", sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
   sim_command->add_option("--ready-fd", sim.ready_fd, "Write one byte to this file descriptor when the run starts");
@@ -98,8 +113,9 @@ int main(int argc, char** argv) {
   agent_command->add_option("--config", agent.config_path, "JSON config (see config/)")->required();
   agent_command->add_option("--set", agent.overrides, "Override a config key: key=value");
   agent_command->add_option("--id", agent.id, "Robot id, 0 .. robots-1")->required();
-  agent_command->add_option("--domain", agent.address.domain, "DDS domain id");
-  agent_command->add_option("--prefix", agent.address.prefix, "Partition prefix of this deployment");
+  agent_command->add_option("--domain", agent.address.domain, "DDS domain id")->check(kDomainIds);
+  agent_command->add_option("--prefix", agent.address.prefix, "Partition prefix of this deployment")
+      ->check(kPrefixes);
 
   LaunchOptions launch;
   CLI::App* launch_command = app.add_subcommand(
@@ -109,8 +125,9 @@ int main(int argc, char** argv) {
   launch_command->add_option("--out", launch.output_directory, "Directory for result.json and trajectories.png")
       ->required();
   launch_command->add_option("--rtf", launch.real_time_factor, "Real-time factor (default 10)");
-  launch_command->add_option("--domain", launch.domain, "DDS domain id (default 0)");
-  launch_command->add_option("--prefix", launch.prefix, "Partition prefix (default: unique per launch)");
+  launch_command->add_option("--domain", launch.domain, "DDS domain id (default 0)")->check(kDomainIds);
+  launch_command->add_option("--prefix", launch.prefix, "Partition prefix (default: unique per launch)")
+      ->check(kPrefixes);
   launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
   launch_command->add_option("--render-backend", launch.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   launch_command->add_flag("--quiet", launch.quiet, "No progress output");
@@ -118,8 +135,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : 2;
+    if (error.get_exit_code() == 0) return app.exit(error);  // --help.
+    std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
+    return 2;
   }
   try {
     if (*run_command) return RunCommand(run);

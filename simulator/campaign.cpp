@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/input_error.h"
+#include "common/json_input.h"
 #include "common/text.h"
 
 namespace rendezvous {
@@ -100,10 +101,8 @@ std::vector<int> AllIndices(size_t count) {
 
 CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds,
                           const std::vector<std::string>& overrides) {
-  std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open campaign file");
-  const json campaign = json::parse(file, nullptr, /*allow_exceptions=*/false);
-  if (campaign.is_discarded() || !campaign.is_object()) throw InputError(path + ": not a JSON object");
+  const json campaign = ReadJsonFile(path, "campaign file");
+  if (!campaign.is_object()) throw InputError(path + ": not a JSON object");
   RejectUnknownKeys(campaign, {"description", "seeds", "first_seed", "methods", "set", "cells"}, path, "");
 
   CampaignPlan plan;

@@ -147,8 +147,10 @@ FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& o
   if (!(options.pixels_per_metre >= 0.0) || !std::isfinite(options.pixels_per_metre)) {
     throw InputError("--pixels-per-metre: value " + std::to_string(options.pixels_per_metre) + " must be > 0");
   }
-  if (!(options.resolution_m > 0.0)) {
-    throw InputError("--resolution: value " + std::to_string(options.resolution_m) + " must be > 0");
+  if (!(options.resolution_m >= 0.001 && options.resolution_m <= 10.0)) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", options.resolution_m);
+    throw InputError(std::string("--resolution: value ") + value + " must be in 0.001 .. 10 m");
   }
   FloorPlanTrace trace;
   for (const FloorPlanMarker& marker : options.markers) {

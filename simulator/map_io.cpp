@@ -1,6 +1,7 @@
 #include "simulator/map_io.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -51,11 +52,33 @@ std::string Printable(const std::string& text, std::size_t max_length = 40) {
 
 std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
 
-// Reads the whole file; returns 0 or the errno of the failure (EISDIR for a
-// directory comes from read()).
+// Map files larger than this are refused before reading (the largest real
+// floor plans are tens of MB).
+constexpr off_t kMaxMapFileBytes = off_t{1} << 30;
+
+// ReadWholeFile's failure, in words.
+std::string ReadError(int error) {
+  if (error == EINVAL) return "is not a regular file";
+  if (error == EFBIG) return "is larger than " + std::to_string(kMaxMapFileBytes >> 20) + " MiB";
+  return std::string("cannot be read: ") + std::strerror(error);
+}
+
+// Reads the whole file; returns 0 or the errno of the failure: EISDIR for a
+// directory comes from read(), EINVAL for anything else that is not a
+// regular file (a device such as /dev/zero, a pipe), EFBIG for a file over
+// kMaxMapFileBytes.
 int ReadWholeFile(const std::string& path, std::string* contents) {
-  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return errno;
+  struct stat status {};
+  if (fstat(fd, &status) == 0 && !S_ISREG(status.st_mode) && !S_ISDIR(status.st_mode)) {
+    close(fd);
+    return EINVAL;
+  }
+  if (status.st_size > kMaxMapFileBytes) {
+    close(fd);
+    return EFBIG;
+  }
   contents->clear();
   char buffer[1 << 16];
   while (true) {
@@ -114,7 +137,11 @@ class MetadataReader {
 
     const YAML::Node resolution = Required("resolution");
     metadata.resolution = FiniteNumber("resolution", resolution);
-    if (metadata.resolution <= 0.0) FailValue("resolution", resolution, "must be > 0");
+    // Finer than a millimetre or coarser than 10 m is no building map; the
+    // footprint and sensor code would spend forever or see nothing.
+    if (!(metadata.resolution >= 0.001 && metadata.resolution <= 10.0)) {
+      FailValue("resolution", resolution, "must be in 0.001 .. 10 m");
+    }
 
     metadata.origin = Origin();
 
@@ -208,6 +235,7 @@ MapMetadata ReadMetadata(const std::string& yaml_path) {
   std::string text;
   const int error = ReadWholeFile(yaml_path, &text);
   if (error == ENOENT) Fail(yaml_path, "file not found");
+  if (error == EINVAL || error == EFBIG) Fail(yaml_path, "file " + ReadError(error));
   if (error != 0) Fail(yaml_path, std::string("cannot read file: ") + std::strerror(error));
   YAML::Node root;
   try {
@@ -277,6 +305,30 @@ class PnmParser {
     const long long width = HeaderNumber("width");
     const long long height = HeaderNumber("height");
     CheckImageSize(file_, width, height);
+    long long maxval = 1;
+    if (!bitmap) {
+      maxval = HeaderNumber("maxval");
+      if (maxval < 1 || maxval > 65535) {
+        Fail(file_,
+             "bad " + format_ + " header: maxval " + std::to_string(maxval) + " must be in 1..65535");
+      }
+    }
+    // Before allocating for the header's size: the data must be there (raw:
+    // every byte; plain: at least one character per sample), with the
+    // messages the readers below give.
+    const long long samples = width * height * image.color_channels;
+    const long long available =
+        position_ + 1 < bytes_.size() ? static_cast<long long>(bytes_.size() - position_ - 1) : 0;
+    const long long raw_bytes = bitmap ? (width + 7) / 8 * height : samples * (maxval > 255 ? 2 : 1);
+    if (!plain && raw_bytes > available) {
+      Fail(file_, "truncated " + format_ + " data (expected " + std::to_string(raw_bytes) + " bytes, got " +
+                      std::to_string(available) + ")");
+    }
+    if (plain && samples > available) {
+      Fail(file_, "truncated " + format_ + " data (expected " + std::to_string(samples) + " " +
+                      (bitmap ? "pixels" : "samples") + ", the file has " + std::to_string(available) +
+                      " bytes after its header)");
+    }
     image.width = static_cast<int>(width);
     image.height = static_cast<int>(height);
     image.channel_sums.assign(static_cast<std::size_t>(width * height), 0);
@@ -287,11 +339,6 @@ class PnmParser {
         ReadRawBitmap(&image);
       }
       return image;
-    }
-    const long long maxval = HeaderNumber("maxval");
-    if (maxval < 1 || maxval > 65535) {
-      Fail(file_,
-           "bad " + format_ + " header: maxval " + std::to_string(maxval) + " must be in 1..65535");
     }
     maxval_ = static_cast<std::uint32_t>(maxval);
     if (plain) {
@@ -502,9 +549,7 @@ DecodedImage ReadImage(const std::string& yaml_path, const MapMetadata& metadata
     // Name the file as written and, if different, where it was looked for.
     std::string detail = "key 'image': file '" + metadata.image_name + "'";
     if (file != metadata.image_name) detail += " (at '" + file + "')";
-    Fail(yaml_path,
-         detail + (error == ENOENT ? " not found"
-                                   : std::string(" cannot be read: ") + std::strerror(error)));
+    Fail(yaml_path, detail + (error == ENOENT ? " not found" : " " + ReadError(error)));
   }
   if (bytes.empty()) Fail(file, "empty image file");
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') {

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "common/input_error.h"
+#include "common/json_input.h"
 
 namespace rendezvous {
 namespace {
@@ -294,7 +295,7 @@ RunConfig ParseRunConfig(const json& json_config, const std::string& source,
       throw InputError(where + ": expected key=value");
     }
     const std::string key = assignment.substr(0, equals), text = assignment.substr(equals + 1);
-    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
+    json value = ParseJsonChecked(text, where);
     if (value.is_discarded()) value = text;  // Bare words are strings: --set map=office.
     ApplyValue(table, key, value, where);
   }
@@ -307,10 +308,7 @@ RunConfig ParseRunConfig(const json& json_config, const std::string& source,
 }
 
 RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream file(path);
-  if (!file) throw InputError(path + ": cannot open config file");
-  const json json_config = json::parse(file, nullptr, /*allow_exceptions=*/false);
-  if (json_config.is_discarded()) throw InputError(path + ": not valid JSON");
+  const json json_config = ReadJsonFile(path, "config file");
   RunConfig config = ParseRunConfig(json_config, path, overrides);
   config.source = path;
   config.base_directory = std::filesystem::path(path).parent_path().string();

@@ -593,6 +593,12 @@ TEST_CASE("cli: bad campaign arguments exit 2 with one line and run nothing") {
   const std::string bad = dir.Write("bad.json", R"({"seeds": 2, "cells": [{"environment": "X", "config": "pair.json",
                                                      "robots": 2}], "set": {"lidar.range_m": "far"}})");
   CheckInputError(RunCli({"campaign", "--config", bad, "--out", dir.File("o")}), {"bad.json", "lidar.range_m", "far"});
+  // 0 once silently meant the defaults.
+  for (const std::string option : {"--jobs", "--seeds"}) {
+    CheckInputError(RunCli({"campaign", "--config", campaign, "--out", dir.File("o"), option, "0"}),
+                    {option + ": Value 0 not in range 1 to 1000000"});
+  }
+  CheckInputError(RunCli({"campaign", "--config", dir.File("")}), {"is a directory"});
   CHECK_FALSE(fs::exists(dir.File("o")));
 }
 

@@ -193,6 +193,17 @@ TEST_CASE("deployment: bad input gives one error line and a non-zero exit") {
   testing::CheckInputError(
       testing::RunCli({"sim", "--config", Config("dds_room.json"), "--out", dir.File("y"), "--rtf", "0"}),
       {"--rtf"});
+  // A bad domain or prefix is refused before --out is touched: an earlier
+  // result.json there once got deleted first.
+  fs::create_directories(dir.File("earlier"));
+  const std::string earlier = dir.Write("earlier/result.json", "{\"end_reason\": \"rendezvous\"}\n");
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--domain", "233"},
+                                              std::vector<std::string>{"--prefix", "rdv*"}}) {
+    std::vector<std::string> arguments = {"launch", "--config", Config("dds_room.json"), "--out", dir.File("earlier")};
+    arguments.insert(arguments.end(), bad.begin(), bad.end());
+    testing::CheckInputError(testing::RunCli(arguments), {bad.front(), bad.back()});
+    CHECK(testing::ReadFile(earlier) == "{\"end_reason\": \"rendezvous\"}\n");
+  }
   // Never DDS off loopback: a foreign Cyclone config is refused.
   const CliResult foreign = RunShell("CYCLONEDDS_URI=file:///etc/other.xml " + ShellQuote(RENDEZVOUS_BINARY) +
                                      " agent --config " + ShellQuote(Config("dds_room.json")) + " --id 0");

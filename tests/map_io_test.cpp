@@ -440,8 +440,11 @@ TEST_CASE("map io: each required key is reported when missing") {
 }
 
 TEST_CASE("map io: bad resolutions are reported with key and value") {
-  CheckKeyFails("resolution", "0", {"key 'resolution': value 0 must be > 0"});
-  CheckKeyFails("resolution", "-0.05", {"key 'resolution': value -0.05 must be > 0"});
+  CheckKeyFails("resolution", "0", {"key 'resolution': value 0 must be in 0.001 .. 10 m"});
+  CheckKeyFails("resolution", "-0.05", {"key 'resolution': value -0.05 must be in 0.001 .. 10 m"});
+  // 1e-9 once hung the footprint code; 1e9 gave a free area of 3.8e22 m^2.
+  CheckKeyFails("resolution", "1e-9", {"key 'resolution': value 1e-9 must be in 0.001 .. 10 m"});
+  CheckKeyFails("resolution", "1e9", {"key 'resolution': value 1e9 must be in 0.001 .. 10 m"});
   CheckKeyFails("resolution", ".nan", {"key 'resolution': value .nan must be a finite number"});
   CheckKeyFails("resolution", ".inf", {"key 'resolution': value .inf must be a finite number"});
   CheckKeyFails("resolution", "nan", {"key 'resolution': value nan must be a number"});
@@ -505,6 +508,18 @@ TEST_CASE("map io: garbled and truncated images are reported with the image file
   CheckImageFails("P2\n2 1\n255\n12 300\n", {"bad P2 data: sample 300 exceeds maxval 255"});
   CheckImageFails("P1\n2 1\n12\n", {"bad P1 data: pixel 1 is '2', expected 0 or 1"});
   CheckImageFails("P5\n100000 100000\n255\n", {"image is too large (100000 x 100000 pixels)"});
+  // A header claiming 30000 x 30000 in a 1 KB file once allocated 1.86 GB first.
+  CheckImageFails("P5\n30000 30000\n255\n" + std::string(1000, '\x80'),
+                  {"truncated P5 data (expected 900000000 bytes, got 1000)"});
+  CheckImageFails("P2\n30000 30000\n255\n1 2 3\n",
+                  {"truncated P2 data (expected 900000000 samples, the file has 6 bytes after its header)"});
+}
+
+TEST_CASE("map io: an image that is not a regular file is refused before reading") {
+  // /dev/zero never ends: reading it once ended in bad_alloc.
+  TempDir dir;
+  const std::string yaml = dir.Write("map.yaml", YamlText(ValidKeys("/dev/zero")));
+  CheckLoadFails(yaml, {yaml + ": key 'image': file '/dev/zero' is not a regular file"});
 }
 
 TEST_CASE("map io: a map without free cells is rejected") {

@@ -107,6 +107,29 @@ TEST_CASE("run config: a missing or garbled file is a one-line error naming it")
   { std::ofstream(path) << "{\"robots\": 3,"; }
   CHECK_THROWS_WITH_AS(LoadRunConfig(path), (path + ": not valid JSON").c_str(), InputError);
   std::filesystem::remove(path);
+  const std::string directory = std::filesystem::temp_directory_path().string();
+  CHECK_THROWS_WITH_AS(LoadRunConfig(directory), (directory + ": is a directory, not a config file").c_str(),
+                       InputError);
+}
+
+TEST_CASE("run config: nesting past 64 levels and a key given twice are errors, found while parsing") {
+  const std::string path = std::filesystem::temp_directory_path() / "rendezvous_hostile_config.json";
+  // 100,000 levels once overflowed the stack (SIGSEGV).
+  for (const int depth : {100000, 65}) {
+    CAPTURE(depth);
+    { std::ofstream(path) << "{\"seed\": " << std::string(depth, '[') << std::string(depth, ']') << "}"; }
+    CHECK_THROWS_WITH_AS(LoadRunConfig(path), (path + ": JSON nested deeper than 64 levels").c_str(), InputError);
+  }
+  { std::ofstream(path) << "{\"robots\": 3, \"team\": {\"comm_range_m\": 5}, \"robots\": 4}"; }
+  CHECK_THROWS_WITH_AS(LoadRunConfig(path), (path + ": key 'robots' appears twice in one object").c_str(),
+                       InputError);
+  // The same key in two objects is fine.
+  { std::ofstream(path) << "{\"robots\": 3, \"starts\": {\"poses\": [[1, 1, 0], [2, 2, 0], [3, 3, 0]]}}"; }
+  CHECK(LoadRunConfig(path).robots == 3);
+  std::filesystem::remove(path);
+  // --set values get the same checks.
+  CHECK(ErrorOf(json::object(), {"seed=" + std::string(100, '[') + std::string(100, ']')}) ==
+        "--set seed=" + std::string(100, '[') + std::string(100, ']') + ": JSON nested deeper than 64 levels");
 }
 
 }  // namespace
