@@ -45,6 +45,10 @@ class Costmap {
   // to a seen free cell: the gaps that beams leave between them, not the
   // wide unknown beyond the frontier.
   bool IsUnseenGap(const CellIndex& cell) const;
+  // Not yet seen and outside the inscribed zone of what has been seen.
+  bool IsClearUnknown(const CellIndex& cell) const {
+    return !map_.IsKnown(cell) && inscribed_count_.Get(cell) == 0;
+  }
   // Cost multiplier (>= 1) for moving through a traversable cell.
   double CostFactor(const CellIndex& cell) const {
     return box().Contains(cell) ? CostFactorAt(box().Flat(cell)) : 1.0;

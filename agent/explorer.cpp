@@ -108,8 +108,13 @@ void Explorer::AddCandidate(const Frontier& frontier, bool is_virtual, const Pos
     // The centroid (none near it: move_base could not go there), unless the
     // robot is or was there: a frontier around the robot (a ring seen from
     // open space) has its centroid where the robot stands, and driving there
-    // again would show nothing; then a cell of the frontier, as ours.
-    const std::optional<CellIndex> centroid_cell = SnapGoal(frontier.centroid, {}, accept);
+    // again would show nothing; then a cell of the frontier, as ours. With
+    // unknown space free to plan through, an unknown centroid is a goal.
+    const CellIndex exact = map_.CellOf(frontier.centroid);
+    const std::optional<CellIndex> centroid_cell =
+        options_.planner.unknown_is_free && costmap_.IsClearUnknown(exact) && !by_path
+            ? std::optional<CellIndex>(exact)
+            : SnapGoal(frontier.centroid, {}, accept);
     if (!centroid_cell) return;
     const Point2 centre = map_.CenterOf(*centroid_cell);
     if ((centre - pose.position()).norm() >= options_.goal_tolerance_m && !IsBlacklisted(centre, time_s, retry_all)) {
@@ -149,6 +154,22 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
     // FBR: a real frontier whose centroid the trace covers was seen recently enough.
     if (skip_traced && trace_ && trace_->Covers(frontier.centroid)) continue;
     AddCandidate(frontier, /*is_virtual=*/false, pose, time_s, retry_all, &scored);
+  }
+  for (InheritedFrontier& inherited : inherited_) {
+    if (skip_traced && trace_ && trace_->Covers(inherited.frontier.centroid)) continue;
+    if (!inherited.utility) {
+      FrontierCandidate now;
+      now.centroid = inherited.frontier.centroid;
+      now.length_m = inherited.frontier.length_m;
+      now.distance_m = std::numeric_limits<double>::infinity();
+      for (const CellIndex& cell : inherited.frontier.cells) {
+        now.distance_m = std::min(now.distance_m, (map_.CenterOf(cell) - pose.position()).norm());
+      }
+      inherited.utility = 10.0 * strategy_->Utility(now);
+    }
+    const size_t before = scored.size();
+    AddCandidate(inherited.frontier, /*is_virtual=*/false, pose, time_s, retry_all, &scored);
+    if (scored.size() > before) scored.back().utility = *inherited.utility;
   }
   if (strategy_->uses_virtual_frontiers()) {
     for (const Frontier& frontier : trace_->virtual_frontiers()) {
@@ -297,11 +318,7 @@ void Explorer::Finish() {
 
 bool Explorer::PathStillTraversable() const {
   for (size_t i = path_index_; i < path_.size(); ++i) {
-    const CellIndex cell = map_.CellOf(path_[i]);
-    if (!costmap_.IsTraversable(cell) &&
-        !(options_.planner.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell))) {
-      return false;
-    }
+    if (!planner_.CanPass(map_.CellOf(path_[i]))) return false;
   }
   return true;
 }
@@ -346,6 +363,11 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
     if (goal_distance < options_.goal_tolerance_m) {
       // Reached: whatever frontier is left here cannot be seen from here.
       ++stats_.goals_reached;
+      inherited_.erase(std::remove_if(inherited_.begin(), inherited_.end(),
+                                      [this](const InheritedFrontier& inherited) {
+                                        return inherited.frontier.centroid == goal_centroid_;
+                                      }),
+                       inherited_.end());
       Blacklist(*goal_, time_s, /*for_good=*/true);
       // A stand-in for an unreachable cell of its frontier: that cell gets a strike.
       if ((goal_candidate_ - *goal_).norm() > options_.blacklist_radius_m) Blacklist(goal_candidate_, time_s, false);
@@ -425,6 +447,20 @@ void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* tr
   }
   path_needs_check_ = true;
   next_reselect_time_s_ = 0.0;  // The goal may now be known: re-rank at once.
+  reselect_requested_ = true;
+}
+
+void Explorer::MergeTeammateTrace(const ExplorationTrace& trace, const Pose2& other_in_this) {
+  if (!trace_) return;
+  {
+    ScopedTimer timer(timing_, "trace_merge");
+    trace_->MergeFrom(trace, other_in_this);
+  }
+  reselect_requested_ = true;
+}
+
+void Explorer::InheritFrontiers(std::vector<Frontier> frontiers) {
+  for (Frontier& frontier : frontiers) inherited_.push_back({std::move(frontier), std::nullopt});
   reselect_requested_ = true;
 }
 

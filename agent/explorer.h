@@ -130,6 +130,17 @@ class Explorer {
   // frame is `other_in_this` in this robot's map frame.
   void MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this);
 
+  // The authors' cluster model, where a leader keeps navigating on its own
+  // map (move_controller.py): a teammate's trace joins this one's
+  // (blob_area.py:24-35) and, for FBR, its real frontiers (this map's
+  // frame) are inherited (move_controller.py:73-86), ranked with a utility
+  // fixed when they are first ranked, ten times what it is then; one is
+  // dropped once reached (line 33).
+  void MergeTeammateTrace(const ExplorationTrace& trace, const Pose2& other_in_this);
+  void InheritFrontiers(std::vector<Frontier> frontiers);
+  int inherited_frontier_count() const { return static_cast<int>(inherited_.size()); }
+  bool uses_virtual_frontiers() const { return strategy_->uses_virtual_frontiers(); }
+
   // Follower mode, instead of Step: drive to within `distance_m` of `target`
   // (this map's frame). The explorer drops its own goal and selects a new
   // one when Step is called again.
@@ -239,6 +250,11 @@ class Explorer {
   size_t path_index_ = 0;
   std::vector<BlacklistEntry> blacklist_;
   std::vector<Frontier> real_frontiers_;  // The last ScoreCandidates' extraction.
+  struct InheritedFrontier {
+    Frontier frontier;
+    std::optional<double> utility;  // Fixed when first ranked.
+  };
+  std::vector<InheritedFrontier> inherited_;
   double next_reselect_time_s_ = 0.0;
   double best_goal_distance_m_ = 0.0;
   double last_progress_time_s_ = 0.0;

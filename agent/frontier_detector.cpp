@@ -57,6 +57,17 @@ void FrontierDetector::Refresh(const CellIndex& cell) {
   }
 }
 
+std::vector<Frontier> FrontiersOf(const OccupancyMap& map, double min_length_m, FrontierLength length) {
+  std::vector<CellClassChange> free_cells;
+  const CellBox& box = map.box();
+  for (int flat = 0; flat < box.CellCount(); ++flat) {
+    if (map.ClassAt(flat) == CellClass::kFree) free_cells.push_back({box.Unflat(flat), CellClass::kUnknown, CellClass::kFree});
+  }
+  FrontierDetector detector(map);
+  detector.Update(free_cells);
+  return detector.ExtractFrontiers(min_length_m, length);
+}
+
 void FrontierDetector::Update(const std::vector<CellClassChange>& changes) {
   flags_.Reshape(map_.box());
   // A cell's status depends on its own class and its 4-neighbours' classes.

@@ -37,6 +37,10 @@ struct Frontier {
 Frontier MakeFrontier(std::vector<CellIndex> cells, double resolution_m,
                       FrontierLength length = FrontierLength::kCells);
 
+// The frontiers of a whole map, as a detector fed every cell would give them.
+std::vector<Frontier> FrontiersOf(const OccupancyMap& map, double min_length_m,
+                                  FrontierLength length = FrontierLength::kCells);
+
 class FrontierDetector {
  public:
   explicit FrontierDetector(const OccupancyMap& map);

@@ -31,16 +31,35 @@ bool PathPlanner::CanEnter(const CellIndex& cell, int flat) const {
     if (costmap_.IsTraversableAt(flat)) return true;
     if (costmap_.map().ClassAt(flat) != CellClass::kUnknown) return false;  // Seen, so not a gap.
   }
+  if (options_.unknown_is_free) return costmap_.IsClearUnknown(cell);
   return options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell);
 }
 
+bool PathPlanner::CanPass(const CellIndex& cell) const {
+  const CellBox& box = costmap_.map().box();
+  return CanEnter(cell, box.Contains(cell) ? box.Flat(cell) : -1);
+}
+
+bool PathPlanner::CanGoTo(const CellIndex& cell) const {
+  return costmap_.IsTraversable(cell) || (options_.unknown_is_free && costmap_.IsClearUnknown(cell));
+}
+
 double PathPlanner::CostFactor(int flat) const {
-  return costmap_.map().ClassAt(flat) != CellClass::kUnknown ? costmap_.CostFactorAt(flat)
-                                                              : options_.unknown_cost_factor;
+  if (flat >= 0 && costmap_.map().ClassAt(flat) != CellClass::kUnknown) return costmap_.CostFactorAt(flat);
+  return options_.unknown_is_free ? 1.0 : options_.unknown_cost_factor;
 }
 
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
-  const CellBox& box = costmap_.map().box();
+  const CellBox& map_box = costmap_.map().box();
+  // The map's cells; with unknown space free, also up to a goal beyond them.
+  CellBox box = map_box;
+  if (options_.unknown_is_free && goal && !map_box.Contains(*goal)) {
+    const int x0 = std::min(map_box.min.x, goal->x - 1), y0 = std::min(map_box.min.y, goal->y - 1);
+    const int x1 = std::max(map_box.min.x + map_box.width, goal->x + 2);
+    const int y1 = std::max(map_box.min.y + map_box.height, goal->y + 2);
+    box = CellBox{{x0, y0}, x1 - x0, y1 - y0};
+  }
+  const auto map_flat = [&](const CellIndex& cell) { return map_box.Contains(cell) ? map_box.Flat(cell) : -1; };
   stamp_.Reshape(box);
   cost_.Reshape(box);
   parent_step_.Reshape(box);
@@ -85,7 +104,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     const auto can_enter_axis = [&](int index) {
       if (axis_enterable[index] < 0) {
         const CellIndex next{cell.x + kSteps[index].x, cell.y + kSteps[index].y};
-        axis_enterable[index] = CanEnter(next, box.Contains(next) ? box.Flat(next) : -1);
+        axis_enterable[index] = CanEnter(next, map_flat(next));
       }
       return axis_enterable[index] != 0;
     };
@@ -99,12 +118,12 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       // The goal is enterable by definition (a search from a goal back to a
       // robot pressed against a wall must still reach the robot).
       const bool diagonal = step_index >= 4;
-      if (next_flat != goal_flat && !(diagonal ? CanEnter(next, next_flat) : can_enter_axis(step_index))) continue;
+      if (next_flat != goal_flat && !(diagonal ? CanEnter(next, map_flat(next)) : can_enter_axis(step_index))) continue;
       // No corner cutting.
       if (diagonal && (!can_enter_axis(step.x > 0 ? 0 : 1) || !can_enter_axis(step.y > 0 ? 2 : 3))) continue;
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
       const float next_cost =
-          cell_cost + step_length * static_cast<float>(CostFactor(next_flat));
+          cell_cost + step_length * static_cast<float>(CostFactor(map_flat(next)));
       if (next_stamp == open && cost_[next_flat] <= next_cost) continue;
       stamp_[next_flat] = open;
       cost_[next_flat] = next_cost;
@@ -119,7 +138,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
 std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Point2& goal) {
   const OccupancyMap& map = costmap_.map();
   const CellIndex start_cell = map.CellOf(start), goal_cell = map.CellOf(goal);
-  if (!costmap_.IsTraversable(goal_cell)) return std::nullopt;
+  if (!CanGoTo(goal_cell)) return std::nullopt;
   const double cell_area = map.resolution() * map.resolution();
   const int pocket_cells = static_cast<int>(options_.pocket_check_area_m2 / cell_area);
   if (pocket_cells > 0 && !Search(goal_cell, start_cell, pocket_cells) && last_search_exhausted_) {

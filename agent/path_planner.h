@@ -21,6 +21,12 @@ struct PathPlannerOptions {
   // through them keeps frontiers seen through such space reachable, and the
   // path is re-checked as the robot sees more.
   double unknown_cost_factor = 2.0;
+  // Every unknown cell outside the inscribed zone of what has been seen is
+  // traversable at the cost of free space, and may be a goal: a ROS global
+  // costmap whose obstacle layer does not track unknown space, as the
+  // authors' move_base has it (their params set no track_unknown_space; the
+  // ROS default is false: inferred, not read in their code).
+  bool unknown_is_free = false;
   // Weighted A* (Pohl 1970): paths cost at most this factor more than the
   // shortest, for far fewer expansions. 1 gives exact shortest paths.
   double heuristic_weight = 1.5;
@@ -41,8 +47,14 @@ class PathPlanner {
   PathPlanner(const Costmap& costmap, const PathPlannerOptions& options);
 
   // Shortest path from `start` to `goal`, or nullopt when the goal is not
-  // traversable or not reachable.
+  // traversable (CanGoTo) or not reachable.
   std::optional<PlannedPath> PlanPath(const Point2& start, const Point2& goal);
+  // Whether a path may end at `cell`: traversable, or with unknown_is_free
+  // a clear unknown cell.
+  bool CanGoTo(const CellIndex& cell) const;
+  // Whether a path may pass through `cell`, as the search decides.
+  bool CanPass(const CellIndex& cell) const;
+  const PathPlannerOptions& options() const { return options_; }
 
   // Runs Dijkstra from `start` over everything reachable; afterwards CostTo
   // and PathFromLastSearch answer for any cell until the next search.

@@ -114,6 +114,18 @@ void TeamAgent::OnPeerSnapshot(std::shared_ptr<const MapSnapshot> snapshot) {
   TryMerges();
 }
 
+std::vector<Frontier> TeamAgent::InTheFrameOf(const MapSnapshot& snapshot, const Pose2& peer_frame) const {
+  const ExplorerOptions& exploration = options_.exploration;
+  std::vector<Frontier> frontiers =
+      FrontiersOf(snapshot.map, exploration.min_frontier_length_m, exploration.frontier_length);
+  const OccupancyMap& map = explorer_->map();
+  for (Frontier& frontier : frontiers) {
+    for (CellIndex& cell : frontier.cells) cell = map.CellOf(peer_frame * snapshot.map.CenterOf(cell));
+    frontier.centroid = peer_frame * frontier.centroid;
+  }
+  return frontiers;
+}
+
 void TeamAgent::TryMerges() {
   for (auto pending = pending_.begin(); pending != pending_.end();) {
     const auto snapshot = snapshots_.find(pending->peer);
@@ -134,7 +146,13 @@ void TeamAgent::TryMerges() {
         peer_frame = frames_[pending->peer] = *better;
       }
     }
-    explorer_->MergeTeammate(received.map, received.trace ? &*received.trace : nullptr, peer_frame);
+    if (!options_.leader_keeps_own_map) {
+      explorer_->MergeTeammate(received.map, received.trace ? &*received.trace : nullptr, peer_frame);
+    } else {
+      if (received.trace) explorer_->MergeTeammateTrace(*received.trace, peer_frame);
+      // Only with virtual frontiers: the authors inherit when not EXPLORE_LITE (move_controller.py:72).
+      if (explorer_->uses_virtual_frontiers()) explorer_->InheritFrontiers(InTheFrameOf(received, peer_frame));
+    }
     ++merges_;
     pending = pending_.erase(pending);
   }
@@ -182,7 +200,7 @@ void TeamAgent::OnPeerStatus(const AgentStatus& status) {
 }
 
 void TeamAgent::OnPeerScan(const StampedScan& scan) {
-  if (scan.following != self_id_ || FollowedLeader()) return;
+  if (scan.following != self_id_ || FollowedLeader() || options_.leader_keeps_own_map) return;
   std::optional<Pose2> frame = FrameOf(scan.robot_id);
   if (!frame || !std::binary_search(cluster_.begin(), cluster_.end(), scan.robot_id)) return;
   if (options_.frame_match_period_s > 0.0) {

@@ -72,6 +72,11 @@ struct TeamAgentOptions {
   // At a merge the transform can be off by more (the frame may come from a
   // meeting far from here), so the search goes this far.
   double merge_match_search_m = 0.5;
+  // The authors' cluster model (ClusterModel::kAuthors): a robot keeps
+  // navigating on its own map; at a merge it takes the teammate's trace and,
+  // for FBR, inherits its frontiers (Explorer::InheritFrontiers); followers'
+  // scans are not drawn into the leader's map.
+  bool leader_keeps_own_map = false;
 };
 
 // A follower's place in the line behind `leader`: 0 for the lowest id of
@@ -124,6 +129,8 @@ class TeamAgent {
  private:
   void UpdateFrames(const LinkState& state);
   void TryMerges();
+  // The real frontiers of a teammate's snapshot, in this robot's map frame.
+  std::vector<Frontier> InTheFrameOf(const MapSnapshot& snapshot, const Pose2& peer_frame) const;
   // The transform near `guess` that lays `points` on this robot's map;
   // nullopt when none is clearly better than the guess.
   std::optional<Pose2> MatchOnMap(const std::vector<Point2>& points, const Pose2& guess, double search_m);

@@ -208,6 +208,7 @@ class OptionTable {
            {{"cells", FrontierLength::kCells}, {"extent", FrontierLength::kExtent}});
     Choice("exploration.distance", e.distance,
            {{"straight_line", FrontierDistance::kStraightLine}, {"path", FrontierDistance::kPath}});
+    Boolean("exploration.plan_through_unknown", e.planner.unknown_is_free);
     Choice("exploration.goal_handling", e.goal_handling,
            {{"ours", GoalHandling::kOurs}, {"authors", GoalHandling::kAuthors}});
     Number("exploration.stand_still_timeout_s", e.stand_still_timeout_s, 0.0, 1e4, true);

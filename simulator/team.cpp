@@ -15,6 +15,7 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
   options.max_wait_for_followers_s = config.team.max_wait_for_followers_s;
   options.regroup_timeout_s = config.team.regroup_timeout_s;
   options.frame_match_period_s = config.team.frame_match_period_s;
+  options.leader_keeps_own_map = config.team.links.model == ClusterModel::kAuthors;
   return options;
 }
 

@@ -186,7 +186,8 @@ TEST_CASE("campaign: bad campaign files are one-line errors naming the file and 
                                             {"environment": "ring", "config": "base.json", "robots": 3}])"),
                      {"'cells'", "ring-m3"});
   CheckCampaignError(WriteCampaign(dir, "[]"), {"'cells'"});
-  CheckCampaignError(dir.Write("broken.json", "{"), {"not a JSON object"});
+  CheckCampaignError(dir.Write("broken.json", "{"), {"broken.json: not valid JSON"});
+  CheckCampaignError(dir.Write("list.json", "[1]"), {"list.json: not a JSON object"});
 }
 
 TEST_CASE("campaign: shards split the runs without overlap and cover them all") {

@@ -131,5 +131,19 @@ TEST_CASE("frontier detector: incremental cells equal a full rescan of the map")
   CHECK(rescanned == mapped.detector.frontier_cell_count());
 }
 
+TEST_CASE("frontier detector: FrontiersOf a map finds what the incremental detector found") {
+  const GroundTruthMap world = Corridor();
+  MappedWorld mapped;
+  ScanFrom(world, {1.0, 1.5, 0.3}, 2.0, &mapped);
+  const std::vector<Frontier> incremental = mapped.detector.ExtractFrontiers(0.5);
+  const std::vector<Frontier> whole = FrontiersOf(mapped.map, 0.5);
+  REQUIRE(whole.size() == incremental.size());
+  REQUIRE_FALSE(whole.empty());
+  for (size_t i = 0; i < whole.size(); ++i) {
+    CHECK(whole[i].cells.size() == incremental[i].cells.size());
+    CHECK((whole[i].centroid - incremental[i].centroid).norm() < 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace rendezvous

@@ -84,6 +84,36 @@ TEST_CASE("path planner: an unreachable goal gives no path") {
   CHECK_FALSE(known.planner.PlanPath({1.0, 1.25}, {20.0, 20.0}));  // Unknown space.
 }
 
+TEST_CASE("path planner: with unknown space free, a path crosses what is not yet seen, but not a seen wall") {
+  // Seen: the left room only (robot at 1.0, 1.25). The right room is
+  // unknown; the door between them is unseen too.
+  const GroundTruthMap world = testing::WorldFromText({"###########",
+                                                       "#...#.....#",
+                                                       "#...#.....#",
+                                                       "#.........#",
+                                                       "###########"},
+                                                      0.5);
+  OccupancyMap map{OccupancyMapOptions{}};
+  Costmap costmap{map, CostmapOptions{}};
+  std::mt19937_64 rng(1);
+  LidarOptions lidar;
+  lidar.range_noise_stddev_m = 0.0;
+  lidar.range_m = 1.2;  // The room and its walls only.
+  costmap.Update(map.IntegrateScan({1.0, 1.75, 0.0}, SimulateScan(world, {1.0, 1.75, 0.0}, lidar, rng)));
+  // A cell beyond the wall, unknown and outside what the map holds.
+  const Point2 beyond(2.9, 1.75);
+  REQUIRE_FALSE(map.IsKnown(map.CellOf(beyond)));
+  PathPlannerOptions options;
+  PathPlanner ours(costmap, options);
+  CHECK_FALSE(ours.PlanPath({1.0, 1.75}, beyond));
+  options.unknown_is_free = true;
+  PathPlanner authors(costmap, options);
+  const std::optional<PlannedPath> path = authors.PlanPath({1.0, 1.75}, beyond);
+  REQUIRE(path);
+  // Through the unknown beyond the seen wall's ends, never through the wall.
+  for (const Point2& point : path->points) CHECK(map.ClassOf(map.CellOf(point)) != CellClass::kOccupied);
+}
+
 TEST_CASE("path planner: a door narrower than the robot blocks, a wider one passes through its middle") {
   // A 0.2 m door (the robot is 0.21 m across): the inscribed zone closes it.
   const GroundTruthMap narrow = testing::WorldFromText({"##############################",

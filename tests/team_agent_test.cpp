@@ -260,6 +260,46 @@ TEST_CASE("team agent: an FBR snapshot carries the trace") {
   CHECK(snapshot->trace->remembered_poses().size() == 1u);
 }
 
+TEST_CASE("team agent: in the authors' cluster model a robot keeps its own map, takes the trace and, for FBR, the frontiers") {
+  // A 40 m corridor: each robot sees its end of it, and a frontier at lidar range.
+  struct {
+    GroundTruthMap world = testing::WorldFromText(
+        {std::string(80, '#'), "#" + std::string(78, '.') + "#", "#" + std::string(78, '.') + "#",
+         "#" + std::string(78, '.') + "#", "#" + std::string(78, '.') + "#", std::string(80, '#')},
+        0.5);
+    std::vector<Body> bodies = {{{3.0, 1.5, 0.0}, {3.0, 1.5, 0.0}}, {{37.0, 1.5, 3.0}, {37.0, 1.5, 3.0}}};
+  } rooms;
+  for (const std::string method : {"fbr", "fbe"}) {
+    CAPTURE(method);
+    std::deque<TeamAgent> agents;
+    for (int id = 0; id < 2; ++id) {
+      TeamAgentOptions options = Options(2, method);
+      options.leader_keeps_own_map = true;
+      agents.emplace_back(id, options);
+    }
+    for (TeamAgent& agent : agents) {
+      ScanFrom(agent, rooms.bodies[agent.id()], rooms.world, 10 + agent.id());
+      agent.Step(0.0, rooms.bodies[agent.id()].Odometry());  // The trace records its first pose.
+    }
+    const int known_before = agents[0].explorer().map().known_cell_count();
+    const LinkState state = Links(1, {0, 0}, {MeetingOf(1, 0, 1, rooms.bodies)});
+    agents[0].OnLinkState(state);
+    const std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
+    REQUIRE(snapshot1);
+    const size_t peer_frontiers = FrontiersOf(snapshot1->map, Options(2).exploration.min_frontier_length_m).size();
+    agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+    CHECK(agents[0].merges() == 1);
+    CHECK(agents[0].explorer().map().known_cell_count() == known_before);  // Not merged.
+    if (method == "fbr") {
+      REQUIRE(peer_frontiers > 0u);
+      CHECK(agents[0].explorer().inherited_frontier_count() == static_cast<int>(peer_frontiers));
+      CHECK(agents[0].explorer().trace()->remembered_poses().size() == 2u);
+    } else {
+      CHECK(agents[0].explorer().inherited_frontier_count() == 0);
+    }
+  }
+}
+
 TEST_CASE("team agent: the old cluster of a robot that met merges the other side's snapshot") {
   // Robots 0 and 1 met at epoch 1; robot 1 meets robot 2 at epoch 2. Robot
   // 0 sends nothing but merges 2's snapshot (2 is in room B, 0 in room A).
