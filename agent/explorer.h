@@ -135,7 +135,7 @@ class Explorer {
   // (blob_area.py:24-35) and, for FBR, its real frontiers (this map's
   // frame) are inherited (move_controller.py:73-86), ranked with a utility
   // fixed when they are first ranked, ten times what it is then; one is
-  // dropped once reached (line 33).
+  // dropped once reached (lines 31-35).
   void MergeTeammateTrace(const ExplorationTrace& trace, const Pose2& other_in_this);
   void InheritFrontiers(std::vector<Frontier> frontiers);
   int inherited_frontier_count() const { return static_cast<int>(inherited_.size()); }

@@ -84,6 +84,7 @@ struct PeerReaders {
 }  // namespace
 
 int AgentCommand(const AgentOptions& options) {
+  EndWithParent();
   const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
   if (options.id < 0 || options.id >= config.robots) {
     throw InputError("--id: value " + std::to_string(options.id) + " is not a robot of " + options.config_path +

@@ -98,6 +98,14 @@ struct SimOptions {
 // sensors and the link state, applies the agents' commands, writes result.json.
 int SimCommand(const SimOptions& options);
 
+// A deployment process ends with the process that started it (the
+// launcher): SIGKILL arrives when it dies, set first thing, before the
+// config, map and world are loaded. The launcher names itself in this
+// environment variable; a child whose parent is another process by then
+// (the launcher died while it started) exits at once.
+inline constexpr const char* kLauncherPidVariable = "RENDEZVOUS_LAUNCHER_PID";
+void EndWithParent();
+
 struct AgentOptions {
   std::string config_path;
   std::vector<std::string> overrides;

@@ -118,6 +118,9 @@ int LaunchCommand(const LaunchOptions& options) {
   fs::remove(result_path, ignored);  // A stale result must not pass for this run's.
 
   dds::RequireLoopbackConfig();  // Sets CYCLONEDDS_URI for the children.
+  // Each child checks that its parent is still this process once it has
+  // asked to die with it (EndWithParent).
+  setenv(kLauncherPidVariable, std::to_string(getpid()).c_str(), 1);
   const std::string prefix = options.prefix.empty() ? DefaultPrefix() : options.prefix;
   const std::string executable = SelfExecutable();
   std::vector<std::string> common = {"--config", options.config_path, "--domain", std::to_string(options.domain),

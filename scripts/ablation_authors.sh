@@ -26,9 +26,12 @@ done
 run authors "$authors"
 run starts "$authors" --set 'starts.poses=[]'
 run goal_handling "$authors" --set exploration.goal_handling=ours
+run unknown_space "$authors" --set exploration.plan_through_unknown=false
 run virtual_frontiers "$authors" --set trace.virtual_frontier_geometry=ours
 run cluster_model "$authors" --set team.cluster_model=ours --set team.wait_for_followers_m=1.2
 # Our buildings come with random starts: the authors' starts are in their frames.
 run buildings config/campaigns/table1-m3.json --set exploration.goal_handling=authors \
-  --set trace.virtual_frontier_geometry=authors --set team.cluster_model=authors --set team.wait_for_followers_m=0
-python3 scripts/ablation_table.py out/ablation authors starts goal_handling virtual_frontiers cluster_model buildings
+  --set trace.virtual_frontier_geometry=authors --set team.cluster_model=authors --set team.wait_for_followers_m=0 \
+  --set exploration.plan_through_unknown=true
+python3 scripts/ablation_table.py out/ablation authors starts goal_handling unknown_space virtual_frontiers \
+  cluster_model buildings

@@ -135,6 +135,24 @@ TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself
   CHECK(probe.at("violations").get<int>() == 0);
 }
 
+TEST_CASE("deployment: kill -9 of the launcher while its children start leaves no process behind") {
+  // The children once bound themselves to the launcher only after loading
+  // config, map and world: a kill in the first second left them running.
+  TempDir dir;
+  const std::string prefix = UniquePrefix("orphans");
+  for (const std::string delay : {"0.05", "0.4", "1.5"}) {
+    CAPTURE(delay);
+    // Output to /dev/null: a process left behind would hold this shell's pipes open.
+    // "[-]" keeps the pattern from matching this shell's own command line.
+    const std::string pattern = ShellQuote("[-]-prefix " + prefix);
+    const CliResult run = RunShell(Launch(Config("dds_three.json"), dir.File("run"), prefix) +
+                                   " > /dev/null 2>&1 & launcher=$!; sleep " + delay +
+                                   "; kill -9 $launcher; wait $launcher; sleep 1; pgrep -f -- " + pattern +
+                                   " | wc -l; pkill -9 -f -- " + pattern + "; true");
+    CHECK(run.out == "0\n");
+  }
+}
+
 TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   TempDir dir;
   const std::string a = UniquePrefix("pair-a");
