@@ -195,6 +195,8 @@ int CampaignCommand(const CampaignOptions& options) {
   }
   fs::create_directories(fs::path(directory) / "runs", error);
   if (error) throw InputError(directory + ": --out cannot be created (" + error.message() + ")");
+  // What a campaign killed while writing left behind.
+  for (const char* part : {"", "runs", "plots", "reports"}) RemoveStaleTemporaries((fs::path(directory) / part).string());
 
   // Merging shards: copy each shard's finished runs in, run nothing.
   for (const std::string& source : options.merge_directories) {

@@ -2,6 +2,9 @@
 // the same directory, which is renamed over the target only when complete.
 #pragma once
 
+#include <cctype>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +39,28 @@ inline void WriteAtomically(const std::string& path,
     std::remove(temporary.c_str());
     throw InputError(path + ": cannot write file");
   }
+}
+
+// Removes the temporary files WriteAtomically left in `directory` (not
+// recursive) when a process was killed while writing: those whose process
+// is gone. Returns how many.
+inline int RemoveStaleTemporaries(const std::string& directory) {
+  int removed = 0;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    const size_t tmp = name.rfind(".tmp");
+    if (name.empty() || name[0] != '.' || tmp == std::string::npos || tmp == 0) continue;
+    size_t end = tmp + 4;
+    while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
+    const bool extension_follows = end == name.size() || name[end] == '.';
+    if (end == tmp + 4 || end - (tmp + 4) > 10 || !extension_follows) continue;
+    const long long pid = std::stoll(name.substr(tmp + 4, end - tmp - 4));
+    if (pid <= 0 || pid > 2147483647) continue;
+    if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // Still being written.
+    removed += std::filesystem::remove(entry.path(), error);
+  }
+  return removed;
 }
 
 inline void WriteTextAtomically(const std::string& path, const std::string& content) {

@@ -529,9 +529,12 @@ TEST_CASE("cli: a campaign writes one JSON per run and the tables, and a rerun r
   };
   const json before = result_without_wall_time("tworooms-m2-fbr-s001.json");
   const std::string before_text = ReadFile(out + "/runs/tworooms-m2-fbr-s001.json");
+  // What a campaign killed while plotting leaves (pid 2147483646 runs nothing) is removed at the next.
+  dir.Write("out/plots/.cluster_size_tworooms-m2.tmp2147483646.png", "partial");
   const CliResult second = RunCli({"campaign", "--config", campaign, "--out", out});
   CHECK(second.exit_code == 0);
   CHECK(Contains(second.err, "4 already done, 0 to run"));
+  CHECK(dir.Entries(out + "/plots") == std::vector<std::string>{"cluster_size_tworooms-m2.png"});
   CHECK(ReadFile(out + "/runs/tworooms-m2-fbr-s001.json") == before_text);
   // A run from another config is stale and redone.
   const std::string stale = ReadFile(out + "/runs/tworooms-m2-fbe-s001.json");
