@@ -29,6 +29,7 @@
 #include "simulator/run_config.h"
 #include "simulator/team.h"
 #include "transport/topics.h"
+#include "transport/rejection_log.h"
 #include "transport/wire.h"
 
 namespace rendezvous {
@@ -55,7 +56,7 @@ WriterPtr<Sample> MakeWriter(dds::Participant& participant, const std::string& t
 
 // Takes every sample of `reader`, decodes it and hands the value to
 // `handle`; a sample that does not decode (WireError, or too large to hold)
-// is dropped with one line from `warn`.
+// is dropped and reported to `warn`.
 template <typename Sample, typename Decode, typename Handle, typename Warn>
 void TakeDecoded(dds::Reader<Sample>& reader, const Decode& decode, const Handle& handle, const Warn& warn) {
   reader.TakeEach([&](const Sample& sample) {
@@ -130,9 +131,8 @@ int AgentCommand(const AgentOptions& options) {
            map_writer->bytes() + trace_writer->bytes() + status_writer->bytes() + plan_writer->bytes() +
            frontier_writer->bytes();
   };
-  const auto warn = [&name](const std::string& topic, const char* what) {
-    std::fprintf(stderr, "%s: dropped a %s sample: %s\n", name.c_str(), topic.c_str(), what);
-  };
+  dds::RejectionLog rejections(name);
+  const auto warn = [&rejections](const std::string& topic, const char* what) { rejections.Drop(topic, what); };
 
   dds::Entity waitset(dds::Check(dds_create_waitset(participant.get()), "create waitset"));
   dds::Check(dds_set_status_mask(odometry->get(), DDS_DATA_AVAILABLE_STATUS), "status mask");

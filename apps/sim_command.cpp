@@ -24,6 +24,7 @@
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
 #include "transport/topics.h"
+#include "transport/rejection_log.h"
 #include "transport/wire.h"
 
 namespace rendezvous {
@@ -107,6 +108,7 @@ int SimCommand(const SimOptions& options) {
     run_writer.Write(sample, sizeof(sample) + reason.size());
   };
 
+  dds::RejectionLog rejections("sim");
   // Leader changes as the agents report them.
   nlohmann::json leader_events = nlohmann::json::array();
   const auto take_inputs = [&](Clock::time_point now) {
@@ -117,7 +119,7 @@ int SimCommand(const SimOptions& options) {
           const wire::StampedCommand command = wire::FromWire(sample);
           if (command.robot_id == id) agent.last_command = command.command;
         } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          std::fprintf(stderr, "sim: dropped a %s sample: %s\n", agent.command->topic().c_str(), error.what());
+          rejections.Drop(agent.command->topic(), error.what());
         }
       });
       agent.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
@@ -131,7 +133,7 @@ int SimCommand(const SimOptions& options) {
           agent.last_status = status;
           agent.last_heard = now;
         } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-          std::fprintf(stderr, "sim: dropped a %s sample: %s\n", agent.status->topic().c_str(), error.what());
+          rejections.Drop(agent.status->topic(), error.what());
         }
       });
     }
@@ -311,6 +313,7 @@ int SimCommand(const SimOptions& options) {
       {"leader_events", leader_events},
       {"leader_agreement_s", agreement_s},
       {"agents", traffic},
+      {"rejected_samples", rejections.Counts()},
   };
   const std::string result_path = (std::filesystem::path(options.output_directory) / "result.json").string();
   WriteTextAtomically(result_path, result.dump(1) + "\n");

@@ -196,6 +196,18 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   CHECK(Contains(run.err, "dropped a robot_0/election sample"));
   CHECK(Contains(run.err, "dropped a link_state sample"));
   CHECK(Contains(run.err, "sim: dropped a robot_0/status sample"));
+  // Counted in result.json, and at most five lines per topic and process
+  // (plus one per 10 s): the rogue sends thousands.
+  CHECK(result.at("deployment").at("rejected_samples").at("robot_0/status").get<int>() >= 1);
+  for (const std::string topic : {"robot_0/map", "robot_0/election", "link_state", "robot_0/status"}) {
+    CAPTURE(topic);
+    size_t lines = 0;
+    for (size_t at = run.err.find("dropped a " + topic + " sample"); at != std::string::npos;
+         at = run.err.find("dropped a " + topic + " sample", at + 1)) {
+      ++lines;
+    }
+    CHECK(lines <= 5u * 4u);  // Three agents and the simulator.
+  }
 }
 
 TEST_CASE("deployment: bad input gives one error line and a non-zero exit") {
