@@ -115,7 +115,21 @@ int LaunchCommand(const LaunchOptions& options) {
   const bool created = PrepareOutputDirectory(options.output_directory);
   const fs::path result_path = fs::path(options.output_directory) / "result.json";
   std::error_code ignored;
-  fs::remove(result_path, ignored);  // A stale result must not pass for this run's.
+  // A stale result must not pass for this run's, nor be lost if this run
+  // writes none: it waits aside until this run's result is there.
+  struct EarlierResult {
+    fs::path result, aside;
+    ~EarlierResult() {
+      std::error_code error;
+      if (fs::exists(result, error)) {
+        fs::remove(aside, error);
+      } else if (fs::exists(aside, error)) {
+        fs::rename(aside, result, error);
+        std::fprintf(stderr, "launch: the earlier %s is kept\n", result.string().c_str());
+      }
+    }
+  } earlier{result_path, fs::path(options.output_directory) / ".result.json.earlier"};
+  if (fs::exists(result_path, ignored)) fs::rename(result_path, earlier.aside, ignored);
 
   dds::RequireLoopbackConfig();  // Sets CYCLONEDDS_URI for the children.
   // Each child checks that its parent is still this process once it has
@@ -209,7 +223,7 @@ int LaunchCommand(const LaunchOptions& options) {
     if (interrupted) {
       std::fprintf(stderr, "launch: interrupted; stopping the deployment\n");
       shut_down();
-      if (created && !fs::exists(result_path)) fs::remove_all(options.output_directory, ignored);
+      if (created && !fs::exists(result_path)) fs::remove_all(options.output_directory, ignored);  // Nothing earlier.
       return 130;
     }
     const double elapsed = run_start ? std::chrono::duration<double>(Clock::now() - *run_start).count() : -1.0;

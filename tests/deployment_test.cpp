@@ -153,6 +153,17 @@ TEST_CASE("deployment: kill -9 of the launcher while its children start leaves n
   }
 }
 
+TEST_CASE("deployment: a launch stopped before its result keeps the earlier result.json") {
+  TempDir dir;
+  fs::create_directories(dir.File("run"));
+  const std::string earlier = dir.Write("run/result.json", "{\"end_reason\": \"earlier\"}\n");
+  const CliResult run = RunShell(Launch(Config("dds_three.json"), dir.File("run"), UniquePrefix("keep")) +
+                                 " > /dev/null 2>&1 & launcher=$!; sleep 1.5; kill -INT $launcher; wait $launcher");
+  CHECK(run.exit_code == 130);
+  CHECK(ReadFile(earlier) == "{\"end_reason\": \"earlier\"}\n");
+  CHECK(dir.Entries(dir.File("run")) == std::vector<std::string>{"result.json"});
+}
+
 TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   TempDir dir;
   const std::string a = UniquePrefix("pair-a");
