@@ -170,6 +170,9 @@ int AgentCommand(const AgentOptions& options) {
   // (the simulator takes silence for a crash), from the explorer's side as
   // last published into `status` and the election's side as it is now.
   std::atomic<bool> stop_radio{false}, radio_failed{false};
+  // What no sample of this run can contradict; the last clock accepted.
+  const wire::TeamBounds bounds{config.robots, config.time_limit_s};
+  std::atomic<double> latest_clock_s{-1.0};
   std::mutex status_mutex;
   AgentStatus status = agent.Status(0.0, 0);
   std::thread radio([&]() {
@@ -178,7 +181,10 @@ int AgentCommand(const AgentOptions& options) {
       while (!stop_radio) {
         clock->TakeEach([&](const rendezvous_msg_Clock& sample) {
           try {
-            clock_s = std::max(clock_s, wire::FromTime(sample.sim_time));
+            const double time_s = wire::FromTime(sample.sim_time);
+            wire::CheckClock(time_s, clock_s, bounds);
+            clock_s = std::max(clock_s, time_s);
+            latest_clock_s = clock_s;
           } catch (const std::exception& error) {
             warn(clock->topic(), error.what());
           }
@@ -255,10 +261,8 @@ int AgentCommand(const AgentOptions& options) {
     link_state->TakeEach([&](const rendezvous_msg_LinkState& sample) {
       try {
         const LinkState state = wire::FromWire(sample);
-        if (static_cast<int>(state.cluster_of.size()) != config.robots) {
-          throw wire::WireError("cluster_of has " + std::to_string(state.cluster_of.size()) + " robots, not " +
-                                std::to_string(config.robots));
-        }
+        wire::CheckTeam(state, bounds);
+        wire::CheckStamp(state.time_s, latest_clock_s, bounds, "link state time_s");
         if (const std::optional<MapSnapshot> snapshot = agent.OnLinkState(state)) {
           wire::MapToWire(*snapshot, [&](const rendezvous_msg_OccupancyGrid& grid) {
             map_writer->Write(grid, sizeof(grid) + grid.data._length);
@@ -290,6 +294,7 @@ int AgentCommand(const AgentOptions& options) {
           if (scan.robot_id == id) agent.OnPeerScan(scan);
         }, warn);
         TakeDecoded(*readers.status, kFromWire, [&](const AgentStatus& status) {
+          wire::CheckTeam(status, bounds);
           if (status.robot_id == id) agent.OnPeerStatus(status);
         }, warn);
         TakeDecoded(*readers.map,
@@ -344,6 +349,7 @@ int AgentCommand(const AgentOptions& options) {
     odometry->TakeEach([&](const rendezvous_msg_PoseStamped& sample) {
       try {
         const StampedPose received = wire::FromWire(sample);
+        wire::CheckStamp(received.time_s, latest_clock_s, bounds, "odometry time_s");
         if (received.robot_id == self && received.time_s >= time_s) pose = received;
       } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
         warn(odometry->topic(), error.what());

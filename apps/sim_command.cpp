@@ -109,6 +109,7 @@ int SimCommand(const SimOptions& options) {
   };
 
   dds::RejectionLog rejections("sim");
+  const wire::TeamBounds bounds{robots, config.time_limit_s};
   // Leader changes as the agents report them.
   nlohmann::json leader_events = nlohmann::json::array();
   const auto take_inputs = [&](Clock::time_point now) {
@@ -125,6 +126,8 @@ int SimCommand(const SimOptions& options) {
       agent.status->TakeEach([&](const rendezvous_msg_AgentStatus& sample) {
         try {
           const AgentStatus status = wire::FromWire(sample);
+          wire::CheckTeam(status, bounds);
+          wire::CheckStamp(status.time_s, world.time_s(), bounds, "status time_s");
           if (status.robot_id != id || !agent.present) return;
           if (agent.last_status && (agent.last_status->leader != status.leader || agent.last_status->term != status.term)) {
             leader_events.push_back({{"time_s", world.time_s()}, {"robot", id}, {"leader", status.leader},

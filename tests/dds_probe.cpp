@@ -121,6 +121,11 @@ int Rogue(const Arguments& arguments) {
                                                    &rendezvous_msg_AgentStatus_desc, partition, dds::kStreamQos);
   dds::Writer<rendezvous_msg_LinkState> links(participant, "link_state", &rendezvous_msg_LinkState_desc,
                                               wire::SimPartition(arguments.prefix), dds::kLatchedQos);
+  dds::Writer<rendezvous_msg_Clock> clocks(participant, "clock", &rendezvous_msg_Clock_desc,
+                                           wire::SimPartition(arguments.prefix), dds::kStreamQos);
+  dds::Writer<rendezvous_msg_PoseStamped> odometry(participant, wire::RobotTopic(robot, "odom"),
+                                                   &rendezvous_msg_PoseStamped_desc,
+                                                   wire::SimPartition(arguments.prefix), dds::kStreamQos);
   std::vector<std::uint8_t> garbage(4096, 0xAB);
   char zlib[] = "zlib", png[] = "png", frame[] = "";
   long written = 0;
@@ -169,6 +174,19 @@ int Rogue(const Arguments& arguments) {
     status.state = rendezvous_msg_EXPLORING;
     status.leader = 5000;
     statuses.Write(status, sizeof(status));
+    status.leader = 777;  // Decodes, but no robot of the team.
+    statuses.Write(status, sizeof(status));
+
+    // Well-formed but impossible: a clock and odometry far past the run.
+    rendezvous_msg_Clock clock{};
+    clock.sim_time.sec = 2000000000;
+    clocks.Write(clock, sizeof(clock));
+    rendezvous_msg_PoseStamped pose{};
+    pose.robot_id = robot;
+    pose.header.frame_id = frame;
+    pose.header.stamp.sec = 2000000000;
+    pose.pose.orientation.w = 1.0;
+    odometry.Write(pose, sizeof(pose));
 
     std::vector<std::int32_t> cluster_of = {0, 0, 0};
     std::vector<rendezvous_msg_Link> bad_links = {{0, 17}};
@@ -178,7 +196,7 @@ int Rogue(const Arguments& arguments) {
     state.cluster_of = {3, 3, cluster_of.data(), false};
     state.links = {1, 1, bad_links.data(), false};
     links.Write(state, sizeof(state));
-    written += 7;
+    written += 10;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::printf("{\"rogue_samples\": %ld}\n", written);

@@ -207,6 +207,12 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   CHECK(Contains(run.err, "dropped a robot_0/election sample"));
   CHECK(Contains(run.err, "dropped a link_state sample"));
   CHECK(Contains(run.err, "sim: dropped a robot_0/status sample"));
+  // Well-formed but impossible: a clock and odometry at 2e9 s (a forged
+  // clock once had an agent declared lost), a leader outside the team.
+  CHECK(Contains(run.err, "dropped a clock sample: clock 2e+09 s is outside the run"));
+  CHECK(Contains(run.err, "dropped a robot_0/odom sample: odometry time_s 2e+09 s is outside the run"));
+  CHECK(Contains(run.err, "leader 777 is not a robot of the team"));
+  for (const json& leader : result.at("final_leaders")) CHECK(leader.get<int>() < 3);
   // Counted in result.json, and at most five lines per topic and process
   // (plus one per 10 s): the rogue sends thousands.
   CHECK(result.at("deployment").at("rejected_samples").at("robot_0/status").get<int>() >= 1);

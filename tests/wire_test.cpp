@@ -911,6 +911,46 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
   });
 }
 
+TEST_CASE("wire: samples that decode but cannot be true of the team and run are rejected naming the field") {
+  const wire::TeamBounds bounds{3, 600.0};
+  // Stamps: inside the run, and not far ahead of the clock.
+  wire::CheckStamp(12.0, 10.0, bounds, "odometry time_s");
+  wire::CheckStamp(12.0, -1.0, bounds, "odometry time_s");
+  CHECK_THROWS_WITH_AS(wire::CheckStamp(2e9, -1.0, bounds, "odometry time_s"),
+                       "odometry time_s 2e+09 s is outside the run [0, 600] s", WireError);
+  CHECK_THROWS_WITH_AS(wire::CheckStamp(-1.0, -1.0, bounds, "status time_s"),
+                       "status time_s -1 s is outside the run [0, 600] s", WireError);
+  CHECK_THROWS_WITH_AS(wire::CheckStamp(20.0, 10.0, bounds, "odometry time_s"),
+                       "odometry time_s 20 s is ahead of the clock (10 s)", WireError);
+  // The clock: forward by at most two minutes at a time, and never past the run.
+  wire::CheckClock(0.0, -1.0, bounds);
+  wire::CheckClock(100.0, 10.0, bounds);
+  CHECK_THROWS_WITH_AS(wire::CheckClock(500.0, 10.0, bounds), "clock 500 s jumps ahead of 10 s by more than 120 s",
+                       WireError);
+  CHECK_THROWS_AS(wire::CheckClock(2e9, -1.0, bounds), WireError);
+  CHECK_THROWS_AS(wire::CheckClock(kNaN, -1.0, bounds), WireError);
+  // Ids and leaders inside the team.
+  LinkState state;
+  state.cluster_of = {0, 0, 2};
+  state.links = {{0, 1}};
+  wire::CheckTeam(state, bounds);
+  state.links = {{0, 17}};
+  CHECK_THROWS_WITH_AS(wire::CheckTeam(state, bounds), "link 17 is not a robot of the team (3 robots)", WireError);
+  state.links.clear();
+  state.cluster_of = {0, 0};
+  CHECK_THROWS_WITH_AS(wire::CheckTeam(state, bounds), "cluster_of has 2 robots, not 3", WireError);
+  state.cluster_of = {0, 5, 0};
+  CHECK_THROWS_AS(wire::CheckTeam(state, bounds), WireError);
+  AgentStatus status;
+  status.robot_id = 1;
+  wire::CheckTeam(status, bounds);  // Leader -1: electing.
+  status.leader = 777;
+  CHECK_THROWS_WITH_AS(wire::CheckTeam(status, bounds), "leader 777 is not a robot of the team (3 robots)", WireError);
+  status.leader = 2;
+  status.mate_frames = {{9, Pose2{}}};
+  CHECK_THROWS_AS(wire::CheckTeam(status, bounds), WireError);
+}
+
 TEST_CASE("wire: a frontier array keeps real and virtual frontiers apart") {
   const double resolution = 0.05;
   wire::FrontierSet frontiers{3, 12.5, {MakeFrontier({{1, 1}, {2, 1}, {3, 2}}, resolution)},

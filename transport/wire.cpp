@@ -155,6 +155,54 @@ void FrontiersToWire(const std::vector<Frontier>& frontiers, bool is_virtual,
 
 }  // namespace
 
+void CheckStamp(double time_s, double clock_s, const TeamBounds& bounds, const char* field) {
+  if (!(time_s >= 0.0) || time_s > bounds.time_limit_s + bounds.max_ahead_s) {
+    throw WireError(std::string(field) + " " + Text(time_s) + " s is outside the run [0, " +
+                    Text(bounds.time_limit_s) + "] s");
+  }
+  if (clock_s >= 0.0 && time_s > clock_s + bounds.max_ahead_s) {
+    throw WireError(std::string(field) + " " + Text(time_s) + " s is ahead of the clock (" + Text(clock_s) + " s)");
+  }
+}
+
+void CheckClock(double time_s, double clock_s, const TeamBounds& bounds) {
+  CheckStamp(time_s, -1.0, bounds, "clock");
+  if (clock_s >= 0.0 && time_s > clock_s + bounds.max_clock_step_s) {
+    throw WireError("clock " + Text(time_s) + " s jumps ahead of " + Text(clock_s) + " s by more than " +
+                    Text(bounds.max_clock_step_s) + " s");
+  }
+}
+
+namespace {
+void CheckMember(int id, const TeamBounds& bounds, const std::string& field) {
+  if (id < 0 || id >= bounds.robots) {
+    throw WireError(field + " " + Text(id) + " is not a robot of the team (" + Text(bounds.robots) + " robots)");
+  }
+}
+}  // namespace
+
+void CheckTeam(const LinkState& state, const TeamBounds& bounds) {
+  if (static_cast<int>(state.cluster_of.size()) != bounds.robots) {
+    throw WireError("cluster_of has " + Text(state.cluster_of.size()) + " robots, not " + Text(bounds.robots));
+  }
+  for (const int cluster : state.cluster_of) CheckMember(cluster, bounds, "cluster_of");
+  for (const auto& [a, b] : state.links) {
+    CheckMember(a, bounds, "link");
+    CheckMember(b, bounds, "link");
+  }
+  for (const Meeting& meeting : state.meetings) {
+    CheckMember(meeting.a, bounds, "meeting robot");
+    CheckMember(meeting.b, bounds, "meeting robot");
+  }
+}
+
+void CheckTeam(const AgentStatus& status, const TeamBounds& bounds) {
+  CheckMember(status.robot_id, bounds, "robot_id");
+  if (status.leader != -1) CheckMember(status.leader, bounds, "leader");
+  for (const auto& [mate, frame] : status.mate_frames) CheckMember(mate, bounds, "mate_frames robot");
+}
+
+
 std::string RobotTopic(int robot, const std::string& name) { return "robot_" + std::to_string(robot) + "/" + name; }
 std::string SimPartition(const std::string& prefix) { return prefix + "/sim"; }
 std::string RobotPartition(const std::string& prefix, int robot) { return prefix + "/robot_" + std::to_string(robot); }

@@ -42,6 +42,29 @@ constexpr std::uint32_t kMaxRobots = 1024;
 constexpr double kMaxCoordinate_m = 1e5;      // Any pose, from the frame's origin.
 constexpr double kMaxCellIndex = 1 << 30;     // Any cell index, from cell (0, 0).
 
+// Checks beyond well-formedness: what decodes but cannot be true of this
+// team and run (a forged or confused writer). Each throws WireError naming
+// the field and value.
+struct TeamBounds {
+  int robots = 0;
+  double time_limit_s = 0.0;
+  // A stamp may be this far ahead of the last clock seen (the clock and a
+  // sample stamped later may arrive in either order).
+  double max_ahead_s = 5.0;
+  // The clock may step forward this much between two samples (a process
+  // busy for a while reads it rarely).
+  double max_clock_step_s = 120.0;
+};
+// A stamp: in [0, time_limit_s + max_ahead_s], and with `clock_s` >= 0 (the
+// last clock seen) at most max_ahead_s past it.
+void CheckStamp(double time_s, double clock_s, const TeamBounds& bounds, const char* field);
+// A clock sample after `clock_s` (< 0: none yet): CheckStamp, and not
+// stepping forward more than max_clock_step_s.
+void CheckClock(double time_s, double clock_s, const TeamBounds& bounds);
+// Every robot id and leader inside the team.
+void CheckTeam(const LinkState& state, const TeamBounds& bounds);
+void CheckTeam(const AgentStatus& status, const TeamBounds& bounds);
+
 void ToWire(const StampedPose& pose, const std::function<void(const rendezvous_msg_PoseStamped&)>& send);
 StampedPose FromWire(const rendezvous_msg_PoseStamped& sample);
 
