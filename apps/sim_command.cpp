@@ -79,6 +79,11 @@ int SimCommand(const SimOptions& options) {
 
   dds::Participant participant(options.address.domain);
   const std::string sim_partition = wire::SimPartition(options.address.prefix);
+  // Another simulator on this domain and prefix would mix the two runs.
+  if (dds::SomeoneWrites(participant, "clock", sim_partition, std::chrono::milliseconds(1000))) {
+    throw InputError("--prefix: value '" + options.address.prefix + "' is in use by another deployment on domain " +
+                     std::to_string(options.address.domain));
+  }
   std::vector<AgentView> agents(robots);
   for (int id = 0; id < robots; ++id) {
     AgentView& agent = agents[id];

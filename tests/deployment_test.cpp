@@ -164,6 +164,22 @@ TEST_CASE("deployment: a launch stopped before its result keeps the earlier resu
   CHECK(dir.Entries(dir.File("run")) == std::vector<std::string>{"result.json"});
 }
 
+TEST_CASE("deployment: a second deployment with a prefix in use is refused, and the first goes on") {
+  // Two given the same --prefix once silently read each other's statuses.
+  TempDir dir;
+  const std::string prefix = UniquePrefix("twice");
+  // The first runs in real time (its robots meet after about 10 s) to be still running when the second starts.
+  const CliResult run = RunShell("(" + Launch(Config("dds_room.json"), dir.File("a"), prefix, "--rtf 1") +
+                                 " 2> /dev/null; echo $? > " + ShellQuote(dir.File("a.code")) + ") & sleep 2; " +
+                                 Launch(Config("dds_room.json"), dir.File("b"), prefix, "--rtf 10") +
+                                 "; code_b=$?; wait; exit $code_b");
+  CHECK(run.exit_code != 0);
+  CHECK(Contains(run.err, "--prefix: value '" + prefix + "' is in use by another deployment on domain 0"));
+  CHECK(ReadFile(dir.File("a.code")) == "0\n");
+  const json result = ReadJson(dir.File("a/result.json"));
+  CHECK(result.at("deployment").at("lost_robots").empty());
+}
+
 TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   TempDir dir;
   const std::string a = UniquePrefix("pair-a");

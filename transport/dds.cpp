@@ -1,6 +1,7 @@
 #include "transport/dds.h"
 
 #include <cstdlib>
+#include <thread>
 
 namespace rendezvous::dds {
 
@@ -31,6 +32,38 @@ dds_entity_t Participant::Topic(const std::string& name, const dds_topic_descrip
   const dds_entity_t topic = Check(dds_create_topic(get(), descriptor, name.c_str(), nullptr, nullptr), "create topic " + name);
   topics_.emplace(name, topic);
   return topic;
+}
+
+bool SomeoneWrites(const Participant& participant, const std::string& topic, const std::string& partition,
+                   std::chrono::milliseconds wait) {
+  Entity reader(Check(dds_create_reader(participant.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+                      "create built-in publication reader"));
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  while (true) {
+    constexpr int kBatch = 32;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    const dds_return_t taken = dds_take(reader.get(), samples, infos, kBatch, kBatch);
+    bool found = false;
+    for (dds_return_t i = 0; i < taken; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* endpoint = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      if (endpoint->topic_name == nullptr || topic != endpoint->topic_name) continue;
+      uint32_t count = 0;
+      char** names = nullptr;
+      if (endpoint->qos && dds_qget_partition(endpoint->qos, &count, &names)) {
+        for (uint32_t n = 0; n < count; ++n) {
+          found |= partition == names[n];
+          dds_free(names[n]);
+        }
+        dds_free(names);
+      }
+    }
+    if (taken > 0) dds_return_loan(reader.get(), samples, taken);
+    if (found) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
 }
 
 dds_qos_t* MakePartitionQos(const std::string& partition) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -74,6 +75,12 @@ class Participant {
   Entity participant_;
   std::map<std::string, dds_entity_t> topics_;
 };
+
+// Whether another participant on the domain writes `topic` in
+// `partition`, as discovery shows within `wait` (built-in publication
+// topic): a deployment already using a partition prefix.
+bool SomeoneWrites(const Participant& participant, const std::string& topic, const std::string& partition,
+                   std::chrono::milliseconds wait);
 
 // QoS of a publisher or subscriber in `partition`, and of a reader or
 // writer with `qos`; the caller deletes them.
