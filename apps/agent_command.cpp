@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -26,6 +27,7 @@
 #include "apps/commands.h"
 #include "common/input_error.h"
 #include "rendezvous.h"
+#include "simulator/map_io.h"
 #include "simulator/run_config.h"
 #include "simulator/team.h"
 #include "transport/topics.h"
@@ -92,6 +94,9 @@ int AgentCommand(const AgentOptions& options) {
                      " (robots = " + std::to_string(config.robots) + ")");
   }
   const int self = options.id;
+  // Only its size, to bound what teammates may send (wire::TeamBounds).
+  const GridLimits building = LoadRosMap(ResolveMapPath(config)).limits();
+  const double building_diagonal_m = std::hypot(building.width, building.height) * building.resolution;
   const std::string& prefix = options.address.prefix;
   TeamAgent agent(self, TeamAgentOptionsFor(config));
   const pid_t parent = getppid();
@@ -171,7 +176,8 @@ int AgentCommand(const AgentOptions& options) {
   // last published into `status` and the election's side as it is now.
   std::atomic<bool> stop_radio{false}, radio_failed{false};
   // What no sample of this run can contradict; the last clock accepted.
-  const wire::TeamBounds bounds{config.robots, config.time_limit_s};
+  wire::TeamBounds bounds{config.robots, config.time_limit_s};
+  bounds.max_map_cells = wire::MaxMapCells(building_diagonal_m, config.lidar.range_m, config.exploration.mapping.resolution_m);
   std::atomic<double> latest_clock_s{-1.0};
   std::mutex status_mutex;
   AgentStatus status = agent.Status(0.0, 0);
@@ -299,6 +305,7 @@ int AgentCommand(const AgentOptions& options) {
         }, warn);
         TakeDecoded(*readers.map,
                     [&](const rendezvous_msg_OccupancyGrid& sample) {
+                      wire::CheckMapSize(sample, bounds);
                       return wire::MapFromWire(sample, config.exploration.mapping);
                     },
                     [&](wire::ReceivedMap received) {

@@ -10,7 +10,7 @@ add_dependencies(rendezvous_tests rendezvous dds_probe)
 
 # An independent DDS participant for the deployment tests.
 add_executable(dds_probe dds_probe.cpp)
-target_link_libraries(dds_probe PRIVATE rendezvous_transport)
+target_link_libraries(dds_probe PRIVATE rendezvous_transport ZLIB::ZLIB)
 
 include(doctest)
 doctest_discover_tests(rendezvous_tests)

@@ -24,6 +24,8 @@
 #include <thread>
 #include <vector>
 
+#include <zlib.h>
+
 #include "rendezvous.h"
 #include "transport/topics.h"
 #include "transport/wire.h"
@@ -127,6 +129,14 @@ int Rogue(const Arguments& arguments) {
                                                    &rendezvous_msg_PoseStamped_desc,
                                                    wire::SimPartition(arguments.prefix), dds::kStreamQos);
   std::vector<std::uint8_t> garbage(4096, 0xAB);
+  std::vector<std::uint8_t> bomb;
+  {
+    const std::vector<std::uint8_t> unknown(8192u * 8192u, 255);
+    uLongf size = compressBound(static_cast<uLong>(unknown.size()));
+    bomb.resize(size);
+    compress(bomb.data(), &size, unknown.data(), static_cast<uLong>(unknown.size()));
+    bomb.resize(size);
+  }
   char zlib[] = "zlib", png[] = "png", frame[] = "";
   long written = 0;
   const Clock::time_point end = Clock::now() + std::chrono::milliseconds(static_cast<long>(arguments.seconds * 1000));
@@ -147,6 +157,11 @@ int Rogue(const Arguments& arguments) {
     grid.info.width = grid.info.height = 64;
     grid.encoding = png;
     maps.Write(grid, garbage.size());  // Unknown encoding.
+    // Last, as the latched reader keeps only the last: a zlib bomb, 8192 x 8192 unknown cells in about 64 KB.
+    grid.encoding = zlib;
+    grid.info.width = grid.info.height = 8192;
+    grid.data = {static_cast<std::uint32_t>(bomb.size()), static_cast<std::uint32_t>(bomb.size()), bomb.data(), false};
+    maps.Write(grid, bomb.size());
 
     rendezvous_msg_Election election{};
     // Cyclone refuses out-of-range enum values at write time, so the bad

@@ -211,7 +211,8 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   TempDir dir;
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("rogue");
-  const CliResult run = RunShell("(sleep 1; " + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
+  // After the simulator checked its prefix is free (the rogue writes a clock too).
+  const CliResult run = RunShell("(sleep 2.5; " + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
                                  Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=120") +
                                  "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
@@ -228,6 +229,7 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   CHECK(Contains(run.err, "dropped a clock sample: clock 2e+09 s is outside the run"));
   CHECK(Contains(run.err, "dropped a robot_0/odom sample: odometry time_s 2e+09 s is outside the run"));
   CHECK(Contains(run.err, "leader 777 is not a robot of the team"));
+  CHECK(Contains(run.err, "8192 x 8192 is more than this building's maps can span"));
   for (const json& leader : result.at("final_leaders")) CHECK(leader.get<int>() < 3);
   // Counted in result.json, and at most five lines per topic and process
   // (plus one per 10 s): the rogue sends thousands.

@@ -949,6 +949,17 @@ TEST_CASE("wire: samples that decode but cannot be true of the team and run are 
   status.leader = 2;
   status.mate_frames = {{9, Pose2{}}};
   CHECK_THROWS_AS(wire::CheckTeam(status, bounds), WireError);
+  // A map: at most what the building spans in any frame, plus the lidar's range.
+  wire::TeamBounds ring = bounds;
+  ring.max_map_cells = wire::MaxMapCells(std::hypot(90.0, 70.0), 10.0, 0.05);
+  CHECK(ring.max_map_cells == 2683u * 2683u);
+  rendezvous_msg_OccupancyGrid grid{};
+  grid.info.width = grid.info.height = 2000;
+  wire::CheckMapSize(grid, ring);
+  grid.info.width = grid.info.height = 8192;  // A 64 KB zlib bomb inflates to 64 MB.
+  CHECK_THROWS_WITH_AS(wire::CheckMapSize(grid, ring),
+                       "info.width x info.height 8192 x 8192 is more than this building's maps can span (7198489 cells)",
+                       WireError);
 }
 
 TEST_CASE("wire: a frontier array keeps real and virtual frontiers apart") {

@@ -181,6 +181,19 @@ void CheckMember(int id, const TeamBounds& bounds, const std::string& field) {
 }
 }  // namespace
 
+std::uint64_t MaxMapCells(double diagonal_m, double lidar_range_m, double resolution_m) {
+  const double side = std::ceil((diagonal_m + 2.0 * lidar_range_m) / resolution_m) + 2.0;
+  return static_cast<std::uint64_t>(std::min(side * side, static_cast<double>(kMaxMapCells)));
+}
+
+void CheckMapSize(const rendezvous_msg_OccupancyGrid& grid, const TeamBounds& bounds) {
+  const std::uint64_t cells = static_cast<std::uint64_t>(grid.info.width) * grid.info.height;
+  if (cells > bounds.max_map_cells) {
+    throw WireError("info.width x info.height " + Text(grid.info.width) + " x " + Text(grid.info.height) +
+                    " is more than this building's maps can span (" + Text(bounds.max_map_cells) + " cells)");
+  }
+}
+
 void CheckTeam(const LinkState& state, const TeamBounds& bounds) {
   if (static_cast<int>(state.cluster_of.size()) != bounds.robots) {
     throw WireError("cluster_of has " + Text(state.cluster_of.size()) + " robots, not " + Text(bounds.robots));

@@ -54,7 +54,16 @@ struct TeamBounds {
   // The clock may step forward this much between two samples (a process
   // busy for a while reads it rarely).
   double max_clock_step_s = 120.0;
+  // A map snapshot's cells: at most what the building can fill in any
+  // robot's frame (MaxMapCells), so a compressed map bomb is refused before
+  // it is inflated.
+  std::uint64_t max_map_cells = kMaxMapCells;
 };
+// The most cells a robot's map of a building `diagonal_m` across can span
+// at `resolution_m`: the diagonal (any heading of the frame) plus the lidar's
+// range beyond the walls on both sides, squared.
+std::uint64_t MaxMapCells(double diagonal_m, double lidar_range_m, double resolution_m);
+void CheckMapSize(const rendezvous_msg_OccupancyGrid& grid, const TeamBounds& bounds);
 // A stamp: in [0, time_limit_s + max_ahead_s], and with `clock_s` >= 0 (the
 // last clock seen) at most max_ahead_s past it.
 void CheckStamp(double time_s, double clock_s, const TeamBounds& bounds, const char* field);
