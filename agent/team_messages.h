@@ -77,6 +77,9 @@ struct AgentStatus {
   ExplorerStats stats;
   std::uint64_t bytes_sent = 0;
   int merges = 0;  // Teammates' snapshots merged so far.
+  // Simulated seconds between consecutive control steps (deployment agents).
+  double control_gap_max_s = 0.0;
+  double control_gap_p99_s = 0.0;
   // From a leader only: its frames of its cluster mates (map frame in its
   // map frame), matched against its map (the cluster's). Its followers take
   // them, so that both ends of a link use one transform.

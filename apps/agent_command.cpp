@@ -72,6 +72,33 @@ void TakeDecoded(dds::Reader<Sample>& reader, const Decode& decode, const Handle
 
 const auto kFromWire = [](const auto& sample) { return wire::FromWire(sample); };
 
+// Gaps between control steps, in bins of 10 ms of simulated time (a run's
+// worth of steps without keeping each), for the maximum and a percentile.
+class GapHistogram {
+ public:
+  void Add(double gap_s) {
+    max_s_ = std::max(max_s_, gap_s);
+    ++bins_[static_cast<long>(std::ceil(std::max(gap_s, 0.0) / kBin_s - 1e-9))];
+    ++count_;
+  }
+  double max_s() const { return max_s_; }
+  // The upper edge of the bin holding the `fraction` quantile (0 without gaps).
+  double Percentile(double fraction) const {
+    long seen = 0;
+    for (const auto& [bin, count] : bins_) {
+      seen += count;
+      if (seen >= fraction * count_) return std::min(bin * kBin_s, max_s_);
+    }
+    return 0.0;
+  }
+
+ private:
+  static constexpr double kBin_s = 0.01;
+  std::map<long, long> bins_;
+  long count_ = 0;
+  double max_s_ = 0.0;
+};
+
 // Readers on one teammate's partition, alive while it is in the cluster.
 struct PeerReaders {
   ReaderPtr<rendezvous_msg_Election> election;
@@ -245,6 +272,8 @@ int AgentCommand(const AgentOptions& options) {
   std::optional<Clock::time_point> last_odometry;
   Clock::time_point next_starting_status = Clock::now();
   std::optional<Point2> published_goal;
+  GapHistogram control_gaps;
+  std::optional<double> last_step_s;
   for (;;) {
     dds::Check(dds_waitset_wait(waitset.get(), nullptr, 0, DDS_MSECS(100)), "wait");
     bool ended = false;
@@ -376,6 +405,8 @@ int AgentCommand(const AgentOptions& options) {
     last_odometry = Clock::now();
     time_s = pose->time_s;
 
+    if (last_step_s) control_gaps.Add(time_s - *last_step_s);
+    last_step_s = time_s;
     const VelocityCommand command = agent.Step(time_s, pose->pose);
     wire::ToWire(wire::StampedCommand{self, time_s, command}, [&](const rendezvous_msg_TwistStamped& sample) {
       command_writer->Write(sample, sizeof(sample));
@@ -403,6 +434,8 @@ int AgentCommand(const AgentOptions& options) {
     {
       std::lock_guard<std::mutex> lock(status_mutex);
       status = agent.Status(time_s, 0);
+      status.control_gap_max_s = control_gaps.max_s();
+      status.control_gap_p99_s = control_gaps.Percentile(0.99);
     }
     // Last, after this step's command went out: merges are the slow part.
     for (auto& snapshot : snapshots) agent.OnPeerSnapshot(std::move(snapshot));

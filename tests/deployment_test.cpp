@@ -82,7 +82,13 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
   CHECK(result.at("deployment").at("requested_real_time_factor").get<double>() == 20.0);
   CHECK(result.at("deployment").at("processes").size() == 3);
   CheckProcessesOk(result);
-  for (const json& agent : result.at("deployment").at("agents")) CHECK(agent.at("bytes_sent").get<double>() > 0.0);
+  for (const json& agent : result.at("deployment").at("agents")) {
+    CHECK(agent.at("bytes_sent").get<double>() > 0.0);
+    // Steps come every 0.1 simulated s at best; the longest gap is at least that.
+    CHECK(agent.at("control_gap_max_s").get<double>() >= 0.09);
+    CHECK(agent.at("control_gap_max_s").get<double>() >= agent.at("control_gap_p99_s").get<double>());
+    CHECK(agent.at("control_gap_p99_s").get<double>() > 0.0);
+  }
   CHECK(fs::file_size(out + "/trajectories.png") > 10000);
   // The independent listener heard elections, and nobody named a robot it
   // had never shared a cluster with.

@@ -310,6 +310,8 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
   status.stats = {1, 2, 3, 4, 5, 6, 7, 321.5};
   status.bytes_sent = 123456789012ull;
   status.mate_frames = {{2, {1.5, -3.25, 0.125}}, {7, {-40.0, 12.0, -3.0}}};
+  status.control_gap_max_s = 4.5;
+  status.control_gap_p99_s = 0.25;
   int calls = 0;
   wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
     ++calls;
@@ -337,6 +339,8 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
     CHECK(back.stats.virtual_goals_selected == 7);
     CHECK(back.stats.first_virtual_goal_time_s == 321.5);
     CHECK(back.bytes_sent == 123456789012ull);
+    CHECK(back.control_gap_max_s == 4.5);
+    CHECK(back.control_gap_p99_s == 0.25);
   });
   CHECK(calls == 1);
 

@@ -541,6 +541,8 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.first_virtual_goal_time_s = status.stats.first_virtual_goal_time_s.value_or(-1.0);
   sample.stopped_stuck = status.stats.stopped_stuck;
   sample.stopped_without_frontiers = status.stats.stopped_without_frontiers;
+  sample.control_gap_max_s = status.control_gap_max_s;
+  sample.control_gap_p99_s = status.control_gap_p99_s;
   std::vector<rendezvous_msg_MateFrame> mate_frames;
   for (const auto& [robot, frame] : status.mate_frames) mate_frames.push_back({robot, ToPose2D(frame)});
   sample.mate_frames = View<dds_sequence_rendezvous_msg_MateFrame>(mate_frames);
@@ -572,6 +574,9 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   }
   status.stats.stopped_stuck = sample.stopped_stuck;
   status.stats.stopped_without_frontiers = sample.stopped_without_frontiers;
+  status.control_gap_max_s = Finite(sample.control_gap_max_s, "control_gap_max_s");
+  status.control_gap_p99_s = Finite(sample.control_gap_p99_s, "control_gap_p99_s");
+  if (status.control_gap_max_s < 0.0 || status.control_gap_p99_s < 0.0) throw WireError("control gaps are negative");
   CheckLength(sample.mate_frames, kMaxRobots, "mate_frames");
   for (std::uint32_t index = 0; index < sample.mate_frames._length; ++index) {
     const rendezvous_msg_MateFrame& in = sample.mate_frames._buffer[index];
