@@ -611,6 +611,10 @@ TEST_CASE("wire: malformed poses, commands and scans are rejected naming the fie
     bad.pose.orientation.w = kNaN;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("pose"), WireError);
     bad = sample;
+    bad.pose.orientation = {0.0, 0.0, 0.0, 0.0};  // Never set: no heading (it once read as 0).
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("orientation is not a unit quaternion (norm 0)"),
+                         WireError);
+    bad = sample;
     bad.header.stamp.nanosec = 1000000000u;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("stamp.nanosec"), WireError);
   });

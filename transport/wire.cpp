@@ -63,6 +63,12 @@ Pose2 FromPose(const rendezvous_msg_Pose& pose, const char* field) {
     throw WireError(std::string(field) + " (" + Text(x) + ", " + Text(y) + ") is beyond " + Text(kMaxCoordinate_m) + " m");
   }
   Finite(q.x, field), Finite(q.y, field), Finite(q.z, field), Finite(q.w, field);
+  // A rotation is a unit quaternion; one far from unit length (all zeros
+  // from a writer that never set it) gives no heading.
+  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (std::abs(norm - 1.0) > 0.01) {
+    throw WireError(std::string(field) + " orientation is not a unit quaternion (norm " + Text(norm) + ")");
+  }
   // Yaw of the quaternion (planar robots: x and y are zero).
   const double theta = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
   return {x, y, theta};
