@@ -111,6 +111,19 @@ int Listen(const Arguments& arguments) {
 
 int Rogue(const Arguments& arguments) {
   dds::Participant participant(arguments.domain);
+  {
+    // Not before the run's clock ticks: a simulator refuses to start while
+    // another participant writes a clock under its prefix, as this one will.
+    dds::Reader<rendezvous_msg_Clock> clock(participant, "clock", &rendezvous_msg_Clock_desc,
+                                            wire::SimPartition(arguments.prefix), dds::kStreamQos);
+    const Clock::time_point give_up = Clock::now() + std::chrono::seconds(60);
+    bool ticking = false;
+    while (!ticking && Clock::now() < give_up) {
+      clock.TakeEach([&](const rendezvous_msg_Clock&) { ticking = true; });
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!ticking) throw std::runtime_error("no clock under this prefix within 60 s");
+  }
   const int robot = arguments.robot;
   const std::string partition = wire::RobotPartition(arguments.prefix, robot);
   dds::Writer<rendezvous_msg_OccupancyGrid> maps(participant, wire::RobotTopic(robot, "map"),

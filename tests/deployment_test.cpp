@@ -217,8 +217,9 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   TempDir dir;
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("rogue");
-  // After the simulator checked its prefix is free (the rogue writes a clock too).
-  const CliResult run = RunShell("(sleep 2.5; " + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
+  // The rogue waits for the run's clock (it writes a clock too, and the
+  // simulator checks its prefix is free before it starts).
+  const CliResult run = RunShell("(" + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
                                  Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=120") +
                                  "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
