@@ -176,7 +176,7 @@ TEST_CASE("deployment: a second deployment with a prefix in use is refused, and 
   const std::string prefix = UniquePrefix("twice");
   // The first runs in real time (its robots meet after about 10 s) to be still running when the second starts.
   const CliResult run = RunShell("(" + Launch(Config("dds_room.json"), dir.File("a"), prefix, "--rtf 1") +
-                                 " 2> /dev/null; echo $? > " + ShellQuote(dir.File("a.code")) + ") & sleep 2; " +
+                                 " 2> /dev/null; echo $? > " + ShellQuote(dir.File("a.code")) + ") & sleep 4; " +
                                  Launch(Config("dds_room.json"), dir.File("b"), prefix, "--rtf 10") +
                                  "; code_b=$?; wait; exit $code_b");
   CHECK(run.exit_code != 0);
