@@ -157,19 +157,11 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
   }
   for (InheritedFrontier& inherited : inherited_) {
     if (skip_traced && trace_ && trace_->Covers(inherited.frontier.centroid)) continue;
-    if (!inherited.utility) {
-      FrontierCandidate now;
-      now.centroid = inherited.frontier.centroid;
-      now.length_m = inherited.frontier.length_m;
-      now.distance_m = std::numeric_limits<double>::infinity();
-      for (const CellIndex& cell : inherited.frontier.cells) {
-        now.distance_m = std::min(now.distance_m, (map_.CenterOf(cell) - pose.position()).norm());
-      }
-      inherited.utility = 10.0 * strategy_->Utility(now);
-    }
     const size_t before = scored.size();
     AddCandidate(inherited.frontier, /*is_virtual=*/false, pose, time_s, retry_all, &scored);
-    if (scored.size() > before) scored.back().utility = *inherited.utility;
+    if (scored.size() == before) continue;
+    if (!inherited.utility) inherited.utility = 10.0 * scored.back().utility;
+    scored.back().utility = *inherited.utility;
   }
   if (strategy_->uses_virtual_frontiers()) {
     for (const Frontier& frontier : trace_->virtual_frontiers()) {
@@ -261,7 +253,6 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
     // Keep the current goal while its frontier exists and nothing clearly better appeared.
     for (const Scored& entry : scored) {
       if ((entry.candidate.goal - goal_candidate_).norm() > 1.0) continue;
-      // The authors switch to whatever ranks first.
       if (scored.front().utility < entry.utility + options_.switch_margin) return true;
       break;
     }
