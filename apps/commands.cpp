@@ -1,8 +1,11 @@
 #include "apps/commands.h"
 
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -324,6 +327,12 @@ int BenchCommand(const BenchOptions& options) {
   }
   if (!options.json_path.empty()) WriteTextAtomically(options.json_path, figures.dump(1) + "\n");
   return 0;
+}
+
+void EndWithParent() {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  const char* launcher = std::getenv(kLauncherPidVariable);
+  if (launcher && std::to_string(getppid()) != launcher) std::_Exit(1);
 }
 
 }  // namespace rendezvous

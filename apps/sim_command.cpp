@@ -4,9 +4,6 @@
 // partition, applies the agents' cmd_vel, watches their status (an agent
 // silent for agent_timeout_s wall seconds is lost: its robot stops and gets
 // no links), and writes result.json when the run ends.
-#include <sys/prctl.h>
-#include <csignal>
-#include <cstdlib>
 #include <unistd.h>
 
 #include <algorithm>
@@ -59,12 +56,6 @@ void ValidateSimOptions(const SimOptions& options) {
 }
 
 }  // namespace
-
-void EndWithParent() {
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
-  const char* launcher = std::getenv(kLauncherPidVariable);
-  if (launcher && std::to_string(getppid()) != launcher) std::_Exit(1);
-}
 
 int SimCommand(const SimOptions& options) {
   EndWithParent();
