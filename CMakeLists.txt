@@ -35,6 +35,7 @@ target_link_libraries(rendezvous_common INTERFACE Eigen3::Eigen)
 
 # The robot: mapping, frontiers, costmap, planning, exploration. No transport, no GL.
 add_library(rendezvous_agent STATIC
+  agent/agent_node.cpp
   agent/costmap.cpp
   agent/exploration_trace.cpp
   agent/explorer.cpp
@@ -42,6 +43,7 @@ add_library(rendezvous_agent STATIC
   agent/frontier_detector.cpp
   agent/leader_election.cpp
   agent/occupancy_map.cpp
+  agent/path_follower.cpp
   agent/path_planner.cpp
   agent/team_agent.cpp)
 target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)

@@ -22,7 +22,8 @@ Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationSt
       map_(options.mapping),
       costmap_(map_, options.costmap),
       frontier_detector_(map_),
-      planner_(costmap_, options.planner) {
+      planner_(costmap_, options.planner),
+      follower_({options.max_speed_mps, options.max_turn_rate_rps, options.lookahead_m}) {
   if (strategy_->uses_virtual_frontiers() || options.fbe_skips_traced_frontiers) {
     ExplorationTraceOptions trace = options.trace;
     trace.make_virtual_frontiers = strategy_->uses_virtual_frontiers();
@@ -198,8 +199,7 @@ void Explorer::StartDriving(double time_s, const Pose2& pose, const Point2& goal
   goal_candidate_ = candidate_goal;
   goal_utility_ = utility;
   goal_is_virtual_ = is_virtual;
-  path_ = std::move(path.points);
-  path_index_ = 0;
+  follower_.SetPath(std::move(path.points));
   state_ = ExplorerState::kDriving;
   path_needs_check_ = false;
 }
@@ -304,35 +304,15 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
 void Explorer::Finish() {
   state_ = ExplorerState::kFinished;
   goal_.reset();
-  path_.clear();
+  follower_.Clear();
 }
 
 bool Explorer::PathStillTraversable() const {
-  for (size_t i = path_index_; i < path_.size(); ++i) {
-    if (!planner_.CanPass(map_.CellOf(path_[i]))) return false;
+  const std::vector<Point2>& path = follower_.path();
+  for (size_t i = follower_.index(); i < path.size(); ++i) {
+    if (!planner_.CanPass(map_.CellOf(path[i]))) return false;
   }
   return true;
-}
-
-VelocityCommand Explorer::FollowPath(const Pose2& pose) {
-  // Advance to the path point nearest the robot, looking a little ahead only,
-  // so a path that doubles back is followed in order.
-  const Point2 position = pose.position();
-  size_t nearest = path_index_;
-  double nearest_distance = std::numeric_limits<double>::infinity();
-  for (size_t i = path_index_; i < path_.size() && i < path_index_ + 40; ++i) {
-    const double distance = (path_[i] - position).norm();
-    if (distance < nearest_distance) {
-      nearest_distance = distance;
-      nearest = i;
-    }
-  }
-  path_index_ = nearest;
-  size_t target = path_index_;
-  while (target + 1 < path_.size() && (path_[target] - position).norm() < options_.lookahead_m) {
-    ++target;
-  }
-  return DriveToward(pose, path_[target]);
 }
 
 VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
@@ -343,7 +323,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   }
   if (time_s < turn_end_time_s_) return {0.0, kAuthorsTurnRateRps};
   if (state_ == ExplorerState::kRecovering) {
-    if (time_s < recovery_end_time_s_) return DriveToward(pose, recovery_target_);
+    if (time_s < recovery_end_time_s_) return follower_.DriveToward(pose, recovery_target_);
     state_ = ExplorerState::kSelecting;
     stuck_reference_ = pose.position();
     stuck_reference_time_s_ = time_s;
@@ -393,7 +373,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   if (state_ == ExplorerState::kSelecting && selection_failed_ && time_s < next_reselect_time_s_) return {};
   if (state_ == ExplorerState::kSelecting && !SelectGoal(time_s, pose, false)) {
     selection_failed_ = true;
-    return state_ == ExplorerState::kRecovering ? DriveToward(pose, recovery_target_) : VelocityCommand{};
+    return state_ == ExplorerState::kRecovering ? follower_.DriveToward(pose, recovery_target_) : VelocityCommand{};
   }
   if (state_ != ExplorerState::kDriving) return {};
 
@@ -413,9 +393,9 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
     }
   } else if (time_s - stuck_reference_time_s_ > options_.stuck_timeout_s) {
     StartRecovery(time_s, pose);
-    return DriveToward(pose, recovery_target_);
+    return follower_.DriveToward(pose, recovery_target_);
   }
-  return FollowPath(pose);
+  return follower_.Command(pose);
 }
 
 void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this) {
@@ -459,18 +439,18 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
   if (state_ != ExplorerState::kSelecting) {
     state_ = ExplorerState::kSelecting;
     goal_.reset();
-    path_.clear();
+    follower_.Clear();
   }
   selection_failed_ = false;
   // Close enough, and in sight: around a corner (a door) it keeps going,
   // or the radio's line of sight breaks and the cluster splits.
   if ((target - pose.position()).norm() <= distance_m && map_.ClearLine(pose.position(), target)) {
-    path_.clear();
+    follower_.Clear();
     return {};
   }
   // Replan every second; a failed plan (the leader not reachable in this
   // map yet) waits for the next second rather than searching every step.
-  if (time_s >= next_follow_plan_time_s_ || (path_.empty() && !follow_plan_failed_)) {
+  if (time_s >= next_follow_plan_time_s_ || (follower_.empty() && !follow_plan_failed_)) {
     ScopedTimer timer(timing_, "follow_planning");
     next_follow_plan_time_s_ = time_s + 1.0;
     // The leader's own cell is near walls as often as not: aim at the
@@ -479,12 +459,10 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
         SnapGoal(target, {}, [&](const CellIndex& candidate) { return costmap_.IsComfortable(candidate); });
     std::optional<PlannedPath> path;
     if (cell) path = planner_.PlanPath(pose.position(), map_.CenterOf(*cell));
-    path_ = path ? std::move(path->points) : std::vector<Point2>{};
-    path_index_ = 0;
+    follower_.SetPath(path ? std::move(path->points) : std::vector<Point2>{});
     follow_plan_failed_ = !path;
   }
-  if (path_.empty()) return {};
-  return FollowPath(pose);
+  return follower_.Command(pose);
 }
 
 void Explorer::Hold(double time_s, const Pose2& pose) {
@@ -563,19 +541,6 @@ Point2 Explorer::MostOpenPoint(const Pose2& pose, const std::vector<Point2>& tri
     }
   }
   return best;
-}
-
-VelocityCommand Explorer::DriveToward(const Pose2& pose, const Point2& target) const {
-  const Point2 delta = target - pose.position();
-  if (delta.norm() < 0.05) return {};
-  const double heading_error = NormalizeAngle(std::atan2(delta.y(), delta.x()) - pose.theta);
-  constexpr double kTurnInPlace = 0.8;  // Radians; beyond this the robot turns on the spot.
-  VelocityCommand command;
-  command.angular_rps =
-      std::clamp(2.0 * heading_error, -options_.max_turn_rate_rps, options_.max_turn_rate_rps);
-  command.linear_mps =
-      options_.max_speed_mps * std::max(0.0, 1.0 - std::abs(heading_error) / kTurnInPlace);
-  return command;
 }
 
 }  // namespace rendezvous

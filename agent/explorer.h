@@ -16,6 +16,7 @@
 #include "agent/exploration_trace.h"
 #include "agent/frontier_detector.h"
 #include "agent/occupancy_map.h"
+#include "agent/path_follower.h"
 #include "agent/path_planner.h"
 #include "common/timing_stats.h"
 
@@ -86,7 +87,7 @@ struct ExplorerOptions {
   int max_plans_per_selection = 6;  // Bounds A* calls per selection; the rest wait.
   double max_speed_mps = 0.3;
   double max_turn_rate_rps = 1.5;
-  double lookahead_m = 0.25;  // Short: pure pursuit cuts corners by about this much.
+  double lookahead_m = 0.25;  // Short: pure pursuit cuts corners by about this much (PathFollower).
   double stuck_timeout_s = 5.0;     // Moved less than stuck_distance_m in this time: recover.
   double stuck_distance_m = 0.05;
   double recovery_duration_s = 4.0;  // Driving toward the most open direction.
@@ -153,7 +154,9 @@ class Explorer {
   ExplorerState state() const { return state_; }
   bool finished() const { return state_ == ExplorerState::kFinished; }
   const std::optional<Point2>& goal() const { return goal_; }
-  const std::vector<Point2>& path() const { return path_; }
+  const std::vector<Point2>& path() const { return follower_.path(); }
+  // The path being driven and the controller driving it (a copy coasts on).
+  const PathFollower& follower() const { return follower_; }
   const ExplorerStats& stats() const { return stats_; }
   const OccupancyMap& map() const { return map_; }
   const FrontierDetector& frontiers() const { return frontier_detector_; }
@@ -202,9 +205,6 @@ class Explorer {
   // (tried again because nothing else was left) is no new evidence.
   bool Blacklist(const Point2& point, double time_s, bool for_good);
   bool PathStillTraversable() const;
-  VelocityCommand FollowPath(const Pose2& pose);
-  // Turns toward `target` and drives once roughly facing it.
-  VelocityCommand DriveToward(const Pose2& pose, const Point2& target) const;
   // Drives toward the most open direction for recovery_duration_s. A
   // recovery that starts where the last one did (it did not get the robot
   // out: something its map does not show blocks that way) takes another
@@ -246,8 +246,7 @@ class Explorer {
   double goal_frontier_distance_m_ = 0.0;
   double goal_utility_ = 0.0;
   bool goal_is_virtual_ = false;
-  std::vector<Point2> path_;
-  size_t path_index_ = 0;
+  PathFollower follower_;
   std::vector<BlacklistEntry> blacklist_;
   std::vector<Frontier> real_frontiers_;  // The last ScoreCandidates' extraction.
   struct InheritedFrontier {

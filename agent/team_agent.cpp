@@ -66,7 +66,6 @@ std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
 
   std::optional<MapSnapshot> snapshot;
   if (snapshot_epoch) snapshot.emplace(MapSnapshot{self_id_, state.time_s, *snapshot_epoch, explorer_->map(), explorer_->trace()});
-  TryMerges();
   return snapshot;
 }
 
@@ -85,7 +84,7 @@ void TeamAgent::UpdateFrames(const LinkState& state) {
     edges[meeting.b].push_back({meeting.a, b_in_a.inverse()});
   }
   // Frames once learned are kept (as in batch mode): meeting again only
-  // adds. Matching corrects them (TryMerges, OnPeerScan).
+  // adds. Matching corrects them (RunMerges, OnPeerScan).
   std::deque<int> queue(1, self_id_);
   std::set<int> seen = {self_id_};
   while (!queue.empty()) {
@@ -111,7 +110,6 @@ void TeamAgent::OnPeerSnapshot(std::shared_ptr<const MapSnapshot> snapshot) {
   std::shared_ptr<const MapSnapshot>& held = snapshots_[peer];
   if (held && held->epoch > snapshot->epoch) return;
   held = std::move(snapshot);
-  TryMerges();
 }
 
 std::vector<Frontier> TeamAgent::InTheFrameOf(const MapSnapshot& snapshot, const Pose2& peer_frame) const {
@@ -126,14 +124,23 @@ std::vector<Frontier> TeamAgent::InTheFrameOf(const MapSnapshot& snapshot, const
   return frontiers;
 }
 
-void TeamAgent::TryMerges() {
+bool TeamAgent::Mergeable(const PendingMerge& pending) const {
+  const auto snapshot = snapshots_.find(pending.peer);
+  return snapshot != snapshots_.end() && snapshot->second->epoch >= pending.epoch && FrameOf(pending.peer);
+}
+
+bool TeamAgent::MergeDue() const {
+  return std::any_of(pending_.begin(), pending_.end(), [this](const PendingMerge& pending) { return Mergeable(pending); });
+}
+
+void TeamAgent::RunMerges() {
   for (auto pending = pending_.begin(); pending != pending_.end();) {
-    const auto snapshot = snapshots_.find(pending->peer);
-    const std::optional<Pose2> frame = FrameOf(pending->peer);
-    if (snapshot == snapshots_.end() || snapshot->second->epoch < pending->epoch || !frame) {
+    if (!Mergeable(*pending)) {
       ++pending;
       continue;
     }
+    const auto snapshot = snapshots_.find(pending->peer);
+    const std::optional<Pose2> frame = FrameOf(pending->peer);
     const MapSnapshot& received = *snapshot->second;
     Pose2 peer_frame = *frame;
     if (options_.frame_match_period_s > 0.0) {

@@ -1,9 +1,7 @@
 // One robot of a team: the robot's explorer and leader election plus what
 // it learns over the radio (the simulator's link state, teammates' poses,
-// scans, map snapshots and status). Transport-free: the deployment's DDS
-// node (apps/agent_command.cpp, one process per robot) and batch mode's
-// in-process bus (simulator/team.h) feed it what arrives and send what it
-// returns, each in the robot's own loop.
+// scans, map snapshots and status). Transport-free: AgentNode
+// (agent/agent_node.h) drives it in both modes.
 //
 // Team mechanics:
 //  - A robot hears only the robots of its current cluster.
@@ -23,9 +21,9 @@
 //    the followers it lost.
 //  - A robot stops when it or its leader has run out of frontiers.
 //
-// Threads: the election (OnElection, TickElection) may run in a thread of
-// its own, so heartbeats go on while the explorer is busy (a map merge takes
-// a fraction of a wall second); everything else is called from one thread.
+// Threads: the election (OnElection, TickElection, leader, term) may run in
+// a thread of its own; everything else is called from one thread at a time
+// (agent/agent_node.h hands the agent to a merge thread while it merges).
 #pragma once
 
 #include <map>
@@ -93,6 +91,11 @@ class TeamAgent {
   // A new link state (older or repeated ones are ignored). Returns this
   // robot's snapshot when it took part in a new meeting: send it now.
   std::optional<MapSnapshot> OnLinkState(const LinkState& state);
+  // Whether a meeting's snapshot and the teammate's frame are both here:
+  // RunMerges would merge it. The merges are the slow part (frame matching,
+  // the map, costmap and frontiers): AgentNode runs them off its control loop.
+  bool MergeDue() const;
+  void RunMerges();
   void OnElection(const ElectionMessage& message, double time_s);
   void OnPeerPose(const StampedPose& pose);
   void OnPeerScan(const StampedScan& scan);
@@ -128,7 +131,6 @@ class TeamAgent {
 
  private:
   void UpdateFrames(const LinkState& state);
-  void TryMerges();
   // The real frontiers of a teammate's snapshot, in this robot's map frame.
   std::vector<Frontier> InTheFrameOf(const MapSnapshot& snapshot, const Pose2& peer_frame) const;
   // The transform near `guess` that lays `points` on this robot's map;
@@ -156,6 +158,7 @@ class TeamAgent {
     Point2 peer_at_meeting;  // The peer's position at the meeting, in its map frame.
   };
   std::vector<PendingMerge> pending_;
+  bool Mergeable(const PendingMerge& pending) const;
   std::map<int, std::shared_ptr<const MapSnapshot>> snapshots_;  // Latest received per peer, until merged.
   std::map<int, StampedPose> peer_poses_;
   std::map<int, AgentState> peer_states_;

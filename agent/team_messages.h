@@ -77,9 +77,16 @@ struct AgentStatus {
   ExplorerStats stats;
   std::uint64_t bytes_sent = 0;
   int merges = 0;  // Teammates' snapshots merged so far.
-  // Simulated seconds between consecutive control steps (deployment agents).
+  // Simulated seconds between consecutive control steps; how long one step
+  // kept the agent from the next (its wall time at the requested speed,
+  // deployment agents); and the time it coasted while merging
+  // (agent/agent_node.h).
   double control_gap_max_s = 0.0;
   double control_gap_p99_s = 0.0;
+  double control_stall_max_s = 0.0;
+  double control_stall_p99_s = 0.0;
+  double control_stall_merging_max_s = 0.0;  // The longest while a merge was under way.
+  double coasting_s = 0.0;
   // From a leader only: its frames of its cluster mates (map frame in its
   // map frame), matched against its map (the cluster's). Its followers take
   // them, so that both ends of a link use one transform.

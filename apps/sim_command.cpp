@@ -299,7 +299,12 @@ int SimCommand(const SimOptions& options) {
     const double active_s = agents[id].lost_time_s.value_or(world.time_s());
     traffic.push_back({{"robot", id}, {"bytes_sent", sent}, {"merges", status ? status->merges : 0},
                        {"control_gap_max_s", status ? status->control_gap_max_s : 0.0},
-                       {"control_gap_p99_s", status ? status->control_gap_p99_s : 0.0}, {"bytes_per_sim_s", active_s > 0 ? sent / active_s : 0.0},
+                       {"control_gap_p99_s", status ? status->control_gap_p99_s : 0.0},
+                       {"control_stall_max_s", status ? status->control_stall_max_s : 0.0},
+                       {"control_stall_p99_s", status ? status->control_stall_p99_s : 0.0},
+                       {"control_stall_merging_max_s", status ? status->control_stall_merging_max_s : 0.0},
+                       {"coasting_s", status ? status->coasting_s : 0.0},
+                       {"bytes_per_sim_s", active_s > 0 ? sent / active_s : 0.0},
                      {"bytes_per_wall_s", wall_s > 0 ? sent / wall_s : 0.0}});
   }
   nlohmann::json result = ResultJson(config, map_path, outcome);

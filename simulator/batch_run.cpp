@@ -49,7 +49,9 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
   const auto wall_start = std::chrono::steady_clock::now();
   // The world and the agents, as in a deployment, with the bus for DDS.
   LiveWorld world(config, map, CoverageSource::kAgentMaps, timing, analyses);
-  Team team(config, timing);
+  Team team(config, timing, [&world](int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {
+    world.RecordAgentMap(robot, map, changes);
+  });
   const int robots = config.robots;
   double next_progress_s = 0.0;
   const std::vector<bool> present(robots, true);
@@ -81,8 +83,7 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
         if (world.Vanished(id)) continue;
-        const StampedScan scan = world.Scan(id);
-        world.RecordAgentMap(id, team.agent(id).explorer().map(), team.OnScan(scan));
+        team.OnScan(world.Scan(id));
       }
     }
     std::vector<StampedPose> odometry;

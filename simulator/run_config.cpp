@@ -242,6 +242,7 @@ class OptionTable {
     Number("team.peer_timeout_s", team.election.peer_timeout_s, 0.0, 600.0, true);
     Number("team.agent_period_s", team.agent_period_s, 0.0, 60.0, true);
     Number("team.agent_period_spread", team.agent_period_spread, 0.0, 0.9, false);
+    Number("team.merge_compute_s", team.merge_compute_s, 0.0, 60.0, false);
 
     ExplorationTraceOptions& trace = e.trace;
     Number("trace.pose_period_s", trace.pose_period_s, 0.0, 1e4, true);

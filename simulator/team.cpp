@@ -19,54 +19,60 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
   return options;
 }
 
-Team::Team(const RunConfig& config, TimingStats* timing)
-    : commands_(config.robots), bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL) {
+void Team::BusRadio::SendPose(const StampedPose& pose) {
+  if (!alone_) bus_.Broadcast(robot_, pose.time_s, pose);
+}
+void Team::BusRadio::SendScan(const StampedScan& scan) { bus_.Send(robot_, scan.following, scan.time_s, scan); }
+void Team::BusRadio::SendStatus(const AgentStatus& status) {
+  if (!alone_) bus_.Broadcast(robot_, status.time_s, status);
+}
+void Team::BusRadio::SendSnapshot(std::shared_ptr<const MapSnapshot> snapshot) {
+  const double time_s = snapshot->time_s;
+  bus_.Broadcast(robot_, time_s, std::move(snapshot), Bus::Delivery::kReliable);
+}
+
+Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes)
+    : bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL), commands_(config.robots) {
   const TeamAgentOptions options = TeamAgentOptionsFor(config);
   std::mt19937_64 rng(config.seed ^ 0x94d049bb133111ebULL);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int robot = 0; robot < config.robots; ++robot) {
-    agents_.emplace_back(robot, options, timing);
     const double period_s =
         config.team.agent_period_s * (1.0 + config.team.agent_period_spread * (2.0 * unit(rng) - 1.0));
     const double phase_s = period_s * unit(rng);
-    loops_.push_back({period_s, phase_s, phase_s, phase_s});
+    loops_.push_back({period_s, phase_s, phase_s});
+    radios_.emplace_back(bus_, robot, config.robots == 1);
+    merges_.emplace_back(config.team.merge_compute_s);
+    AgentNode::MapChanges changes;
+    if (on_map_changes) {
+      changes = [on_map_changes, robot](const OccupancyMap& map, const std::vector<CellClassChange>& cells) {
+        on_map_changes(robot, map, cells);
+      };
+    }
+    nodes_.emplace_back(robot, options, radios_.back(), merges_.back(), timing, std::move(changes), phase_s);
   }
 }
 
 void Team::OnLinkState(const LinkState& state) {
   bus_.SetClusters(state.cluster_of);
-  for (TeamAgent& agent : agents_) {
-    if (std::optional<MapSnapshot> snapshot = agent.OnLinkState(state)) {
-      bus_.Broadcast(agent.id(), state.time_s, std::make_shared<const MapSnapshot>(std::move(*snapshot)),
-                     Bus::Delivery::kReliable);
-    }
-  }
+  for (AgentNode& node : nodes_) node.OnLinkState(state);
 }
 
-std::vector<CellClassChange> Team::OnScan(const StampedScan& scan) {
-  TeamAgent& agent = agents_[scan.robot_id];
-  std::vector<CellClassChange> changes = agent.OnScan(scan);
-  if (const std::optional<int> leader = agent.FollowedLeader()) {
-    StampedScan shared = scan;
-    shared.following = *leader;
-    bus_.Send(scan.robot_id, *leader, scan.time_s, shared);
-  }
-  return changes;
-}
+void Team::OnScan(const StampedScan& scan) { nodes_[scan.robot_id].OnScan(scan); }
 
 void Team::Deliver(int robot, double time_s) {
-  TeamAgent& agent = agents_[robot];
+  AgentNode& node = nodes_[robot];
   for (Message& message : bus_.Deliver(robot, time_s)) {
     if (auto* election = std::get_if<ElectionMessage>(&message)) {
-      agent.OnElection(*election, time_s);
+      node.agent().OnElection(*election, time_s);
     } else if (auto* pose = std::get_if<StampedPose>(&message)) {
-      agent.OnPeerPose(*pose);
+      node.OnPeerPose(*pose);
     } else if (auto* scan = std::get_if<StampedScan>(&message)) {
-      agent.OnPeerScan(*scan);
+      node.OnPeerScan(*scan);
     } else if (auto* status = std::get_if<AgentStatus>(&message)) {
-      agent.OnPeerStatus(*status);
+      node.OnPeerStatus(*status);
     } else {
-      agent.OnPeerSnapshot(std::move(std::get<std::shared_ptr<const MapSnapshot>>(message)));
+      node.OnPeerSnapshot(std::move(std::get<std::shared_ptr<const MapSnapshot>>(message)));
     }
   }
 }
@@ -75,21 +81,14 @@ const std::vector<VelocityCommand>& Team::Step(double time_s, const std::vector<
   constexpr double kEpsilon_s = 1e-9;
   for (int robot = 0; robot < size(); ++robot) {
     Deliver(robot, time_s);
-    for (const ElectionMessage& message : agents_[robot].TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
+    for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
   }
   for (int robot = 0; robot < size(); ++robot) {
     Loop& loop = loops_[robot];
     if (time_s + kEpsilon_s < loop.next_s) continue;
     while (loop.next_s <= time_s + kEpsilon_s) loop.next_s += loop.period_s;
     ++loop.steps;
-    TeamAgent& agent = agents_[robot];
-    commands_[robot] = agent.Step(time_s, odometry[robot].pose);
-    if (agents_.size() == 1) continue;
-    bus_.Broadcast(robot, time_s, StampedPose{robot, time_s, odometry[robot].pose});
-    if (time_s + kEpsilon_s >= loop.next_status_s) {
-      while (loop.next_status_s <= time_s + kEpsilon_s) loop.next_status_s += kStatusPeriod_s;
-      bus_.Broadcast(robot, time_s, agent.Status(time_s, 0));
-    }
+    commands_[robot] = nodes_[robot].Step(time_s, odometry[robot].pose);
   }
   return commands_;
 }

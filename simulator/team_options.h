@@ -28,6 +28,11 @@ struct TeamOptions {
   // step run every step). The deployment's agents run in their own processes.
   double agent_period_s = 0.1;
   double agent_period_spread = 0.0;
+  // Batch mode: simulated seconds a map merge takes to compute. Meanwhile
+  // the robot coasts on the path it was driving and what it hears waits
+  // (agent/agent_node.h), as a deployment agent does while its merge thread
+  // works; 0: merges are instant.
+  double merge_compute_s = 0.0;
 };
 
 }  // namespace rendezvous

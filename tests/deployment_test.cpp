@@ -88,6 +88,12 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
     CHECK(agent.at("control_gap_max_s").get<double>() >= 0.09);
     CHECK(agent.at("control_gap_max_s").get<double>() >= agent.at("control_gap_p99_s").get<double>());
     CHECK(agent.at("control_gap_p99_s").get<double>() > 0.0);
+    // Each step's own time, at the simulator's pace: some; the longest bounds
+    // the 99th percentile and the longest while a merge was under way.
+    CHECK(agent.at("control_stall_max_s").get<double>() > 0.0);
+    CHECK(agent.at("control_stall_max_s").get<double>() >= agent.at("control_stall_p99_s").get<double>());
+    CHECK(agent.at("control_stall_max_s").get<double>() >= agent.at("control_stall_merging_max_s").get<double>());
+    CHECK(agent.at("coasting_s").get<double>() >= 0.0);
   }
   CHECK(fs::file_size(out + "/trajectories.png") > 10000);
   // The independent listener heard elections, and nobody named a robot it

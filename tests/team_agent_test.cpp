@@ -231,6 +231,7 @@ TEST_CASE("team agent: robots that meet send their snapshots and merge each othe
   CHECK(agents[0].pending_merges() == 1);
 
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+  agents[0].RunMerges();
   CHECK(agents[0].merges() == 1);
   CHECK(agents[0].pending_merges() == 0);
   CHECK(map0.IsFree(room_b_in_0));
@@ -239,6 +240,7 @@ TEST_CASE("team agent: robots that meet send their snapshots and merge each othe
   CHECK(map0.IsFree(map0.CellOf(rooms.RoomAIn(0))));
 
   agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot0));
+  agents[1].RunMerges();
   CHECK(agents[1].merges() == 1);
   CHECK(agents[1].pending_merges() == 0);
   const OccupancyMap& map1 = agents[1].explorer().map();
@@ -246,6 +248,7 @@ TEST_CASE("team agent: robots that meet send their snapshots and merge each othe
 
   // A snapshot arriving again is not merged again.
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+  agents[0].RunMerges();
   CHECK(agents[0].merges() == 1);
 }
 
@@ -288,6 +291,7 @@ TEST_CASE("team agent: in the authors' cluster model a robot keeps its own map, 
     REQUIRE(snapshot1);
     const size_t peer_frontiers = FrontiersOf(snapshot1->map, Options(2).exploration.min_frontier_length_m).size();
     agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+    agents[0].RunMerges();
     CHECK(agents[0].merges() == 1);
     CHECK(agents[0].explorer().map().known_cell_count() == known_before);  // Not merged.
     if (method == "fbr") {
@@ -319,7 +323,9 @@ TEST_CASE("team agent: the old cluster of a robot that met merges the other side
   REQUIRE(snapshot0);
   REQUIRE(snapshot1_first);
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1_first));
+  agents[0].RunMerges();
   agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot0));
+  agents[1].RunMerges();
   CHECK(agents[0].merges() == 1);
   CHECK(agents[1].merges() == 1);
 
@@ -339,12 +345,14 @@ TEST_CASE("team agent: the old cluster of a robot that met merges the other side
   const CellIndex room_b = map0.CellOf(bodies[0].start.inverse() * Point2(9.5, 4.5));
   REQUIRE_FALSE(map0.IsKnown(room_b));
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot2));
+  agents[0].RunMerges();
   CHECK(agents[0].merges() == 2);
   CHECK(agents[0].pending_merges() == 0);
   CHECK(map0.IsFree(room_b));
 
   // Robot 2 learns room A through robot 1's snapshot.
   agents[2].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+  agents[2].RunMerges();
   CHECK(agents[2].merges() == 1);
   const OccupancyMap& map2 = agents[2].explorer().map();
   CHECK(map2.IsFree(map2.CellOf(bodies[2].start.inverse() * Point2(1.0, 1.0))));
@@ -360,12 +368,14 @@ TEST_CASE("team agent: a snapshot older than the pending meeting is not merged")
   REQUIRE(agent.OnLinkState(Links(5, {0, 0}, {MeetingOf(5, 0, 1, rooms.bodies)})));
   CHECK(agent.pending_merges() == 1);
   agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 1.0, 4, peer.explorer().map(), std::nullopt}));
+  agent.RunMerges();
   CHECK(agent.merges() == 0);
   CHECK(agent.pending_merges() == 1);
   const CellIndex room_b = agent.explorer().map().CellOf(rooms.RoomBIn(0));
   CHECK_FALSE(agent.explorer().map().IsKnown(room_b));
 
   agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 2.5, 5, peer.explorer().map(), std::nullopt}));
+  agent.RunMerges();
   CHECK(agent.merges() == 1);
   CHECK(agent.pending_merges() == 0);
   CHECK(agent.explorer().map().IsFree(room_b));
@@ -379,7 +389,9 @@ TEST_CASE("team agent: snapshots from robots outside the cluster and from itself
   ScanFrom(peer, rooms.bodies[1], rooms.world, 2);
   agent.OnLinkState(Links(1, {0, 1, 2}, {}));
   agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 1.0, 1, peer.explorer().map(), std::nullopt}));
+  agent.RunMerges();
   agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{0, 1.0, 1, peer.explorer().map(), std::nullopt}));
+  agent.RunMerges();
   CHECK(agent.merges() == 0);
   CHECK_FALSE(agent.explorer().map().IsKnown(agent.explorer().map().CellOf(rooms.RoomBIn(0))));
 }
@@ -399,6 +411,7 @@ TEST_CASE("team agent: a peer that leaves the cluster drops the pending merge") 
   CHECK(agent.ClusterMates().empty());
   // Its snapshot, arriving late, is not merged.
   agent.OnPeerSnapshot(std::make_shared<const MapSnapshot>(MapSnapshot{1, 1.0, 1, peer.explorer().map(), std::nullopt}));
+  agent.RunMerges();
   CHECK(agent.merges() == 0);
   CHECK_FALSE(agent.explorer().map().IsKnown(agent.explorer().map().CellOf(rooms.RoomBIn(0))));
   // Frames once learned are kept.
@@ -445,7 +458,9 @@ void SettlePair(std::deque<TeamAgent>& agents, const GroundTruthMap& world, cons
     std::optional<MapSnapshot> snapshot0 = agents[0].OnLinkState(state);
     std::optional<MapSnapshot> snapshot1 = agents[1].OnLinkState(state);
     agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot1)));
+    agents[0].RunMerges();
     agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot0)));
+    agents[1].RunMerges();
     for (; time_s < 5.0; time_s += kStep) StepAll(agents, bodies, time_s);
 }
 
@@ -762,6 +777,7 @@ TEST_CASE("team agent: a merge matches the teammate's map near the robot first")
   REQUIRE(snapshot);
   REQUIRE(team.FollowerError().second > 0.029);
   team.agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot)));
+  team.agents[0].RunMerges();
   // One snapshot serves both meetings; the second merge finds the frame right.
   CHECK(team.agents[0].merges() == 2);
   CHECK(team.agents[0].frame_corrections() == 1);
@@ -797,6 +813,7 @@ TEST_CASE("team agent: a snapshot from a robot its cluster met elsewhere is matc
   REQUIRE(snapshot0);
   REQUIRE(snapshot1);
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+  agents[0].RunMerges();
   REQUIRE(agents[0].merges() == 1);
   REQUIRE(agents[0].frame_corrections() == 0);  // Exact, and the maps share no place to match.
 
@@ -809,6 +826,7 @@ TEST_CASE("team agent: a snapshot from a robot its cluster met elsewhere is matc
   const Pose2 truth = bodies[0].start.inverse() * bodies[2].start;
   REQUIRE(std::abs(NormalizeAngle(agents[0].FrameOf(2)->theta - truth.theta)) > 0.029);
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot2));
+  agents[0].RunMerges();
   CHECK(agents[0].merges() == 2);
   CHECK(agents[0].frame_corrections() == 1);
   const Pose2 frame = *agents[0].FrameOf(2);

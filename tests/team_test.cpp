@@ -110,24 +110,26 @@ TEST_CASE("team: the same seed gives the same team run") {
 // only its own surroundings, fed to the in-process team by hand: the test
 // plays the simulator (link states, odometry) and moves the robots itself.
 struct MetPair {
+  // `merge_compute_s`: team.merge_compute_s (0: merges are instant).
+  explicit MetPair(double merge_compute_s = 0.0)
+      : config(ParseRunConfig({{"robots", 2}, {"method", "fbe"}, {"team", {{"merge_compute_s", merge_compute_s}}}},
+                              "test")) {
+    LidarOptions lidar;
+    lidar.range_m = 1.5;  // Each sees only a little around itself.
+    for (int robot = 0; robot < 2; ++robot) Scan(robot, lidar);
+  }
   GroundTruthMap world = Loop();
-  RunConfig config = ParseRunConfig({{"robots", 2}, {"method", "fbe"}}, "test");
+  RunConfig config;
   // Map frames (the starts) rotated and shifted against the world and each other.
   std::vector<Pose2> starts{{4.0, 1.5, 0.3}, {6.0, 1.5, -1.2}};
   std::vector<Pose2> poses{{4.0, 1.5, 0.0}, {6.0, 1.5, 0.0}};  // World.
   Team team{config};
   double time_s = 0.0;
   std::uint32_t epoch = 0;
-
-  MetPair() {
-    LidarOptions lidar;
-    lidar.range_m = 1.5;  // Each sees only a little around itself.
-    for (int robot = 0; robot < 2; ++robot) Scan(robot, lidar);
-  }
   Pose2 Odometry(int robot) const { return starts[robot].inverse() * poses[robot]; }
-  std::vector<CellClassChange> Scan(int robot, const LidarOptions& lidar = LidarOptions{}) {
+  void Scan(int robot, const LidarOptions& lidar = LidarOptions{}) {
     std::mt19937_64 rng(3 + robot);
-    return team.OnScan({robot, time_s, Odometry(robot), SimulateScan(world, poses[robot], lidar, rng)});
+    team.OnScan({robot, time_s, Odometry(robot), SimulateScan(world, poses[robot], lidar, rng)});
   }
   // The simulator's link state: linked (one cluster, with the exact meeting
   // measured now) or apart.
@@ -177,6 +179,41 @@ TEST_CASE("team: robots that link merge maps over the bus, elect the lowest id, 
   CHECK(pair.team.agent(1).state() == AgentState::kFollowing);
 }
 
+TEST_CASE("team: a merge that takes time: the robot coasts on its path meanwhile, and what it hears waits") {
+  MetPair pair(2.0);
+  const Point2 seen_by_second_only(7.3, 1.5);
+  pair.Run(3.0);  // Each explores alone: robot 0 drives toward a goal.
+  REQUIRE(pair.team.agent(0).explorer().state() == ExplorerState::kDriving);
+  pair.Link(true);
+  pair.Run(0.2);  // The snapshots are here: the merges have begun.
+  REQUIRE(pair.team.node(0).busy());
+  CHECK(pair.team.agent(0).merges() == 0);
+  CHECK_FALSE(pair.KnownTo(0, seen_by_second_only));
+  // The explorer is left alone: each step is the path follower's, from a copy.
+  PathFollower coast = pair.team.agent(0).explorer().follower();
+  const std::vector<VelocityCommand> commands = pair.Run(0.1);
+  const VelocityCommand expected = coast.Command(pair.Odometry(0));
+  CHECK(commands[0].linear_mps == doctest::Approx(expected.linear_mps));
+  CHECK(commands[0].angular_rps == doctest::Approx(expected.angular_rps));
+  CHECK(std::abs(commands[0].linear_mps) + std::abs(commands[0].angular_rps) > 0.0);
+  // Its own scan from elsewhere waits for the merge, as in a deployment agent.
+  pair.poses[0] = {2.0, 1.5, 3.14};
+  const Point2 west(0.7, 1.5);
+  REQUIRE_FALSE(pair.KnownTo(0, west));
+  pair.Scan(0);
+  CHECK_FALSE(pair.KnownTo(0, west));
+  pair.Run(1.5);
+  CHECK(pair.team.node(0).busy());
+  pair.Run(0.3);  // 2 s after it began: in, then what waited.
+  CHECK_FALSE(pair.team.node(0).busy());
+  CHECK(pair.team.agent(0).merges() == 1);
+  CHECK(pair.KnownTo(0, seen_by_second_only));
+  CHECK(pair.KnownTo(0, west));
+  CHECK(pair.team.node(0).coasting_steps() >= 18);
+  CHECK(pair.team.node(0).coasting_steps() <= 21);
+  CHECK(pair.team.node(0).coasting_s() == doctest::Approx(0.1 * pair.team.node(0).coasting_steps()).epsilon(0.1));
+}
+
 TEST_CASE("team: a follower left behind (stuck) becomes its own cluster, leads itself and explores") {
   MetPair pair;
   pair.Link(true);
@@ -208,9 +245,8 @@ TEST_CASE("team: a follower's scans reach its leader's map over the bus") {
   // Down the corridor, beyond what either robot has seen (each scanned 1.5 m).
   const Point2 far_world(10.0, 1.5);
   REQUIRE_FALSE(pair.KnownTo(0, far_world));
-  const std::vector<CellClassChange> own_changes = pair.Scan(1);
-  CHECK_FALSE(own_changes.empty());  // Its own map first...
-  CHECK(pair.KnownTo(1, far_world));
+  pair.Scan(1);
+  CHECK(pair.KnownTo(1, far_world));  // Its own map first...
   CHECK_FALSE(pair.KnownTo(0, far_world));
   pair.Run(0.2);
   CHECK(pair.KnownTo(0, far_world));  // ...then its leader's.

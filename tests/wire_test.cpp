@@ -312,6 +312,10 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
   status.mate_frames = {{2, {1.5, -3.25, 0.125}}, {7, {-40.0, 12.0, -3.0}}};
   status.control_gap_max_s = 4.5;
   status.control_gap_p99_s = 0.25;
+  status.control_stall_max_s = 0.75;
+  status.control_stall_p99_s = 0.125;
+  status.control_stall_merging_max_s = 0.5;
+  status.coasting_s = 3.5;
   int calls = 0;
   wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
     ++calls;
@@ -341,6 +345,10 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
     CHECK(back.bytes_sent == 123456789012ull);
     CHECK(back.control_gap_max_s == 4.5);
     CHECK(back.control_gap_p99_s == 0.25);
+    CHECK(back.control_stall_max_s == 0.75);
+    CHECK(back.control_stall_p99_s == 0.125);
+    CHECK(back.control_stall_merging_max_s == 0.5);
+    CHECK(back.coasting_s == 3.5);
   });
   CHECK(calls == 1);
 

@@ -549,6 +549,10 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.stopped_without_frontiers = status.stats.stopped_without_frontiers;
   sample.control_gap_max_s = status.control_gap_max_s;
   sample.control_gap_p99_s = status.control_gap_p99_s;
+  sample.control_stall_max_s = status.control_stall_max_s;
+  sample.control_stall_p99_s = status.control_stall_p99_s;
+  sample.control_stall_merging_max_s = status.control_stall_merging_max_s;
+  sample.coasting_s = status.coasting_s;
   std::vector<rendezvous_msg_MateFrame> mate_frames;
   for (const auto& [robot, frame] : status.mate_frames) mate_frames.push_back({robot, ToPose2D(frame)});
   sample.mate_frames = View<dds_sequence_rendezvous_msg_MateFrame>(mate_frames);
@@ -582,7 +586,14 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   status.stats.stopped_without_frontiers = sample.stopped_without_frontiers;
   status.control_gap_max_s = Finite(sample.control_gap_max_s, "control_gap_max_s");
   status.control_gap_p99_s = Finite(sample.control_gap_p99_s, "control_gap_p99_s");
-  if (status.control_gap_max_s < 0.0 || status.control_gap_p99_s < 0.0) throw WireError("control gaps are negative");
+  status.control_stall_max_s = Finite(sample.control_stall_max_s, "control_stall_max_s");
+  status.control_stall_p99_s = Finite(sample.control_stall_p99_s, "control_stall_p99_s");
+  status.control_stall_merging_max_s = Finite(sample.control_stall_merging_max_s, "control_stall_merging_max_s");
+  status.coasting_s = Finite(sample.coasting_s, "coasting_s");
+  if (std::min({status.control_gap_max_s, status.control_gap_p99_s, status.control_stall_max_s,
+                status.control_stall_p99_s, status.control_stall_merging_max_s, status.coasting_s}) < 0.0) {
+    throw WireError("control gaps, stalls or coasting time are negative");
+  }
   CheckLength(sample.mate_frames, kMaxRobots, "mate_frames");
   for (std::uint32_t index = 0; index < sample.mate_frames._length; ++index) {
     const rendezvous_msg_MateFrame& in = sample.mate_frames._buffer[index];
