@@ -13,6 +13,7 @@ add_executable(dds_probe dds_probe.cpp)
 target_link_libraries(dds_probe PRIVATE rendezvous_transport ZLIB::ZLIB)
 
 include(doctest)
-doctest_discover_tests(rendezvous_tests)
+# A case that cannot run here exits with 77 under ctest: shown as skipped (tests/skip.h).
+doctest_discover_tests(rendezvous_tests PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT RENDEZVOUS_SKIP_EXIT_CODE=77)
 add_test(NAME test_names_have_no_semicolon
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_names_check.sh $<TARGET_FILE:rendezvous_tests>)

@@ -14,36 +14,6 @@
 namespace rendezvous {
 namespace {
 
-// Two 4 x 3 m rooms side by side joined by a 1 m door, and a 2 m wide
-// corridor below the left room reached through another door; walls 0.25 m.
-GroundTruthMap SmallBuilding() {
-  return testing::WorldFromText({
-                                 "###################################",
-                                 "#................#................#",
-                                 "#................#................#",
-                                 "#................#................#",
-                                 "#................#................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#................#................#",
-                                 "#................#................#",
-                                 "#................#................#",
-                                 "#................#................#",
-                                 "####....###########################",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "#.................................#",
-                                 "###################################"},
-                                0.25);
-}
-
 RunConfig OneRobot(std::uint64_t seed) {
   RunConfig config = ParseRunConfig({{"robots", 1}, {"seed", seed}, {"time_limit_s", 1200}}, "test");
   config.starts.min_separation_m = 0.0;
@@ -89,7 +59,7 @@ TEST_CASE("exploration strategy: a virtual frontier's extra distance lets a fart
 }
 
 TEST_CASE("explorer: one robot explores a small building to >= 95% coverage and finishes") {
-  const GroundTruthMap world = SmallBuilding();
+  const GroundTruthMap world = testing::SmallBuilding();
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     CAPTURE(seed);
     const RunOutcome outcome = RunBatch(OneRobot(seed), world);
@@ -132,29 +102,6 @@ TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up 
   for (const TrajectorySample& sample : outcome.robots[0].trajectory) CHECK(sample.pose.x < 1.75);
 }
 
-TEST_CASE("batch run: the same seed gives the identical result, another seed another start") {
-  const GroundTruthMap world = SmallBuilding();
-  const auto without_wall_time = [](nlohmann::json result) {
-    result.erase("wall_time_s");
-    result.erase("real_time_factor");
-    return result;
-  };
-  const RunConfig config = OneRobot(7);
-  const nlohmann::json first = without_wall_time(ResultJson(config, "inline", RunBatch(config, world)));
-  const nlohmann::json second = without_wall_time(ResultJson(config, "inline", RunBatch(config, world)));
-  CHECK(first == second);
-  const nlohmann::json other = without_wall_time(ResultJson(OneRobot(8), "inline", RunBatch(OneRobot(8), world)));
-  CHECK(other["robot_results"][0]["start_pose"] != first["robot_results"][0]["start_pose"]);
-}
-
-TEST_CASE("batch run: robots that cannot be placed are an input error naming the key") {
-  const GroundTruthMap world = SmallBuilding();
-  RunConfig config = OneRobot(1);
-  config.robots = 6;
-  config.starts.min_separation_m = 20.0;
-  CHECK_THROWS_WITH_AS(RunBatch(config, world), doctest::Contains("key 'robots'"), InputError);
-}
-
 }  // namespace
 }  // namespace rendezvous
 
@@ -162,7 +109,7 @@ namespace rendezvous {
 namespace {
 
 TEST_CASE("explorer: FBR keeps driving to virtual frontiers after the real ones are exhausted") {
-  const GroundTruthMap world = SmallBuilding();
+  const GroundTruthMap world = testing::SmallBuilding();
   RunConfig fbe = OneRobot(1);
   RunConfig fbr = fbe;
   fbr.method = "fbr";
@@ -240,7 +187,7 @@ TEST_CASE("explorer: FBR with a large virtual-frontier handicap explores first a
 }
 
 TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped by FBR, and by FBE only when asked") {
-  const GroundTruthMap world = SmallBuilding();
+  const GroundTruthMap world = testing::SmallBuilding();
   const Pose2 pose{2.0, 2.0, 0.0};
   LidarOptions lidar;
   lidar.range_m = 3.0;  // Leaves frontiers inside the building.
@@ -355,7 +302,7 @@ TEST_CASE("explorer: the authors' goal handling judges progress only when it re-
     config.time_limit_s = 120.0;
     config.exploration.goal_handling = GoalHandling::kAuthors;
     config.exploration.max_speed_mps = speed;
-    const RunOutcome outcome = RunBatch(config, SmallBuilding());
+    const RunOutcome outcome = RunBatch(config, testing::SmallBuilding());
     const ExplorerStats& stats = outcome.robots[0].stats;
     if (speed > 0.0) {
       CHECK(stats.goals_blacklisted_no_progress == 0);
@@ -402,7 +349,7 @@ TEST_CASE("explorer: a robot that its recoveries do not move tries a new directi
   // SLAM map, 0.106 m from a robot of radius 0.105 m) holds the robot where
   // it is; it can still turn. The same recovery over and over would hold it
   // for good.
-  const GroundTruthMap world = SmallBuilding();
+  const GroundTruthMap world = testing::SmallBuilding();
   Explorer explorer(ExplorerOptions{}, MakeExplorationStrategy("fbe", 0.25));
   Pose2 pose{2.0, 2.0, 0.0};
   std::mt19937_64 rng(1);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "tests/skip.h"
 #include "tests/temp_dir.h"
 #include "tests/test_worlds.h"
 #include "visualizer/canvas.h"
@@ -515,7 +516,7 @@ TEST_CASE("egl: renders what OSMesa renders, alongside it, where this machine ha
     const GlContext probe(RenderBackend::kEgl, 8, 8);
     MESSAGE("EGL renderer: " << probe.renderer());
   } catch (const InputError& error) {
-    MESSAGE("EGL skipped: " << std::string(error.what()));
+    testing::Skip("no EGL here: " + std::string(error.what()));
     return;
   }
   const GroundTruthMap map = testing::ClosedRoom();

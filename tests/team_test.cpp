@@ -15,42 +15,6 @@
 namespace rendezvous {
 namespace {
 
-// A 2 m wide loop corridor around a solid block, 20 x 15 m.
-GroundTruthMap Loop() {
-  return testing::WorldFromText({
-       "########################################",
-       "#......................................#",
-       "#......................................#",
-       "#......................................#",
-       "#......................................#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#....##############################....#",
-       "#......................................#",
-       "#......................................#",
-       "#......................................#",
-       "#......................................#",
-       "########################################"},
-      0.5);
-}
-
 RunConfig ThreeRobots(const std::string& method) {
   RunConfig config = ParseRunConfig({{"robots", 3}, {"method", method}, {"time_limit_s", 2000}}, "test");
   // Three corners of the loop, out of each other's sight.
@@ -60,7 +24,7 @@ RunConfig ThreeRobots(const std::string& method) {
 }
 
 TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster") {
-  const RunOutcome outcome = RunBatch(ThreeRobots("fbr"), Loop());
+  const RunOutcome outcome = RunBatch(ThreeRobots("fbr"), testing::LoopCorridor());
   REQUIRE(outcome.end_reason == "rendezvous");
   REQUIRE(outcome.rendezvous_time_s);
   REQUIRE(outcome.cluster_times_s.size() == 3u);
@@ -86,7 +50,7 @@ TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster
 TEST_CASE("team: with 30% of election messages lost the team still meets") {
   RunConfig config = ThreeRobots("fbr");
   config.team.bus.loss_probability = 0.3;
-  const RunOutcome outcome = RunBatch(config, Loop());
+  const RunOutcome outcome = RunBatch(config, testing::LoopCorridor());
   REQUIRE(outcome.end_reason == "rendezvous");
   REQUIRE(outcome.cluster_times_s.size() == 3u);
   REQUIRE(outcome.cluster_times_s[1]);
@@ -101,7 +65,7 @@ TEST_CASE("team: the same seed gives the same team run") {
     result.erase("real_time_factor");
     return result;
   };
-  const GroundTruthMap world = Loop();
+  const GroundTruthMap world = testing::LoopCorridor();
   CHECK(without_wall_time(ResultJson(config, "loop", RunBatch(config, world))) ==
         without_wall_time(ResultJson(config, "loop", RunBatch(config, world))));
 }
@@ -118,7 +82,7 @@ struct MetPair {
     lidar.range_m = 1.5;  // Each sees only a little around itself.
     for (int robot = 0; robot < 2; ++robot) Scan(robot, lidar);
   }
-  GroundTruthMap world = Loop();
+  GroundTruthMap world = testing::LoopCorridor();
   RunConfig config;
   // Map frames (the starts) rotated and shifted against the world and each other.
   std::vector<Pose2> starts{{4.0, 1.5, 0.3}, {6.0, 1.5, -1.2}};
@@ -293,7 +257,7 @@ TEST_CASE("team: agents with loops of different periods meet, deterministically"
   config.time_limit_s = 600.0;
   config.team.agent_period_s = 0.2;
   config.team.agent_period_spread = 0.5;
-  const GroundTruthMap world = Loop();
+  const GroundTruthMap world = testing::LoopCorridor();
   const RunOutcome outcome = RunBatch(config, world);
   REQUIRE(outcome.cluster_times_s.size() == 3u);
   REQUIRE(outcome.cluster_times_s[1]);  // Two of them met.
@@ -309,86 +273,8 @@ TEST_CASE("team: agents with loops of different periods meet, deterministically"
   }
 }
 
-TEST_CASE("clusters: robots out of range or sight stay apart, and a split is recorded") {
-  const GroundTruthMap world = Loop();
-  LinkOptions no_hold;
-  no_hold.hold_s = 0.0;
-  ClusterTracker tracker(2, no_hold);
-  const ClusterUpdate first = tracker.Update(0.0, world, {{4.0, 1.5}, {6.0, 1.5}});
-  CHECK(first.meetings == std::vector<std::pair<int, int>>{{0, 1}});
-  REQUIRE(tracker.clusters().size() == 1u);
-  // Around the block: no line of sight.
-  const ClusterUpdate second = tracker.Update(0.5, world, {{4.0, 1.5}, {18.5, 7.0}});
-  CHECK(second.meetings.empty());
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}});
-  REQUIRE(tracker.events().size() == 2u);
-  CHECK(tracker.events()[0].kind == "merge");
-  CHECK(tracker.events()[1].kind == "split");
-  CHECK(tracker.largest_cluster_size() == 1);
-  CHECK(*tracker.cluster_times_s()[1] == 0.0);
-  // In range (2 m) but a wall between: no link either.
-  tracker.Update(1.0, world, {{4.0, 1.5}, {4.0, 3.6}});
-  CHECK(tracker.clusters().size() == 2u);
-}
-
-TEST_CASE("clusters: a link survives a break of up to hold_s, but a new link needs range and sight") {
-  const GroundTruthMap world = Loop();
-  LinkOptions options;
-  options.hold_s = 1.0;
-  ClusterTracker tracker(3, options);
-  const std::vector<Point2> together = {{4.0, 1.5}, {6.0, 1.5}, {18.5, 7.0}};
-  const std::vector<Point2> apart = {{4.0, 1.5}, {8.0, 1.5}, {18.5, 7.0}};  // 4 m: out of range.
-  tracker.Update(0.0, world, together);
-  REQUIRE(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
-  // Apart for 1 s (two link periods): still one cluster, no split.
-  CHECK(tracker.Update(0.5, world, apart).links == std::vector<std::pair<int, int>>{{0, 1}});
-  CHECK(tracker.Update(1.0, world, apart).links == std::vector<std::pair<int, int>>{{0, 1}});
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
-  // Back in range renews the link; held again for 1 s from there.
-  tracker.Update(1.5, world, together);
-  tracker.Update(2.5, world, apart);
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
-  CHECK(tracker.events().size() == 1u);
-  // Apart for longer: the split comes 1.5 s after the link was last up.
-  tracker.Update(3.0, world, apart);
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}, {2}});
-  REQUIRE(tracker.events().size() == 2u);
-  CHECK(tracker.events()[1].kind == "split");
-  CHECK(tracker.events()[1].time_s == 3.0);
-  // A robot that is gone (present false) loses its held links at once.
-  tracker.Update(3.5, world, together);
-  const ClusterUpdate gone = tracker.Update(4.0, world, together, {true, false, true});
-  CHECK(gone.links.empty());
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}, {2}});
-  // Never linked: a robot that comes within 4 m but not 2.7 m gets no link.
-  const ClusterUpdate near = tracker.Update(4.5, world, {{4.0, 1.5}, {7.0, 1.5}, {18.5, 7.0}});
-  CHECK(near.links.empty());
-}
-
-TEST_CASE("clusters: the authors' model links leaders only, with a range that grows with the cluster, and never splits") {
-  const GroundTruthMap world = Loop();
-  LinkOptions options;
-  options.model = ClusterModel::kAuthors;
-  ClusterTracker tracker(3, options);
-  // 0 and 1 meet at 2 m; 2 is 3.3 m from 1 but 4.4 m from 0, the leader.
-  tracker.Update(0.0, world, {{4.0, 1.5}, {6.0, 1.5}, {9.3, 1.5}});
-  REQUIRE(tracker.clusters() == std::vector<std::vector<int>>{{0, 1}, {2}});
-  // Leader 0's range with two robots is 2.7 * sqrt((2 + pi) / pi) = 3.46 m.
-  tracker.Update(0.5, world, {{4.0, 1.5}, {6.0, 1.5}, {7.2, 1.5}});  // 3.2 m from 0.
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1, 2}});
-  // Apart, around the block: still one cluster, no split recorded.
-  const ClusterUpdate later = tracker.Update(60.0, world, {{4.0, 1.5}, {18.5, 7.0}, {18.5, 12.0}});
-  CHECK(later.links.size() == 2u);
-  CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1, 2}});
-  for (const ClusterEvent& event : tracker.events()) CHECK(event.kind == "merge");
-  // A lone pair at 3 m: the plain range 2.7 m, no link.
-  ClusterTracker fresh(2, options);
-  fresh.Update(0.0, world, {{4.0, 1.5}, {7.0, 1.5}});
-  CHECK(fresh.clusters().size() == 2u);
-}
-
 TEST_CASE("team: with the authors' cluster model a follower stops and stops scanning 5 s after it joins") {
-  const GroundTruthMap world = Loop();
+  const GroundTruthMap world = testing::LoopCorridor();
   RunConfig config = ParseRunConfig({{"robots", 2},
                                      {"method", "fbe"},
                                      {"time_limit_s", 60},

@@ -27,6 +27,21 @@ using wire::WireError;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Wraps a callback handed to ToWire: when the call's statement ends, checks
+// that it ran exactly once (a check inside a callback that never runs
+// would pass). Use: wire::ToWire(value, MustRun()([&](const auto& sample) {...}));
+struct MustRun {
+  ~MustRun() { CHECK_MESSAGE(calls == 1, "the callback ran " << calls << " times"); }
+  template <typename Body>
+  auto operator()(Body body) {
+    return [this, body](const auto& sample) {
+      ++calls;
+      body(sample);
+    };
+  }
+  int calls = 0;
+};
+
 double AngleBetween(double a, double b) { return std::abs(NormalizeAngle(a - b)); }
 
 double Probability(float log_odds) { return 1.0 / (1.0 + std::exp(-static_cast<double>(log_odds))); }
@@ -99,9 +114,7 @@ TEST_CASE("wire: a stamped pose round-trips, headings near +-pi included") {
   for (const double theta : {0.0, 0.7, -1.2, M_PI, -M_PI + 1e-9, M_PI - 1e-9, 3.14, -3.14}) {
     CAPTURE(theta);
     const StampedPose pose{3, 17.125, {1.5, -2.25, theta}};
-    int calls = 0;
-    wire::ToWire(pose, [&](const rendezvous_msg_PoseStamped& sample) {
-      ++calls;
+    wire::ToWire(pose, MustRun()([&](const rendezvous_msg_PoseStamped& sample) {
       CHECK(sample.robot_id == 3);
       CHECK(std::string(sample.header.frame_id) == "robot_3/map");
       CHECK(sample.header.stamp.sec == 17);
@@ -114,16 +127,13 @@ TEST_CASE("wire: a stamped pose round-trips, headings near +-pi included") {
       CHECK(AngleBetween(back.pose.theta, theta) < 1e-9);
       CHECK(back.pose.theta >= -M_PI);
       CHECK(back.pose.theta <= M_PI);
-    });
-    CHECK(calls == 1);
+    }));
   }
 }
 
 TEST_CASE("wire: a path is a list of stamped poses in the robot's map frame") {
   const std::vector<Point2> points = {{1.0, 2.0}, {3.5, -4.25}, {0.0, 0.0}};
-  int calls = 0;
-  wire::PathToWire(2, 3.5, points, [&](const rendezvous_msg_Path& path) {
-    ++calls;
+  wire::PathToWire(2, 3.5, points, MustRun()([&](const rendezvous_msg_Path& path) {
     CHECK(path.robot_id == 2);
     CHECK(std::string(path.header.frame_id) == "robot_2/map");
     CHECK(wire::FromTime(path.header.stamp) == doctest::Approx(3.5));
@@ -136,9 +146,8 @@ TEST_CASE("wire: a path is a list of stamped poses in the robot's map frame") {
       CHECK(pose.pose.theta == 0.0);
       CHECK(std::string(path.poses._buffer[index].header.frame_id) == "robot_2/map");
     }
-  });
-  CHECK(calls == 1);
-  wire::PathToWire(0, 0.0, {}, [&](const rendezvous_msg_Path& path) { CHECK(path.poses._length == 0u); });
+  }));
+  wire::PathToWire(0, 0.0, {}, MustRun()([&](const rendezvous_msg_Path& path) { CHECK(path.poses._length == 0u); }));
 }
 
 TEST_CASE("wire: a stamped command round-trips") {
@@ -146,9 +155,7 @@ TEST_CASE("wire: a stamped command round-trips") {
   command.robot_id = 2;
   command.time_s = 3.5;
   command.command = {0.25, -0.7};
-  int calls = 0;
-  wire::ToWire(command, [&](const rendezvous_msg_TwistStamped& sample) {
-    ++calls;
+  wire::ToWire(command, MustRun()([&](const rendezvous_msg_TwistStamped& sample) {
     CHECK(std::string(sample.header.frame_id) == "robot_2/base_link");
     CHECK(sample.twist.linear.x == 0.25);
     CHECK(sample.twist.angular.z == -0.7);
@@ -164,8 +171,7 @@ TEST_CASE("wire: a stamped command round-trips") {
     bad = sample;
     bad.twist.linear.x = std::numeric_limits<double>::infinity();
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("twist.linear.x"), WireError);
-  });
-  CHECK(calls == 1);
+  }));
 }
 
 TEST_CASE("wire: a stamped scan round-trips with its pose and whom it follows") {
@@ -180,9 +186,7 @@ TEST_CASE("wire: a stamped scan round-trips with its pose and whom it follows") 
     scan.scan.range_max = 8.0;
     scan.scan.ranges = {1.0f, 2.5f, 8.0f, 0.125f, 7.75f};
     scan.following = following;
-    int calls = 0;
-    wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& sample) {
-      ++calls;
+    wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
       CHECK(sample.ranges._length == 5u);
       CHECK(sample.angle_max == doctest::Approx(-M_PI + 4 * 2.0 * M_PI / 5.0).epsilon(1e-6));
       const StampedScan back = wire::FromWire(sample);
@@ -198,8 +202,7 @@ TEST_CASE("wire: a stamped scan round-trips with its pose and whom it follows") 
       CHECK(back.scan.ranges == scan.scan.ranges);
       CHECK(back.scan.IsReturn(0));
       CHECK_FALSE(back.scan.IsReturn(2));
-    });
-    CHECK(calls == 1);
+    }));
   }
 }
 
@@ -210,22 +213,22 @@ TEST_CASE("wire: beams that saw nothing come back as exactly range_max") {
   scan.scan.angle_increment = 0.1;
   scan.scan.ranges = {-1.0f, std::numeric_limits<float>::quiet_NaN(), 20.0f, std::numeric_limits<float>::infinity(),
                       4.5f};
-  wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& sample) {
+  wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
     const StampedScan back = wire::FromWire(sample);
     CHECK(back.scan.ranges == std::vector<float>{5.0f, 5.0f, 5.0f, 5.0f, 4.5f});
-  });
+  }));
 }
 
 TEST_CASE("wire: an empty scan round-trips") {
   StampedScan scan;
   scan.robot_id = 1;
   scan.scan.range_max = 5.0;
-  wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& sample) {
+  wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
     CHECK(sample.ranges._length == 0u);
     CHECK(sample.angle_max == 0.0f);
     const StampedScan back = wire::FromWire(sample);
     CHECK(back.scan.ranges.empty());
-  });
+  }));
 }
 
 TEST_CASE("wire: election messages of every kind round-trip") {
@@ -237,9 +240,7 @@ TEST_CASE("wire: election messages of every kind round-trip") {
   };
   for (const ElectionMessage& message : messages) {
     CAPTURE(static_cast<int>(message.kind));
-    int calls = 0;
-    wire::ToWire(message, 9.5, [&](const rendezvous_msg_Election& sample) {
-      ++calls;
+    wire::ToWire(message, 9.5, MustRun()([&](const rendezvous_msg_Election& sample) {
       CHECK(wire::FromTime(sample.header.stamp) == doctest::Approx(9.5));
       const ElectionMessage back = wire::FromWire(sample);
       CHECK(back.kind == message.kind);
@@ -248,8 +249,7 @@ TEST_CASE("wire: election messages of every kind round-trip") {
       CHECK(back.leader == message.leader);
       CHECK(back.candidate == message.candidate);
       CHECK(back.leader_age_s == message.leader_age_s);
-    });
-    CHECK(calls == 1);
+    }));
   }
 }
 
@@ -261,9 +261,7 @@ TEST_CASE("wire: a link state round-trips links, clusters and meetings") {
   state.cluster_of = {0, 0, 2, 0};
   state.meetings = {{4, 0, 1, {1.0, 0.5, 0.25}, {2.0, -1.0, 3.0}, {-0.5, 0.75, -3.1}},
                     {6, 1, 3, {0.0, 2.0, -0.5}, {0.0, 0.0, 0.0}, {5.0, 5.0, 1.0}}};
-  int calls = 0;
-  wire::ToWire(state, [&](const rendezvous_msg_LinkState& sample) {
-    ++calls;
+  wire::ToWire(state, MustRun()([&](const rendezvous_msg_LinkState& sample) {
     CHECK(sample.cluster_of._length == 4u);
     const LinkState back = wire::FromWire(sample);
     CHECK(back.epoch == 7u);
@@ -284,20 +282,19 @@ TEST_CASE("wire: a link state round-trips links, clusters and meetings") {
         CHECK(q.theta == p.theta);
       }
     }
-  });
-  CHECK(calls == 1);
+  }));
 }
 
 TEST_CASE("wire: an empty link state round-trips") {
   LinkState state;
   state.epoch = 1;
-  wire::ToWire(state, [&](const rendezvous_msg_LinkState& sample) {
+  wire::ToWire(state, MustRun()([&](const rendezvous_msg_LinkState& sample) {
     const LinkState back = wire::FromWire(sample);
     CHECK(back.epoch == 1u);
     CHECK(back.links.empty());
     CHECK(back.cluster_of.empty());
     CHECK(back.meetings.empty());
-  });
+  }));
 }
 
 TEST_CASE("wire: an agent status round-trips state, leader, term, counters and mate frames") {
@@ -316,9 +313,7 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
   status.control_stall_p99_s = 0.125;
   status.control_stall_merging_max_s = 0.5;
   status.coasting_s = 3.5;
-  int calls = 0;
-  wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
-    ++calls;
+  wire::ToWire(status, MustRun()([&](const rendezvous_msg_AgentStatus& sample) {
     CHECK(sample.state == rendezvous_msg_FOLLOWING);
     const AgentStatus back = wire::FromWire(sample);
     REQUIRE(back.mate_frames.size() == 2);
@@ -349,30 +344,29 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
     CHECK(back.control_stall_p99_s == 0.125);
     CHECK(back.control_stall_merging_max_s == 0.5);
     CHECK(back.coasting_s == 3.5);
-  });
-  CHECK(calls == 1);
+  }));
 
   // Every state, and no leader.
   for (const AgentState state :
        {AgentState::kStarting, AgentState::kExploring, AgentState::kFollowing, AgentState::kFinished}) {
     status.state = state;
     status.leader = -1;
-    wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
+    wire::ToWire(status, MustRun()([&](const rendezvous_msg_AgentStatus& sample) {
       const AgentStatus back = wire::FromWire(sample);
       CHECK(back.state == state);
       CHECK(back.leader == -1);
-    });
+    }));
   }
   // No virtual goal yet travels as a negative time and comes back as none;
   // a non-finite one is a wire error.
   status.stats.first_virtual_goal_time_s.reset();
-  wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
+  wire::ToWire(status, MustRun()([&](const rendezvous_msg_AgentStatus& sample) {
     CHECK(sample.first_virtual_goal_time_s < 0.0);
     CHECK_FALSE(wire::FromWire(sample).stats.first_virtual_goal_time_s.has_value());
     rendezvous_msg_AgentStatus bad = sample;
     bad.first_virtual_goal_time_s = std::numeric_limits<double>::quiet_NaN();
     CHECK_THROWS_AS(wire::FromWire(bad), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: a map snapshot round-trips every cell's class, compressed") {
@@ -380,9 +374,7 @@ TEST_CASE("wire: a map snapshot round-trips every cell's class, compressed") {
   const OccupancyMap map = SensedRoom(mapping);
   const CellBox box = map.KnownBox();
   REQUIRE(box.CellCount() > 5000);
-  int calls = 0;
-  wire::MapToWire(SnapshotOf(3, 9, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
-    ++calls;
+  wire::MapToWire(SnapshotOf(3, 9, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     CHECK(grid.robot_id == 3);
     CHECK(grid.epoch == 9u);
     CHECK(std::string(grid.encoding) == "zlib");
@@ -426,8 +418,7 @@ TEST_CASE("wire: a map snapshot round-trips every cell's class, compressed") {
     CHECK(occupied_cells > 50);
     CHECK(worst_probability_error <= 0.005 + 1e-6);
     CHECK(worst_log_odds_error_near_half < 0.05);
-  });
-  CHECK(calls == 1);
+  }));
 }
 
 TEST_CASE("wire: map cells built from known values come back at their percent") {
@@ -438,7 +429,7 @@ TEST_CASE("wire: map cells built from known values come back at their percent") 
   const std::vector<CellClass> classes = {CellClass::kFree,     CellClass::kFree,     CellClass::kUnknown,
                                           CellClass::kOccupied, CellClass::kOccupied, CellClass::kFree};
   const OccupancyMap map = OccupancyMap::FromCells(mapping, box, log_odds, classes);
-  wire::MapToWire(SnapshotOf(0, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+  wire::MapToWire(SnapshotOf(0, 1, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     const wire::ReceivedMap received = wire::MapFromWire(grid, mapping);
     REQUIRE(received.map.KnownBox() == box);
     for (int flat = 0; flat < box.CellCount(); ++flat) {
@@ -452,7 +443,7 @@ TEST_CASE("wire: map cells built from known values come back at their percent") 
     // -2 is 12 %, whose log-odds is within 0.01 of -2; 0 stays 0 (free).
     CHECK(received.map.LogOddsOf(box.Unflat(0)) == doctest::Approx(-2.0f).epsilon(0.01));
     CHECK(received.map.LogOddsOf(box.Unflat(5)) == 0.0f);
-  });
+  }));
 }
 
 TEST_CASE("wire: a mostly free map compresses to a small fraction of its cells") {
@@ -472,7 +463,7 @@ TEST_CASE("wire: a mostly free map compresses to a small fraction of its cells")
     }
   }
   const OccupancyMap map = OccupancyMap::FromCells(mapping, box, log_odds, classes);
-  wire::MapToWire(SnapshotOf(0, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+  wire::MapToWire(SnapshotOf(0, 1, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     CHECK(std::string(grid.encoding) == "zlib");
     CHECK(grid.info.width * grid.info.height == 60000u);
     CHECK(grid.data._length * 50u < grid.info.width * grid.info.height);
@@ -482,19 +473,19 @@ TEST_CASE("wire: a mostly free map compresses to a small fraction of its cells")
     CHECK(received.map.ClassOf({0, 20}) == CellClass::kOccupied);
     CHECK(received.map.ClassOf({0, 19}) == CellClass::kFree);
     CHECK(received.map.ClassOf({120, 60}) == CellClass::kUnknown);
-  });
+  }));
 }
 
 TEST_CASE("wire: an empty map round-trips as an empty map") {
   const OccupancyMapOptions mapping;
   const OccupancyMap map(mapping);
-  wire::MapToWire(SnapshotOf(1, 2, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+  wire::MapToWire(SnapshotOf(1, 2, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     CHECK(grid.info.width == 0u);
     CHECK(grid.info.height == 0u);
     const wire::ReceivedMap received = wire::MapFromWire(grid, mapping);
     CHECK(received.map.known_cell_count() == 0);
     CHECK(received.map.KnownBox().CellCount() == 0);
-  });
+  }));
 }
 
 TEST_CASE("wire: an exploration trace round-trips its poses and virtual frontiers") {
@@ -505,9 +496,7 @@ TEST_CASE("wire: an exploration trace round-trips its poses and virtual frontier
                                      MakeFrontier({{-40, 5}, {-40, 6}}, mapping.resolution_m)};
   const ExplorationTrace trace = ExplorationTrace::FromParts(mapping.resolution_m, trace_options, poses, frontiers);
   const OccupancyMap map(mapping);
-  int calls = 0;
-  wire::TraceToWire(SnapshotOf(2, 5, map, trace), [&](const rendezvous_msg_ExplorationTrace& sample) {
-    ++calls;
+  wire::TraceToWire(SnapshotOf(2, 5, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     CHECK(sample.valid);
     CHECK(sample.robot_id == 2);
     CHECK(sample.epoch == 5u);
@@ -536,8 +525,7 @@ TEST_CASE("wire: an exploration trace round-trips its poses and virtual frontier
     CHECK(received.trace->Covers(Point2(0.5, 0.25)));
     CHECK(received.trace->Covers(Point2(-2.0, 4.4)));
     CHECK_FALSE(received.trace->Covers(Point2(-2.0, 4.6)));
-  });
-  CHECK(calls == 1);
+  }));
 }
 
 TEST_CASE("wire: a trace that forgot poses into virtual frontiers round-trips them") {
@@ -567,7 +555,7 @@ TEST_CASE("wire: a trace that forgot poses into virtual frontiers round-trips th
   }
   REQUIRE_FALSE(trace.virtual_frontiers().empty());
   REQUIRE_FALSE(trace.remembered_poses().empty());
-  wire::TraceToWire(SnapshotOf(0, 3, map, trace), [&](const rendezvous_msg_ExplorationTrace& sample) {
+  wire::TraceToWire(SnapshotOf(0, 3, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping, trace_options);
     REQUIRE(received.trace);
     REQUIRE(received.trace->remembered_poses().size() == trace.remembered_poses().size());
@@ -580,15 +568,13 @@ TEST_CASE("wire: a trace that forgot poses into virtual frontiers round-trips th
       CHECK(received.trace->virtual_frontiers()[index].cells == trace.virtual_frontiers()[index].cells);
       CHECK(received.trace->virtual_frontiers()[index].length_m == trace.virtual_frontiers()[index].length_m);
     }
-  });
+  }));
 }
 
 TEST_CASE("wire: a snapshot without a trace sends valid = false and reads back none") {
   const OccupancyMapOptions mapping;
   const OccupancyMap map(mapping);
-  int calls = 0;
-  wire::TraceToWire(SnapshotOf(4, 8, map), [&](const rendezvous_msg_ExplorationTrace& sample) {
-    ++calls;
+  wire::TraceToWire(SnapshotOf(4, 8, map), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     CHECK_FALSE(sample.valid);
     CHECK(sample.poses._length == 0u);
     CHECK(sample.virtual_frontiers._length == 0u);
@@ -596,8 +582,7 @@ TEST_CASE("wire: a snapshot without a trace sends valid = false and reads back n
     CHECK(received.robot_id == 4);
     CHECK(received.epoch == 8u);
     CHECK_FALSE(received.trace.has_value());
-  });
-  CHECK(calls == 1);
+  }));
 }
 
 TEST_CASE("wire: malformed poses, commands and scans are rejected naming the field") {
@@ -638,7 +623,7 @@ TEST_CASE("wire: malformed poses, commands and scans are rejected naming the fie
   scan.scan.range_max = 5.0;
   scan.scan.angle_increment = 0.5;
   scan.scan.ranges = {1.0f, 2.0f, 3.0f};
-  wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& sample) {
+  wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
     REQUIRE_NOTHROW(wire::FromWire(sample));
     rendezvous_msg_LaserScan bad = sample;
     bad.ranges._buffer = nullptr;
@@ -662,13 +647,13 @@ TEST_CASE("wire: malformed poses, commands and scans are rejected naming the fie
     bad = sample;
     bad.angle_increment = std::numeric_limits<float>::quiet_NaN();
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("angle_increment"), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: malformed occupancy grids are rejected naming the field") {
   const OccupancyMapOptions mapping;
   const OccupancyMap map = SensedRoom(mapping);
-  wire::MapToWire(SnapshotOf(1, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+  wire::MapToWire(SnapshotOf(1, 1, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     REQUIRE_NOTHROW(wire::MapFromWire(grid, mapping));
 
     rendezvous_msg_OccupancyGrid bad = grid;
@@ -716,13 +701,13 @@ TEST_CASE("wire: malformed occupancy grids are rejected naming the field") {
     bad = grid;
     bad.info.origin.position.x = kNaN;
     CHECK_THROWS_WITH_AS(wire::MapFromWire(bad, mapping), doctest::Contains("info.origin"), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: raw occupancy grids are read as they are, and out-of-range values rejected") {
   const OccupancyMapOptions mapping;
   const OccupancyMap map(mapping);
-  wire::MapToWire(SnapshotOf(1, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+  wire::MapToWire(SnapshotOf(1, 1, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     std::string raw = "raw";
     // 4 x 2 cells from cell (0, 0): unknown, 0 %, 50 %, 100 %, then 12 %, 80 %, unknown, 3 %.
     std::vector<std::uint8_t> cells = {0xff, 0, 50, 100, 12, 80, 0xff, 3};
@@ -761,7 +746,7 @@ TEST_CASE("wire: raw occupancy grids are read as they are, and out-of-range valu
     bad = sample;
     bad.info.width = 3;
     CHECK_THROWS_WITH_AS(wire::MapFromWire(bad, mapping), doctest::Contains("data has 8 cells"), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: malformed traces are rejected naming the field") {
@@ -771,7 +756,7 @@ TEST_CASE("wire: malformed traces are rejected naming the field") {
   const ExplorationTrace trace = ExplorationTrace::FromParts(
       mapping.resolution_m, trace_options, poses, {MakeFrontier({{1, 1}, {2, 1}}, mapping.resolution_m)});
   const OccupancyMap map(mapping);
-  wire::TraceToWire(SnapshotOf(2, 5, map, trace), [&](const rendezvous_msg_ExplorationTrace& sample) {
+  wire::TraceToWire(SnapshotOf(2, 5, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     REQUIRE_NOTHROW(wire::TraceFromWire(sample, mapping, trace_options));
     rendezvous_msg_ExplorationTrace bad = sample;
     bad.resolution = 0.1;
@@ -817,7 +802,7 @@ TEST_CASE("wire: malformed traces are rejected naming the field") {
     std::vector<rendezvous_msg_TracePose> far_off = {{1.0, 1e6, 0.0}};
     bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(far_off);
     CHECK_THROWS_AS(wire::TraceFromWire(bad, mapping, trace_options), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: an occupied cell barely above even odds stays occupied, and a far-off origin is refused") {
@@ -826,7 +811,7 @@ TEST_CASE("wire: an occupied cell barely above even odds stays occupied, and a f
   // From -2: four hits and seven misses leave a tiny positive log-odds (occupied).
   const OccupancyMap map = OccupancyMap::FromCells(mapping, box, {2.98e-8f, -1e-8f},
                                                    {CellClass::kOccupied, CellClass::kFree});
-  wire::MapToWire(SnapshotOf(0, 1, map), [&](const rendezvous_msg_OccupancyGrid& grid) {
+  wire::MapToWire(SnapshotOf(0, 1, map), MustRun()([&](const rendezvous_msg_OccupancyGrid& grid) {
     const wire::ReceivedMap received = wire::MapFromWire(grid, mapping);
     CHECK(received.map.ClassOf({0, 0}) == CellClass::kOccupied);
     CHECK(received.map.ClassOf({1, 0}) == CellClass::kFree);
@@ -835,12 +820,12 @@ TEST_CASE("wire: an occupied cell barely above even odds stays occupied, and a f
     CHECK_THROWS_AS(wire::MapFromWire(bad, mapping), WireError);
     bad.info.origin.position.x = 5e7;  // Beyond 2^30 cells of 5 cm.
     CHECK_THROWS_WITH_AS(wire::MapFromWire(bad, mapping), doctest::Contains("info.origin"), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: malformed election, status and link state samples are rejected naming the field") {
   wire::ToWire(ElectionMessage{ElectionMessage::Kind::kHeartbeat, 1, 3, 0, -1, 0.5}, 1.0,
-               [&](const rendezvous_msg_Election& sample) {
+               MustRun()([&](const rendezvous_msg_Election& sample) {
                  REQUIRE_NOTHROW(wire::FromWire(sample));
                  rendezvous_msg_Election bad = sample;
                  bad.kind = static_cast<rendezvous_msg_ElectionKind>(7);
@@ -859,11 +844,11 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
                  CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("leader_age_s"), WireError);
                  bad.leader_age_s = kNaN;
                  CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("leader_age_s"), WireError);
-               });
+               }));
 
   AgentStatus status;
   status.robot_id = 2;
-  wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
+  wire::ToWire(status, MustRun()([&](const rendezvous_msg_AgentStatus& sample) {
     REQUIRE_NOTHROW(wire::FromWire(sample));
     rendezvous_msg_AgentStatus bad = sample;
     bad.state = static_cast<rendezvous_msg_AgentState>(9);
@@ -871,9 +856,9 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
     bad = sample;
     bad.leader = -4;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("leader -4"), WireError);
-  });
+  }));
   status.mate_frames = {{1, {0.0, 0.0, 0.0}}};
-  wire::ToWire(status, [&](const rendezvous_msg_AgentStatus& sample) {
+  wire::ToWire(status, MustRun()([&](const rendezvous_msg_AgentStatus& sample) {
     REQUIRE_NOTHROW(wire::FromWire(sample));
     rendezvous_msg_AgentStatus bad = sample;
     rendezvous_msg_MateFrame frame = sample.mate_frames._buffer[0];
@@ -885,14 +870,14 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("mate_frames frame"), WireError);
     bad.mate_frames._length = wire::kMaxRobots + 1;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("mate_frames has 1025 elements"), WireError);
-  });
+  }));
 
   LinkState state;
   state.epoch = 2;
   state.links = {{0, 1}};
   state.cluster_of = {0, 0, 2};
   state.meetings = {{2, 0, 1, {}, {}, {}}};
-  wire::ToWire(state, [&](const rendezvous_msg_LinkState& sample) {
+  wire::ToWire(state, MustRun()([&](const rendezvous_msg_LinkState& sample) {
     REQUIRE_NOTHROW(wire::FromWire(sample));
     std::vector<rendezvous_msg_Link> links = {{0, 1}, {2, 5}};
     rendezvous_msg_LinkState bad = sample;
@@ -924,7 +909,7 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
     bad = sample;
     bad.header.stamp.nanosec = 2000000000u;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("stamp.nanosec"), WireError);
-  });
+  }));
 }
 
 TEST_CASE("wire: samples that decode but cannot be true of the team and run are rejected naming the field") {
@@ -982,7 +967,7 @@ TEST_CASE("wire: a frontier array keeps real and virtual frontiers apart") {
   const double resolution = 0.05;
   wire::FrontierSet frontiers{3, 12.5, {MakeFrontier({{1, 1}, {2, 1}, {3, 2}}, resolution)},
                               {MakeFrontier({{-5, 4}, {-5, 5}}, resolution), MakeFrontier({{9, 9}}, resolution)}};
-  wire::ToWire(frontiers, [&](const rendezvous_msg_FrontierArray& sample) {
+  wire::ToWire(frontiers, MustRun()([&](const rendezvous_msg_FrontierArray& sample) {
     CHECK(sample.frontiers._length == 3u);
     CHECK_FALSE(sample.frontiers._buffer[0].is_virtual);
     CHECK(sample.frontiers._buffer[1].is_virtual);
@@ -997,7 +982,7 @@ TEST_CASE("wire: a frontier array keeps real and virtual frontiers apart") {
     rendezvous_msg_FrontierArray bad = sample;
     bad.robot_id = 2000;
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("robot_id 2000"), wire::WireError);
-  });
+  }));
 }
 
 }  // namespace
