@@ -94,10 +94,18 @@ endif()
 find_package(CycloneDDS REQUIRED)
 find_package(ZLIB REQUIRED)
 idlc_generate(TARGET rendezvous_idl FILES idl/rendezvous.idl)
-add_library(rendezvous_transport STATIC transport/dds.cpp transport/wire.cpp)
+add_library(rendezvous_transport STATIC transport/dds.cpp transport/dds_security.cpp transport/wire.cpp)
+# Debian's libddsc keeps the DDS Security plugins off the library path.
+find_path(DDS_SECURITY_DIR libdds_security_auth.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+          NO_DEFAULT_PATH)
+if(NOT DDS_SECURITY_DIR)
+  message(FATAL_ERROR "Cyclone DDS's security plugins (libdds_security_auth.so) not found: install libddsc0debian")
+endif()
 target_link_libraries(rendezvous_transport PUBLIC rendezvous_agent CycloneDDS::ddsc PRIVATE rendezvous_idl ZLIB::ZLIB)
 target_include_directories(rendezvous_transport PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_definitions(rendezvous_transport PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(rendezvous_transport PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                         RENDEZVOUS_DDS_SECURITY_DIR="${DDS_SECURITY_DIR}")
 
 add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp apps/campaign_command.cpp
                           apps/sim_command.cpp apps/agent_command.cpp apps/launch_command.cpp)

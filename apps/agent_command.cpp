@@ -32,6 +32,7 @@
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
 #include "simulator/team.h"
+#include "transport/dds_security.h"
 #include "transport/topics.h"
 #include "transport/rejection_log.h"
 #include "transport/wire.h"
@@ -213,7 +214,8 @@ int AgentCommand(const AgentOptions& options) {
   const pid_t parent = getppid();
   const std::string name = "agent " + std::to_string(self);
 
-  dds::Participant participant(options.address.domain);
+  const dds::SecurityFiles security = dds::SecurityFilesIn(options.address.credentials, dds::AgentRole(self));
+  dds::Participant participant(options.address.domain, options.address.credentials.empty() ? nullptr : &security);
   const std::string sim = wire::SimPartition(prefix), own = wire::RobotPartition(prefix, self);
   auto odometry = MakeReader<rendezvous_msg_PoseStamped>(participant, wire::RobotTopic(self, "odom"),
                                                          &rendezvous_msg_PoseStamped_desc, sim, dds::kStreamQos);

@@ -81,6 +81,9 @@ int CampaignCommand(const CampaignOptions& options);
 struct DeploymentAddress {
   int domain = 0;
   std::string prefix = "rendezvous";
+  // The DDS Security credentials directory (transport/dds_security.h) that
+  // `launch` makes; empty: plain, unsecured DDS.
+  std::string credentials;
 };
 
 struct SimOptions {
@@ -127,6 +130,9 @@ struct LaunchOptions {
   std::vector<std::string> kills;
   std::string render_backend = "auto";
   bool quiet = false;
+  // Plain DDS, for debugging with DDS tools: any program on the host can
+  // then read and write the deployment's topics.
+  bool insecure = false;
 };
 // Starts the simulator and one agent per robot, watches them, forwards
 // Ctrl-C, renders the trajectory PNG from result.json.

@@ -32,6 +32,7 @@
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
 #include "transport/dds.h"
+#include "transport/dds_security.h"
 #include "visualizer/trajectory_report.h"
 
 extern char** environ;
@@ -139,6 +140,13 @@ int LaunchCommand(const LaunchOptions& options) {
   const std::string executable = SelfExecutable();
   std::vector<std::string> common = {"--config", options.config_path, "--domain", std::to_string(options.domain),
                                      "--prefix", prefix};
+  // Made before any child starts (and before any DDS call: children are forked); gone with the deployment.
+  std::optional<dds::DeploymentCredentials> credentials;
+  if (!options.insecure) {
+    credentials.emplace(options.domain, prefix, config.robots);
+    common.push_back("--credentials");
+    common.push_back(credentials->directory());
+  }
   for (const std::string& override_text : options.overrides) {
     common.push_back("--set");
     common.push_back(override_text);
@@ -211,8 +219,8 @@ int LaunchCommand(const LaunchOptions& options) {
     throw;
   }
   if (!options.quiet) {
-    std::fprintf(stderr, "launch: simulator and %d agents started (domain %d, partitions %s/*)\n", config.robots,
-                 options.domain, prefix.c_str());
+    std::fprintf(stderr, "launch: simulator and %d agents started (domain %d, partitions %s/*, %s)\n", config.robots,
+                 options.domain, prefix.c_str(), credentials ? "DDS Security" : "plain DDS: --insecure");
   }
 
   std::optional<Clock::time_point> run_start;

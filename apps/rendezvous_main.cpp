@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   sim_command->add_option("--domain", sim.address.domain, "DDS domain id")->check(kDomainIds);
   sim_command->add_option("--prefix", sim.address.prefix, "Partition prefix of this deployment")
       ->check(kPrefixes);
+  sim_command->add_option("--credentials", sim.address.credentials, "DDS Security credentials directory (made by launch)");
   sim_command->add_option("--rtf", sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
   sim_command->add_option("--agent-timeout", sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
   sim_command->add_option("--ready-fd", sim.ready_fd, "Write one byte to this file descriptor when the run starts");
@@ -116,6 +117,7 @@ int main(int argc, char** argv) {
   agent_command->add_option("--domain", agent.address.domain, "DDS domain id")->check(kDomainIds);
   agent_command->add_option("--prefix", agent.address.prefix, "Partition prefix of this deployment")
       ->check(kPrefixes);
+  agent_command->add_option("--credentials", agent.address.credentials, "DDS Security credentials directory (made by launch)");
 
   LaunchOptions launch;
   CLI::App* launch_command = app.add_subcommand(
@@ -131,6 +133,9 @@ int main(int argc, char** argv) {
   launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
   launch_command->add_option("--render-backend", launch.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   launch_command->add_flag("--quiet", launch.quiet, "No progress output");
+  launch_command->add_flag("--insecure", launch.insecure,
+                           "Plain DDS without DDS Security, for debugging: any program on the host can then read and "
+                           "write the deployment");
 
   try {
     app.parse(argc, argv);

@@ -20,6 +20,7 @@
 #include "simulator/live_world.h"
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
+#include "transport/dds_security.h"
 #include "transport/topics.h"
 #include "transport/rejection_log.h"
 #include "transport/wire.h"
@@ -68,7 +69,8 @@ int SimCommand(const SimOptions& options) {
   const int robots = world.robot_count();
   const pid_t parent = getppid();
 
-  dds::Participant participant(options.address.domain);
+  const dds::SecurityFiles security = dds::SecurityFilesIn(options.address.credentials, dds::SimRole());
+  dds::Participant participant(options.address.domain, options.address.credentials.empty() ? nullptr : &security);
   const std::string sim_partition = wire::SimPartition(options.address.prefix);
   // Another simulator on this domain and prefix would mix the two runs.
   if (dds::SomeoneWrites(participant, "clock", sim_partition, std::chrono::milliseconds(1000))) {

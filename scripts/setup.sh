@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev doctest-dev libcli11-dev libyaml-cpp-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libosmesa6-dev libegl-dev libbenchmark-dev
+  openssl
 )
 
 missing=()

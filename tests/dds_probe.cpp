@@ -10,8 +10,8 @@
 //     samples, link states, violations.
 //     Exits 1 on a violation or when it saw no election traffic at all.
 //
-//   dds_probe rogue --domain D --prefix P --robot R --seconds S
-//     Writes malformed samples as robot R (bad zlib map, oversized map,
+//   dds_probe rogue --domain D --prefix P --robot R --seconds S [--wait-for-clock 0]
+//     Once the run's clock ticks (or at once), writes malformed samples as robot R (bad zlib map, oversized map,
 //     unknown encoding, election from an impossible sender, NaN scan pose,
 //     status naming an impossible leader)
 //     and a link state naming robots that do not exist, every 0.1 s.
@@ -39,6 +39,7 @@ struct Arguments {
   std::string mode, prefix;
   int domain = 0, robots = 0, robot = 0;
   double seconds = 10.0;
+  bool wait_for_clock = true;  // Rogue: start writing once the run's clock ticks (0: at once).
 };
 
 Arguments Parse(int argc, char** argv) {
@@ -52,6 +53,7 @@ Arguments Parse(int argc, char** argv) {
     else if (key == "--robots") arguments.robots = std::stoi(value);
     else if (key == "--robot") arguments.robot = std::stoi(value);
     else if (key == "--seconds") arguments.seconds = std::stod(value);
+    else if (key == "--wait-for-clock") arguments.wait_for_clock = value != "0";
     else throw std::runtime_error("unknown option " + key);
   }
   if (arguments.prefix.empty()) throw std::runtime_error("--prefix is required");
@@ -111,7 +113,7 @@ int Listen(const Arguments& arguments) {
 
 int Rogue(const Arguments& arguments) {
   dds::Participant participant(arguments.domain);
-  {
+  if (arguments.wait_for_clock) {
     // Not before the run's clock ticks: a simulator refuses to start while
     // another participant writes a clock under its prefix, as this one will.
     dds::Reader<rendezvous_msg_Clock> clock(participant, "clock", &rendezvous_msg_Clock_desc,

@@ -63,10 +63,11 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
   TempDir dir;
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("meet");
-  const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 2 --seconds 6") + " > " +
-                                 ShellQuote(dir.File("probe.json")) + ") & " +
-                                 Launch(Config("dds_room.json"), out, prefix, "--rtf 20") +
-                                 "; code=$?; wait; exit $code");
+  // DDS Security, the default: no outside listener could hear it (the
+  // listener cases below run plain DDS). Its credentials go with it.
+  fs::create_directory(dir.File("tmp"));
+  const CliResult run =
+      RunShell("TMPDIR=" + ShellQuote(dir.File("tmp")) + " " + Launch(Config("dds_room.json"), out, prefix, "--rtf 20"));
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
   const json result = ReadJson(out + "/result.json");
@@ -96,11 +97,7 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
     CHECK(agent.at("coasting_s").get<double>() >= 0.0);
   }
   CHECK(fs::file_size(out + "/trajectories.png") > 10000);
-  // The independent listener heard elections, and nobody named a robot it
-  // had never shared a cluster with.
-  const json probe = ReadJson(dir.File("probe.json"));
-  CHECK(probe.at("violations").get<int>() == 0);
-  CHECK(probe.at("election_samples").get<int>() > 0);
+  CHECK(dir.Entries(dir.File("tmp")).empty());
 }
 
 TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself and goes on") {
@@ -109,7 +106,7 @@ TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself
   const std::string prefix = UniquePrefix("crash");
   const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 3 --seconds 10") + " > " +
                                  ShellQuote(dir.File("probe.json")) + ") & " +
-                                 Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --kill 0@3") +
+                                 Launch(Config("dds_three.json"), out, prefix, "--insecure --rtf 20 --kill 0@3") +
                                  "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);  // A kill asked for is not a failure.
@@ -181,9 +178,11 @@ TEST_CASE("deployment: a second deployment with a prefix in use is refused, and 
   TempDir dir;
   const std::string prefix = UniquePrefix("twice");
   // The first runs in real time (its robots meet after about 10 s) to be still running when the second starts.
-  const CliResult run = RunShell("(" + Launch(Config("dds_room.json"), dir.File("a"), prefix, "--rtf 1") +
+  // Plain DDS: with DDS Security each deployment has its own authority and
+  // neither can see the other (the secured rogue case below).
+  const CliResult run = RunShell("(" + Launch(Config("dds_room.json"), dir.File("a"), prefix, "--insecure --rtf 1") +
                                  " 2> /dev/null; echo $? > " + ShellQuote(dir.File("a.code")) + ") & sleep 4; " +
-                                 Launch(Config("dds_room.json"), dir.File("b"), prefix, "--rtf 10") +
+                                 Launch(Config("dds_room.json"), dir.File("b"), prefix, "--insecure --rtf 10") +
                                  "; code_b=$?; wait; exit $code_b");
   CHECK(run.exit_code != 0);
   CHECK(Contains(run.err, "--prefix: value '" + prefix + "' is in use by another deployment on domain 0"));
@@ -200,9 +199,9 @@ TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   // simulator (epochs in order) and no robot naming one it never met.
   const CliResult run = RunShell(
       "(" + Probe("listen", a, "--robots 2 --seconds 6") + " > " + ShellQuote(dir.File("probe.json")) + ") & " +
-      "(" + Launch(Config("dds_room.json"), dir.File("a"), a, "--rtf 20") + " > /dev/null; echo $? > " +
+      "(" + Launch(Config("dds_room.json"), dir.File("a"), a, "--insecure --rtf 20") + " > /dev/null; echo $? > " +
       ShellQuote(dir.File("a.code")) + ") & " +
-      Launch(Config("dds_room.json"), dir.File("b"), b, "--rtf 20 --set seed=2") +
+      Launch(Config("dds_room.json"), dir.File("b"), b, "--insecure --rtf 20 --set seed=2") +
       "; code_b=$?; wait; [ $code_b -eq 0 ] && [ \"$(cat " + ShellQuote(dir.File("a.code")) + ")\" = 0 ]");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
@@ -219,14 +218,35 @@ TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   CHECK(probe.at("link_states").get<int>() > 0);
 }
 
-TEST_CASE("deployment: malformed samples from a rogue writer are dropped without a crash") {
+TEST_CASE("deployment: with DDS Security (the default) a rogue participant on the host reaches nothing") {
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("secure");
+  // It writes from the start, a clock too: unauthenticated, the simulator's
+  // check for a prefix in use does not see it either.
+  const CliResult run =
+      RunShell("(" + Probe("rogue", prefix, "--robot 0 --seconds 8 --wait-for-clock 0") + " > /dev/null) & " +
+               Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=120") +
+               "; code=$?; wait; exit $code");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  const json result = ReadJson(out + "/result.json");
+  CheckProcessesOk(result);
+  CHECK(result.at("deployment").at("lost_robots").empty());
+  CHECK(result.at("deployment").at("rejected_samples").empty());
+  CHECK_FALSE(Contains(run.err, "dropped a"));
+  for (const json& leader : result.at("final_leaders")) CHECK(leader.get<int>() < 3);
+  CHECK(result.at("sim_time_s").get<double>() < 2e9);
+}
+
+TEST_CASE("deployment: malformed samples from a rogue writer are dropped without a crash (plain DDS)") {
   TempDir dir;
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("rogue");
   // The rogue waits for the run's clock (it writes a clock too, and the
   // simulator checks its prefix is free before it starts).
   const CliResult run = RunShell("(" + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
-                                 Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=120") +
+                                 Launch(Config("dds_three.json"), out, prefix, "--insecure --rtf 20 --set time_limit_s=120") +
                                  "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);

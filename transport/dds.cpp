@@ -1,5 +1,7 @@
 #include "transport/dds.h"
 
+#include "transport/dds_security.h"
+
 #include <cstdlib>
 #include <thread>
 
@@ -21,9 +23,22 @@ std::string RequireLoopbackConfig() {
   return shipped;
 }
 
-Participant::Participant(dds_domainid_t domain) {
+Participant::Participant(dds_domainid_t domain, const SecurityFiles* security) {
   RequireLoopbackConfig();
-  participant_ = Entity(Check(dds_create_participant(domain, nullptr, nullptr), "create participant"));
+  dds_qos_t* qos = nullptr;
+  if (security) {
+    qos = dds_create_qos();
+    try {
+      SetSecurityQos(qos, *security);
+    } catch (...) {
+      dds_delete_qos(qos);
+      throw;
+    }
+  }
+  const dds_entity_t participant = dds_create_participant(domain, qos, nullptr);
+  if (qos) dds_delete_qos(qos);
+  participant_ = Entity(Check(participant, security ? "create secured participant (see the security plugins' log above)"
+                                                    : "create participant"));
 }
 
 dds_entity_t Participant::Topic(const std::string& name, const dds_topic_descriptor_t* descriptor) {

@@ -64,9 +64,12 @@ struct QosSettings {
 // loopback).
 std::string RequireLoopbackConfig();
 
+struct SecurityFiles;  // transport/dds_security.h
+
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain);
+  // `security`, when set, makes a secured participant (transport/dds_security.h).
+  explicit Participant(dds_domainid_t domain, const SecurityFiles* security = nullptr);
   dds_entity_t get() const { return participant_.get(); }
   // The topic `name` of `descriptor`'s type, created once per participant.
   dds_entity_t Topic(const std::string& name, const dds_topic_descriptor_t* descriptor);
@@ -99,9 +102,9 @@ class Writer {
     publisher_ = Entity(Check(dds_create_publisher(participant.get(), group, nullptr), "create publisher " + topic));
     dds_delete_qos(group);
     dds_qos_t* settings = MakeEndpointQos(qos);
-    writer_ = Entity(Check(dds_create_writer(publisher_.get(), participant.Topic(topic, descriptor), settings, nullptr),
-                           "create writer " + topic));
+    const dds_entity_t writer = dds_create_writer(publisher_.get(), participant.Topic(topic, descriptor), settings, nullptr);
     dds_delete_qos(settings);
+    writer_ = Entity(Check(writer, "create writer " + topic));
   }
   // `payload_bytes` (the sample's size as the caller counts it) adds to bytes().
   void Write(const Sample& sample, std::size_t payload_bytes) {
@@ -128,9 +131,9 @@ class Reader {
     subscriber_ = Entity(Check(dds_create_subscriber(participant.get(), group, nullptr), "create subscriber " + topic));
     dds_delete_qos(group);
     dds_qos_t* settings = MakeEndpointQos(qos);
-    reader_ = Entity(Check(dds_create_reader(subscriber_.get(), participant.Topic(topic, descriptor), settings, nullptr),
-                           "create reader " + topic));
+    const dds_entity_t reader = dds_create_reader(subscriber_.get(), participant.Topic(topic, descriptor), settings, nullptr);
     dds_delete_qos(settings);
+    reader_ = Entity(Check(reader, "create reader " + topic));
   }
   // Takes every sample available and calls `handle(sample)` for each one
   // with valid data, in arrival order; returns how many it handled.
