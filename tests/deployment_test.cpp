@@ -218,21 +218,30 @@ TEST_CASE("deployment: two deployments on one domain do not hear each other") {
   CHECK(probe.at("link_states").get<int>() > 0);
 }
 
-TEST_CASE("deployment: with DDS Security (the default) a rogue participant on the host reaches nothing") {
-  TempDir dir;
+// A 3-robot deployment (launch options `launch_extra`) beside a rogue
+// probe writing as robot 0 (`rogue_options`): it must end well, no robot lost.
+std::pair<CliResult, json> RunBesideRogue(const TempDir& dir, const std::string& name, const std::string& rogue_options,
+                                          const std::string& launch_extra) {
   const std::string out = dir.File("run");
-  const std::string prefix = UniquePrefix("secure");
-  // It writes from the start, a clock too: unauthenticated, the simulator's
-  // check for a prefix in use does not see it either.
-  const CliResult run =
-      RunShell("(" + Probe("rogue", prefix, "--robot 0 --seconds 8 --wait-for-clock 0") + " > /dev/null) & " +
-               Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=120") +
-               "; code=$?; wait; exit $code");
+  const std::string prefix = UniquePrefix(name);
+  const CliResult run = RunShell("(" + Probe("rogue", prefix, "--robot 0 " + rogue_options) + " > /dev/null) & " +
+                                 Launch(Config("dds_three.json"), out, prefix,
+                                        launch_extra + " --rtf 20 --set time_limit_s=120") +
+                                 "; code=$?; wait; exit $code");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
-  const json result = ReadJson(out + "/result.json");
+  json result = ReadJson(out + "/result.json");
   CheckProcessesOk(result);
   CHECK(result.at("deployment").at("lost_robots").empty());
+  return {run, result};
+}
+
+TEST_CASE("deployment: with DDS Security (the default) a rogue participant on the host reaches nothing") {
+  TempDir dir;
+  // It writes from the start, a clock too: unauthenticated, the simulator's
+  // check for a prefix in use does not see it either.
+  const auto [run, result] = RunBesideRogue(dir, "secure", "--seconds 8 --wait-for-clock 0", "");
+  INFO("stderr: " << run.err);
   CHECK(result.at("deployment").at("rejected_samples").empty());
   CHECK_FALSE(Contains(run.err, "dropped a"));
   for (const json& leader : result.at("final_leaders")) CHECK(leader.get<int>() < 3);
@@ -241,18 +250,10 @@ TEST_CASE("deployment: with DDS Security (the default) a rogue participant on th
 
 TEST_CASE("deployment: malformed samples from a rogue writer are dropped without a crash (plain DDS)") {
   TempDir dir;
-  const std::string out = dir.File("run");
-  const std::string prefix = UniquePrefix("rogue");
   // The rogue waits for the run's clock (it writes a clock too, and the
   // simulator checks its prefix is free before it starts).
-  const CliResult run = RunShell("(" + Probe("rogue", prefix, "--robot 0 --seconds 4") + " > /dev/null) & " +
-                                 Launch(Config("dds_three.json"), out, prefix, "--insecure --rtf 20 --set time_limit_s=120") +
-                                 "; code=$?; wait; exit $code");
+  const auto [run, result] = RunBesideRogue(dir, "rogue", "--seconds 4", "--insecure");
   INFO("stderr: " << run.err);
-  REQUIRE(run.exit_code == 0);
-  const json result = ReadJson(out + "/result.json");
-  CheckProcessesOk(result);
-  CHECK(result.at("deployment").at("lost_robots").empty());
   CHECK(Contains(run.err, "dropped a robot_0/map sample"));
   CHECK(Contains(run.err, "dropped a robot_0/election sample"));
   CHECK(Contains(run.err, "dropped a link_state sample"));
