@@ -56,6 +56,7 @@ add_library(rendezvous_simulator STATIC
   simulator/campaign.cpp
   simulator/communication_links.cpp
   simulator/coverage_tracker.cpp
+  simulator/episode.cpp
   simulator/explorable_area.cpp
   simulator/floor_plan_tracer.cpp
   simulator/lidar.cpp

@@ -17,7 +17,7 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "rendezvous.h"
-#include "simulator/live_world.h"
+#include "simulator/episode.h"
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
 #include "transport/dds_security.h"
@@ -38,10 +38,7 @@ struct AgentView {
   std::unique_ptr<dds::Reader<rendezvous_msg_TwistStamped>> command;
   std::unique_ptr<dds::Reader<rendezvous_msg_AgentStatus>> status;
   VelocityCommand last_command;
-  std::optional<AgentStatus> last_status;
   Clock::time_point last_heard;
-  bool present = true;
-  std::optional<double> lost_time_s;
 };
 
 void ValidateSimOptions(const SimOptions& options) {
@@ -65,7 +62,8 @@ int SimCommand(const SimOptions& options) {
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   PrepareOutputDirectory(options.output_directory);
-  LiveWorld world(config, map);
+  Episode episode(config, map);
+  LiveWorld& world = episode.world();
   const int robots = world.robot_count();
   const pid_t parent = getppid();
 
@@ -108,8 +106,6 @@ int SimCommand(const SimOptions& options) {
 
   dds::RejectionLog rejections("sim");
   const wire::TeamBounds bounds{robots, config.time_limit_s};
-  // Leader changes as the agents report them.
-  nlohmann::json leader_events = nlohmann::json::array();
   const auto take_inputs = [&](Clock::time_point now) {
     for (int id = 0; id < robots; ++id) {
       AgentView& agent = agents[id];
@@ -126,12 +122,8 @@ int SimCommand(const SimOptions& options) {
           const AgentStatus status = wire::FromWire(sample);
           wire::CheckTeam(status, bounds);
           wire::CheckStamp(status.time_s, world.time_s(), bounds, "status time_s");
-          if (status.robot_id != id || !agent.present) return;
-          if (agent.last_status && (agent.last_status->leader != status.leader || agent.last_status->term != status.term)) {
-            leader_events.push_back({{"time_s", world.time_s()}, {"robot", id}, {"leader", status.leader},
-                                     {"term", status.term}});
-          }
-          agent.last_status = status;
+          if (status.robot_id != id || !episode.present(id)) return;
+          episode.OnStatus(id, status);
           agent.last_heard = now;
         } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           rejections.Drop(agent.status->topic(), error.what());
@@ -146,7 +138,7 @@ int SimCommand(const SimOptions& options) {
   for (;;) {
     take_inputs(Clock::now());
     int ready = 0;
-    for (const AgentView& agent : agents) ready += agent.last_status.has_value();
+    for (int id = 0; id < robots; ++id) ready += episode.status(id).has_value();
     if (ready == robots) break;
     if (Seconds(Clock::now() - wait_start) > options.startup_timeout_s) {
       std::fprintf(stderr, "rendezvous sim: %d of %d agents reported within %.0f s; giving up\n", ready, robots,
@@ -168,94 +160,42 @@ int SimCommand(const SimOptions& options) {
   const double wall_per_step = step_s / options.real_time_factor;
   const Clock::time_point start = Clock::now();
   for (AgentView& agent : agents) agent.last_heard = start;
-  nlohmann::json lost = nlohmann::json::array();
-  // Clusters formed by a meeting, until their members agree on a leader.
-  struct Agreement {
-    double merge_time_s;
-    std::vector<int> members;
-  };
-  std::vector<Agreement> awaiting_agreement;
-  nlohmann::json agreement_s = nlohmann::json::array();
-  std::string end_reason = "time_limit";
+  std::string end_reason;
   double max_lag_s = 0.0;
   Clock::time_point next_progress = start + std::chrono::seconds(10);
   for (;;) {
     const Clock::time_point now = Clock::now();
     take_inputs(now);
-    std::vector<bool> present(robots), moving(robots);
     for (int id = 0; id < robots; ++id) {
-      AgentView& agent = agents[id];
-      if (agent.present && Seconds(now - agent.last_heard) > options.agent_timeout_s) {
-        agent.present = false;
-        agent.lost_time_s = world.time_s();
-        lost.push_back({{"robot", id},
-                        {"time_s", world.time_s()},
-                        {"last_heard_time_s", agent.last_status ? agent.last_status->time_s : 0.0}});
+      if (episode.present(id) && Seconds(now - agents[id].last_heard) > options.agent_timeout_s) {
+        episode.MarkLost(id);
         std::fprintf(stderr, "sim: agent %d silent for %.1f s at t = %.1f s: lost\n", id, options.agent_timeout_s,
                      world.time_s());
       }
-      present[id] = agent.present;
-      const bool finished = agent.last_status && agent.last_status->state == AgentState::kFinished;
-      if (finished) world.MarkFinished(id);
-      moving[id] = agent.present && !finished;
     }
-    if (world.links_due() && robots > 1) {
-      const LinkState state = world.UpdateLinks(present);
-      wire::ToWire(state, [&](const rendezvous_msg_LinkState& sample) {
+    if (const std::optional<LinkState> links = episode.BeginStep()) {
+      wire::ToWire(*links, [&](const rendezvous_msg_LinkState& sample) {
         link_writer.Write(sample, sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting));
       });
-      for (const Meeting& meeting : state.meetings) {
-        if (meeting.epoch == state.epoch) {
-          awaiting_agreement.push_back({world.time_s(), world.clusters().ClusterOf(meeting.a)});
-        }
-      }
     }
-    // Link-up to agreed leader: every member reports the same leader, one of them.
-    for (auto it = awaiting_agreement.begin(); it != awaiting_agreement.end();) {
-      const std::vector<int>& members = it->members;
-      const std::vector<int>& now_together = world.clusters().ClusterOf(members.front());
-      if (now_together.size() < members.size() ||
-          !std::includes(now_together.begin(), now_together.end(), members.begin(), members.end())) {
-        it = awaiting_agreement.erase(it);  // Split (or a member lost) before agreeing.
-        continue;
-      }
-      const std::optional<AgentStatus>& first = agents[members.front()].last_status;
-      const int leader = first ? first->leader : -1;
-      bool agreed = leader >= 0 && std::binary_search(members.begin(), members.end(), leader);
-      for (const int member : members) {
-        agreed &= agents[member].last_status && agents[member].last_status->leader == leader &&
-                  agents[member].last_status->time_s >= it->merge_time_s;
-      }
-      if (!agreed) {
-        ++it;
-        continue;
-      }
-      agreement_s.push_back(world.time_s() - it->merge_time_s);
-      it = awaiting_agreement.erase(it);
-    }
-    if (robots > 1 && world.AllPresentMet(present)) {
-      end_reason = "rendezvous";
+    if (const std::optional<std::string> reason = episode.EndReason()) {
+      end_reason = *reason;
       break;
     }
-    if (std::none_of(moving.begin(), moving.end(), [](bool value) { return value; })) {
-      end_reason = "exploration_complete";
-      break;
-    }
-    if (world.time_s() >= config.time_limit_s - 1e-9) break;
     if (getppid() != parent) {
       std::fprintf(stderr, "rendezvous sim: the launcher is gone; stopping\n");
       return 1;
     }
 
     for (int id = 0; id < robots; ++id) {
-      if (!agents[id].present) continue;
+      if (!episode.present(id)) continue;
       wire::ToWire(world.Odometry(id), [&](const rendezvous_msg_PoseStamped& sample) {
         agents[id].odometry->Write(sample, sizeof(sample));
       });
     }
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
-        if (!agents[id].present || world.Vanished(id)) continue;
+        if (!episode.present(id) || world.Vanished(id)) continue;
         wire::ToWire(world.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
           agents[id].scan->Write(sample, sizeof(sample) + sample.ranges._length * sizeof(float));
         });
@@ -282,23 +222,18 @@ int SimCommand(const SimOptions& options) {
     take_inputs(Clock::now());
     std::vector<VelocityCommand> commands(robots);
     for (int id = 0; id < robots; ++id) commands[id] = agents[id].last_command;
-    world.Step(commands, moving);
+    episode.EndStep(commands);
   }
   publish_run(rendezvous_msg_ENDED, end_reason);
   const double wall_s = Seconds(Clock::now() - start);
 
-  RunOutcome outcome = world.Outcome(end_reason);
+  RunOutcome outcome = episode.Outcome(end_reason);
   outcome.wall_time_s = wall_s;
   nlohmann::json traffic = nlohmann::json::array();
   for (int id = 0; id < robots; ++id) {
-    const std::optional<AgentStatus>& status = agents[id].last_status;
-    outcome.final_leaders.push_back(status && status->leader >= 0 ? std::optional<int>(status->leader) : std::nullopt);
-    if (status) {
-      outcome.robots[id].stats = status->stats;
-      outcome.robots[id].merges = status->merges;
-    }
+    const std::optional<AgentStatus>& status = episode.status(id);
     const double sent = status ? static_cast<double>(status->bytes_sent) : 0.0;
-    const double active_s = agents[id].lost_time_s.value_or(world.time_s());
+    const double active_s = episode.lost_time_s(id).value_or(world.time_s());
     traffic.push_back({{"robot", id}, {"bytes_sent", sent}, {"merges", status ? status->merges : 0},
                        {"control_gap_max_s", status ? status->control_gap_max_s : 0.0},
                        {"control_gap_p99_s", status ? status->control_gap_p99_s : 0.0},
@@ -317,9 +252,9 @@ int SimCommand(const SimOptions& options) {
       {"requested_real_time_factor", options.real_time_factor},
       {"achieved_real_time_factor", wall_s > 0 ? world.time_s() / wall_s : 0.0},
       {"max_lag_s", max_lag_s},
-      {"lost_robots", lost},
-      {"leader_events", leader_events},
-      {"leader_agreement_s", agreement_s},
+      {"lost_robots", episode.LostRobots()},
+      {"leader_events", episode.LeaderEvents()},
+      {"leader_agreement_s", episode.LeaderAgreement_s()},
       {"agents", traffic},
       {"rejected_samples", rejections.Counts()},
   };

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "common/input_error.h"
+#include "simulator/episode.h"
 #include "simulator/live_world.h"
 #include "simulator/team.h"
 
@@ -48,42 +49,32 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
                     WorldAnalyses* analyses) {
   const auto wall_start = std::chrono::steady_clock::now();
   // The world and the agents, as in a deployment, with the bus for DDS.
-  LiveWorld world(config, map, CoverageSource::kAgentMaps, timing, analyses);
+  Episode episode(config, map, CoverageSource::kAgentMaps, timing, analyses);
+  LiveWorld& world = episode.world();
   Team team(config, timing, [&world](int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {
     world.RecordAgentMap(robot, map, changes);
   });
   const int robots = config.robots;
   double next_progress_s = 0.0;
-  const std::vector<bool> present(robots, true);
 
-  std::string end_reason = "time_limit";
+  std::string end_reason;
   std::optional<LayerSnapshot> layers;
   for (;;) {
     const double time_s = world.time_s();
-    std::vector<bool> moving(robots);
-    for (int id = 0; id < robots; ++id) {
-      if (team.finished(id)) world.MarkFinished(id);
-      moving[id] = !team.finished(id);
-    }
-    if (robots > 1 && world.links_due()) {
+    for (int id = 0; id < robots; ++id) episode.OnStatus(id, team.node(id).Status(time_s));
+    {
       ScopedTimer timer(timing, "team");
-      team.OnLinkState(world.UpdateLinks(present));
+      if (const std::optional<LinkState> links = episode.BeginStep()) team.OnLinkState(*links);
     }
     if (layers_at_s && !layers && time_s >= *layers_at_s - 1e-9) layers = TakeLayers(time_s, config, world, team);
-    if (robots > 1 && world.AllPresentMet(present)) {
-      end_reason = "rendezvous";
+    if (const std::optional<std::string> reason = episode.EndReason()) {
+      end_reason = *reason;
       break;
     }
-    if (std::none_of(moving.begin(), moving.end(), [](bool value) { return value; })) {
-      end_reason = "exploration_complete";
-      break;
-    }
-    if (time_s >= config.time_limit_s - 1e-9) break;
 
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
-        if (world.Vanished(id)) continue;
-        team.OnScan(world.Scan(id));
+        if (!world.Vanished(id)) team.OnScan(world.Scan(id));
       }
     }
     std::vector<StampedPose> odometry;
@@ -93,15 +84,15 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
       progress(time_s, world.coverage());
       next_progress_s += progress_period_s;
     }
-    world.Step(commands, moving);
+    episode.EndStep(commands);
   }
   // A run that ended before the asked time shows its end.
   if (layers_at_s && !layers) layers = TakeLayers(world.time_s(), config, world, team);
 
-  RunOutcome outcome = world.Outcome(end_reason);
+  RunOutcome outcome = episode.Outcome(end_reason);
   outcome.layers = std::move(layers);
-  for (int id = 0; id < robots; ++id) {
-    outcome.final_leaders.push_back(team.agent(id).leader());
+  for (int id = 0; id < robots; ++id) {  // As they are now, not as last reported.
+    outcome.final_leaders[id] = team.agent(id).leader();
     outcome.robots[id].stats = team.agent(id).explorer().stats();
     outcome.robots[id].merges = team.agent(id).merges();
     outcome.robots[id].frame_corrections = team.agent(id).frame_corrections();

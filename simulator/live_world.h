@@ -42,6 +42,7 @@ class LiveWorld {
             TimingStats* timing = nullptr, WorldAnalyses* analyses = nullptr);
 
   int robot_count() const { return static_cast<int>(robots_.size()); }
+  const RunConfig& config() const { return config_; }
   double time_s() const { return step_ * config_.simulation.step_s; }
   long step() const { return step_; }
   bool scan_due() const { return step_ % scan_every_ == 0; }
