@@ -66,6 +66,7 @@ add_library(rendezvous_simulator STATIC
   simulator/oracle_meeting.cpp
   simulator/robot_motion.cpp
   simulator/run_config.cpp
+  simulator/run_result.cpp
   simulator/start_poses.cpp
   simulator/statistics.cpp
   simulator/team.cpp

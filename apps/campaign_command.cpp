@@ -267,7 +267,7 @@ int CampaignCommand(const CampaignOptions& options) {
         WriteTextAtomically(RunPath(directory, run), ResultJson(run.config, map_path, outcome).dump(1) + "\n");
         char text[200];
         std::snprintf(text, sizeof text, "%s: %s at %.0f s (%.1f s wall)", run.id.c_str(),
-                      outcome.end_reason.c_str(), outcome.sim_time_s, outcome.wall_time_s);
+                      ToString(outcome.end_reason), outcome.sim_time_s, outcome.wall_time_s);
         line = text;
         std::lock_guard<std::mutex> lock(output_mutex);
         simulated_s += outcome.sim_time_s;

@@ -126,7 +126,7 @@ int RunCommand(const RunCommandOptions& options) {
   std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%% "
               "(%.1f%% of explorable), %.2f s wall (%.0fx real time) -> %s%s\n",
               config.method.c_str(), config.map.c_str(), config.robots,
-              static_cast<unsigned long long>(config.seed), outcome.end_reason.c_str(), outcome.sim_time_s,
+              static_cast<unsigned long long>(config.seed), ToString(outcome.end_reason), outcome.sim_time_s,
               100.0 * outcome.coverage, 100.0 * outcome.explorable_coverage, outcome.wall_time_s, outcome.sim_time_s / outcome.wall_time_s,
               result_path.c_str(), png_note.c_str());
   return 0;

@@ -28,7 +28,7 @@
 #include "common/input_error.h"
 #include "common/json_input.h"
 #include "common/text.h"
-#include "simulator/batch_run.h"
+#include "simulator/run_result.h"
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
 #include "transport/dds.h"

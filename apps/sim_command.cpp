@@ -160,7 +160,7 @@ int SimCommand(const SimOptions& options) {
   const double wall_per_step = step_s / options.real_time_factor;
   const Clock::time_point start = Clock::now();
   for (AgentView& agent : agents) agent.last_heard = start;
-  std::string end_reason;
+  EndReason end_reason = EndReason::kTimeLimit;
   double max_lag_s = 0.0;
   Clock::time_point next_progress = start + std::chrono::seconds(10);
   for (;;) {
@@ -178,7 +178,7 @@ int SimCommand(const SimOptions& options) {
         link_writer.Write(sample, sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting));
       });
     }
-    if (const std::optional<std::string> reason = episode.EndReason()) {
+    if (const std::optional<EndReason> reason = episode.Ended()) {
       end_reason = *reason;
       break;
     }
@@ -224,7 +224,7 @@ int SimCommand(const SimOptions& options) {
     for (int id = 0; id < robots; ++id) commands[id] = agents[id].last_command;
     episode.EndStep(commands);
   }
-  publish_run(rendezvous_msg_ENDED, end_reason);
+  publish_run(rendezvous_msg_ENDED, ToString(end_reason));
   const double wall_s = Seconds(Clock::now() - start);
 
   RunOutcome outcome = episode.Outcome(end_reason);
@@ -261,7 +261,7 @@ int SimCommand(const SimOptions& options) {
   const std::string result_path = (std::filesystem::path(options.output_directory) / "result.json").string();
   WriteTextAtomically(result_path, result.dump(1) + "\n");
   if (!options.quiet) {
-    std::fprintf(stderr, "sim: %s at %.0f s simulated, %.1f s wall (%.1fx real time) -> %s\n", end_reason.c_str(),
+    std::fprintf(stderr, "sim: %s at %.0f s simulated, %.1f s wall (%.1fx real time) -> %s\n", ToString(end_reason),
                  world.time_s(), wall_s, wall_s > 0 ? world.time_s() / wall_s : 0.0, result_path.c_str());
   }
   // Let the agents see the end before this participant goes away.

@@ -73,16 +73,16 @@ void Episode::TrackAgreements() {
   }
 }
 
-std::optional<std::string> Episode::EndReason() const {
-  if (robot_count() > 1 && world_.AllPresentMet(present_)) return "rendezvous";
-  if (std::none_of(moving_.begin(), moving_.end(), [](bool value) { return value; })) return "exploration_complete";
-  if (world_.time_s() >= world_.config().time_limit_s - 1e-9) return "time_limit";
+std::optional<EndReason> Episode::Ended() const {
+  if (robot_count() > 1 && world_.AllPresentMet(present_)) return EndReason::kRendezvous;
+  if (std::none_of(moving_.begin(), moving_.end(), [](bool value) { return value; })) return EndReason::kExplorationComplete;
+  if (world_.time_s() >= world_.config().time_limit_s - 1e-9) return EndReason::kTimeLimit;
   return std::nullopt;
 }
 
 void Episode::EndStep(const std::vector<VelocityCommand>& commands) { world_.Step(commands, moving_); }
 
-RunOutcome Episode::Outcome(const std::string& end_reason) const {
+RunOutcome Episode::Outcome(EndReason end_reason) const {
   RunOutcome outcome = world_.Outcome(end_reason);
   for (int robot = 0; robot < robot_count(); ++robot) {
     const std::optional<AgentStatus>& status = robots_[robot].status;

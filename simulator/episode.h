@@ -11,7 +11,7 @@
 //   for (;;) {
 //     (statuses in: OnStatus; silent agents: MarkLost)
 //     if (auto links = episode.BeginStep()) (send to the agents)
-//     if (auto reason = episode.EndReason()) break;
+//     if (auto reason = episode.Ended()) break;
 //     (sensors out, commands in)
 //     episode.EndStep(commands);
 //   }
@@ -52,16 +52,16 @@ class Episode {
   // The start of a step: a robot whose agent reports it finished stops;
   // the links are recomputed when due and returned, for every agent.
   std::optional<LinkState> BeginStep();
-  // After BeginStep: why the run ends now ("rendezvous": every present
-  // robot in one cluster, at least two; "exploration_complete": no robot
-  // moves; "time_limit"), or nullopt.
-  std::optional<std::string> EndReason() const;
+  // After BeginStep: why the run ends now (kRendezvous: every present
+  // robot in one cluster, at least two; kExplorationComplete: no robot
+  // moves; kTimeLimit), or nullopt.
+  std::optional<EndReason> Ended() const;
   // The end of a step: the world advances, robot i with commands[i].
   void EndStep(const std::vector<VelocityCommand>& commands);
 
   // The outcome so far; each robot's final leader, counters and merges as
   // its last status said.
-  RunOutcome Outcome(const std::string& end_reason) const;
+  RunOutcome Outcome(EndReason end_reason) const;
   // For result.json: the robots lost (robot, when, last status time), every
   // leader change reported (time, robot, leader, term), and the simulated
   // seconds from each meeting that joined clusters until all members

@@ -158,10 +158,10 @@ void LiveWorld::Step(const std::vector<VelocityCommand>& commands, const std::ve
   }
 }
 
-RunOutcome LiveWorld::Outcome(const std::string& end_reason) const {
+RunOutcome LiveWorld::Outcome(EndReason end_reason) const {
   RunOutcome outcome;
   outcome.end_reason = end_reason;
-  if (end_reason == "rendezvous") outcome.rendezvous_time_s = time_s();
+  if (end_reason == EndReason::kRendezvous) outcome.rendezvous_time_s = time_s();
   outcome.cluster_times_s = tracker_.cluster_times_s();
   outcome.cluster_events = tracker_.events();
   if (oracle_) outcome.oracle_time_s = oracle_->time_s;

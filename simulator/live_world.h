@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "agent/team_messages.h"
-#include "simulator/batch_run.h"
 #include "simulator/cluster_tracker.h"
 #include "simulator/coverage_tracker.h"
 #include "simulator/ground_truth_map.h"
 #include "simulator/oracle_meeting.h"
 #include "simulator/robot_motion.h"
 #include "simulator/run_config.h"
+#include "simulator/run_result.h"
 #include "simulator/world_analyses.h"
 #include "common/timing_stats.h"
 
@@ -74,7 +74,7 @@ class LiveWorld {
   bool AllPresentMet(const std::vector<bool>& present) const;
   void MarkFinished(int robot);
   // The run so far as batch mode reports it (leaders are the caller's).
-  RunOutcome Outcome(const std::string& end_reason) const;
+  RunOutcome Outcome(EndReason end_reason) const;
 
  private:
   struct Robot {

@@ -36,7 +36,7 @@ AgentStatus StatusOf(int robot, double time_s, int leader, AgentState state = Ag
 std::string RunUntilEnd(Episode& episode, int steps, const VelocityCommand& command = {}) {
   for (int step = 0; step < steps; ++step) {
     episode.BeginStep();
-    if (const std::optional<std::string> reason = episode.EndReason()) return *reason;
+    if (const std::optional<EndReason> reason = episode.Ended()) return ToString(*reason);
     episode.EndStep(std::vector<VelocityCommand>(episode.robot_count(), command));
   }
   return "";
@@ -48,7 +48,7 @@ TEST_CASE("episode: robots in sight meet at the first link update and the run en
   const std::optional<LinkState> links = episode.BeginStep();
   REQUIRE(links);
   CHECK(links->links == std::vector<std::pair<int, int>>{{0, 1}});
-  CHECK(episode.EndReason() == std::optional<std::string>("rendezvous"));
+  CHECK(episode.Ended() == std::optional<EndReason>(EndReason::kRendezvous));
 }
 
 TEST_CASE("episode: a lost robot stops and no longer counts, and the others' meeting ends the run") {
@@ -56,7 +56,7 @@ TEST_CASE("episode: a lost robot stops and no longer counts, and the others' mee
   // 0 and 1 meet at once; 2 is 3.8 m from 1, out of range.
   Episode episode(RoomConfig({{1.5, 1.5, 0.0}, {3.5, 1.5, 0.0}, {5.0, 5.0, 3.14}}), map);
   episode.BeginStep();
-  REQUIRE_FALSE(episode.EndReason());
+  REQUIRE_FALSE(episode.Ended());
   episode.EndStep({{}, {}, {}});
   episode.MarkLost(2);
   CHECK_FALSE(episode.present(2));
@@ -77,7 +77,7 @@ TEST_CASE("episode: when every agent reports it finished no robot moves and the 
   CHECK(RunUntilEnd(episode, 3) == "");
   episode.OnStatus(0, StatusOf(0, 0.3, 0, AgentState::kFinished));
   CHECK(RunUntilEnd(episode, 3) == "exploration_complete");
-  const RunOutcome outcome = episode.Outcome("exploration_complete");
+  const RunOutcome outcome = episode.Outcome(EndReason::kExplorationComplete);
   CHECK(outcome.robots[0].finished_exploring);
   CHECK(outcome.final_leaders == std::vector<std::optional<int>>{0});
   // Alone, and not finished: the time limit.

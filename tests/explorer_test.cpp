@@ -63,7 +63,7 @@ TEST_CASE("explorer: one robot explores a small building to >= 95% coverage and 
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     CAPTURE(seed);
     const RunOutcome outcome = RunBatch(OneRobot(seed), world);
-    CHECK(outcome.end_reason == "exploration_complete");
+    CHECK(outcome.end_reason == EndReason::kExplorationComplete);
     CHECK(outcome.coverage >= 0.95);
     CHECK(outcome.sim_time_s < 600.0);
     REQUIRE(outcome.robots.size() == 1u);
@@ -92,7 +92,7 @@ TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up 
   config.starts.poses = {{0.8, 0.45, 0.0}};
   config.exploration.min_frontier_length_m = 0.5;
   const RunOutcome outcome = RunBatch(config, world);
-  CHECK(outcome.end_reason == "exploration_complete");
+  CHECK(outcome.end_reason == EndReason::kExplorationComplete);
   const ExplorerStats& stats = outcome.robots[0].stats;
   CHECK(stats.goals_blacklisted_unreachable + stats.goals_blacklisted_no_progress > 0);
   // One place behind the slit, struck once per blacklist_retry_s until given
@@ -118,8 +118,8 @@ TEST_CASE("explorer: FBR keeps driving to virtual frontiers after the real ones 
   const RunOutcome fbe_outcome = RunBatch(fbe, world);
   const RunOutcome fbr_outcome = RunBatch(fbr, world);
   // FBE stops when the building is explored; FBR never runs out of frontiers.
-  CHECK(fbe_outcome.end_reason == "exploration_complete");
-  CHECK(fbr_outcome.end_reason == "time_limit");
+  CHECK(fbe_outcome.end_reason == EndReason::kExplorationComplete);
+  CHECK(fbr_outcome.end_reason == EndReason::kTimeLimit);
   CHECK(fbr_outcome.coverage >= 0.95);
   const ExplorerStats& stats = fbr_outcome.robots[0].stats;
   CHECK(stats.virtual_goals_selected > 0);

@@ -41,7 +41,7 @@ TEST_CASE("live world: random starts are those of a batch run with the same seed
     CAPTURE(seed);
     RunConfig config = ParseRunConfig({{"robots", 3}, {"seed", seed}, {"time_limit_s", 0.5}}, "test");
     const LiveWorld world(config, map);
-    const RunOutcome live = world.Outcome("time_limit");
+    const RunOutcome live = world.Outcome(EndReason::kTimeLimit);
     const RunOutcome batch = RunBatch(config, map);
     REQUIRE(live.robots.size() == 3u);
     REQUIRE(batch.robots.size() == 3u);
@@ -60,14 +60,14 @@ TEST_CASE("live world: random starts are those of a batch run with the same seed
   // Another seed places them elsewhere.
   const LiveWorld one(ParseRunConfig({{"robots", 3}, {"seed", 1}}, "test"), map);
   const LiveWorld seven(ParseRunConfig({{"robots", 3}, {"seed", 7}}, "test"), map);
-  CHECK(one.Outcome("time_limit").robots[0].start.position() != seven.Outcome("time_limit").robots[0].start.position());
+  CHECK(one.Outcome(EndReason::kTimeLimit).robots[0].start.position() != seven.Outcome(EndReason::kTimeLimit).robots[0].start.position());
 }
 
 TEST_CASE("live world: on the shipped ring map a seed gives the batch run's starts") {
   RunConfig config = ParseRunConfig({{"map", "ring"}, {"robots", 2}, {"seed", 3}, {"time_limit_s", 0.2}}, "test");
   const GroundTruthMap map = LoadRosMap(ResolveMapPath(config));
   const LiveWorld world(config, map);
-  const RunOutcome live = world.Outcome("time_limit");
+  const RunOutcome live = world.Outcome(EndReason::kTimeLimit);
   const RunOutcome batch = RunBatch(config, map);
   REQUIRE(live.robots.size() == 2u);
   REQUIRE(batch.robots.size() == 2u);
@@ -104,7 +104,7 @@ TEST_CASE("live world: odometry starts at the identity and follows the robot in 
   CheckPose(odometry.pose, Pose2{0.3, 0.0, 0.0}, 1e-6);
   CheckPose(world.Odometry(1).pose, Pose2{});
 
-  RunOutcome outcome = world.Outcome("time_limit");
+  RunOutcome outcome = world.Outcome(EndReason::kTimeLimit);
   CHECK(outcome.robots[0].distance_m == doctest::Approx(0.3).epsilon(1e-6));
   CHECK(outcome.robots[1].distance_m == 0.0);
   // World poses: robot 0 went up (+y) from its start.
@@ -118,12 +118,12 @@ TEST_CASE("live world: odometry starts at the identity and follows the robot in 
   for (int step = 0; step < 10; ++step) world.Step({{0.0, 1.0}, {0.0, 0.0}}, {true, true});
   CHECK(world.Odometry(0).pose.theta == doctest::Approx(1.0).epsilon(1e-6));
   CHECK(world.Odometry(0).pose.x == doctest::Approx(0.3).epsilon(1e-6));
-  outcome = world.Outcome("time_limit");
+  outcome = world.Outcome(EndReason::kTimeLimit);
   CHECK(outcome.robots[0].distance_m == doctest::Approx(0.3).epsilon(1e-6));
 
   // Driving on accumulates distance.
   for (int step = 0; step < 5; ++step) world.Step({{0.2, 0.0}, {0.2, 0.0}}, {true, true});
-  outcome = world.Outcome("time_limit");
+  outcome = world.Outcome(EndReason::kTimeLimit);
   CHECK(outcome.robots[0].distance_m == doctest::Approx(0.4).epsilon(1e-6));
   CHECK(outcome.robots[1].distance_m == doctest::Approx(0.1).epsilon(1e-6));
   CHECK(world.Odometry(0).pose.x == doctest::Approx(0.3 + 0.1 * std::cos(1.0)).epsilon(1e-6));
@@ -191,7 +191,7 @@ TEST_CASE("live world: robots in range and in sight link, meet once, and stay me
   // t_2 keeps the first time.
   CHECK(*world.clusters().cluster_times_s()[1] == doctest::Approx(0.5));
 
-  const RunOutcome outcome = world.Outcome("time_limit");
+  const RunOutcome outcome = world.Outcome(EndReason::kTimeLimit);
   REQUIRE(outcome.cluster_times_s.size() == 3u);
   REQUIRE(outcome.cluster_times_s[1]);
   CHECK(*outcome.cluster_times_s[1] == doctest::Approx(0.5));
@@ -223,7 +223,7 @@ TEST_CASE("live world: a wall between robots in range keeps them apart unless si
   CHECK(state.meetings.empty());
   CHECK_FALSE(world.AllPresentMet({true, true}));
   CHECK_FALSE(world.clusters().cluster_times_s()[1]);
-  CHECK_FALSE(world.Outcome("time_limit").cluster_times_s[1]);
+  CHECK_FALSE(world.Outcome(EndReason::kTimeLimit).cluster_times_s[1]);
 
   LiveWorld radio_through_walls(RoomConfig(starts, {{"team", {{"line_of_sight", false}}}}), map);
   const LinkState linked = radio_through_walls.UpdateLinks({true, true});
@@ -261,7 +261,7 @@ TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
   const GroundTruthMap map = testing::ClosedRoom();
   const RunConfig config = RoomConfig({{1.5, 1.5, 0.5}, {4.5, 4.5, 0.0}});
   LiveWorld world(config, map);
-  CHECK(world.Outcome("time_limit").coverage == 0.0);
+  CHECK(world.Outcome(EndReason::kTimeLimit).coverage == 0.0);
 
   for (int step = 0; step < 4; ++step) world.Step({{0.3, 0.0}, {}}, {true, false});
   const StampedScan scan = world.Scan(0);
@@ -280,7 +280,7 @@ TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
   }
   CHECK(returns == config.lidar.beam_count);
 
-  const RunOutcome after_one = world.Outcome("time_limit");
+  const RunOutcome after_one = world.Outcome(EndReason::kTimeLimit);
   CHECK(after_one.coverage > 0.5);
   CHECK(after_one.coverage <= 1.0);
   CHECK(after_one.known_free_area_m2 > 10.0);
@@ -288,7 +288,7 @@ TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
   CHECK(after_one.explorable_coverage > 0.5);
 
   world.Scan(1);
-  const RunOutcome after_two = world.Outcome("time_limit");
+  const RunOutcome after_two = world.Outcome(EndReason::kTimeLimit);
   CHECK(after_two.coverage >= after_one.coverage);
   CHECK(after_two.known_free_area_m2 >= after_one.known_free_area_m2);
   // The coverage series ends at the current time.
@@ -305,15 +305,15 @@ TEST_CASE("live world: finishing and the end of the run are recorded") {
   for (int step = 0; step < 3; ++step) world.Step({{}, {}}, {false, false});
   world.MarkFinished(1);  // Only the first time counts.
   world.UpdateLinks({true, true});
-  const RunOutcome outcome = world.Outcome("rendezvous");
-  CHECK(outcome.end_reason == "rendezvous");
+  const RunOutcome outcome = world.Outcome(EndReason::kRendezvous);
+  CHECK(outcome.end_reason == EndReason::kRendezvous);
   REQUIRE(outcome.rendezvous_time_s);
   CHECK(*outcome.rendezvous_time_s == doctest::Approx(0.6));
   CHECK(outcome.sim_time_s == doctest::Approx(0.6));
   CHECK_FALSE(outcome.robots[0].finished_exploring);
   CHECK(outcome.robots[1].finished_exploring);
   CHECK(outcome.robots[1].finish_time_s == doctest::Approx(0.3));
-  CHECK_FALSE(world.Outcome("time_limit").rendezvous_time_s);
+  CHECK_FALSE(world.Outcome(EndReason::kTimeLimit).rendezvous_time_s);
 }
 
 }  // namespace

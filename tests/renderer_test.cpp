@@ -70,7 +70,7 @@ RunOutcome TwoRobotsJoiningAtHalfTime() {
     outcome.robots.push_back(robot);
   }
   outcome.cluster_events = {{50.0, "merge", {{0, 1}}}};
-  outcome.end_reason = "rendezvous";
+  outcome.end_reason = EndReason::kRendezvous;
   outcome.rendezvous_time_s = 50.0;
   return outcome;
 }
@@ -339,7 +339,7 @@ TEST_CASE("animation: the run as it stood at a time, and one PNG frame per perio
   RunOutcome outcome = TwoRobotsJoiningAtHalfTime();
   outcome.sim_time_s = 100.0;
   const RunOutcome early = OutcomeAt(outcome, 30.0);
-  CHECK(early.end_reason == "running");
+  CHECK(early.end_reason == EndReason::kRunning);
   CHECK_FALSE(early.rendezvous_time_s);
   CHECK(early.sim_time_s == 30.0);
   for (const RobotOutcome& robot : early.robots) {
@@ -348,7 +348,7 @@ TEST_CASE("animation: the run as it stood at a time, and one PNG frame per perio
   }
   CHECK(early.cluster_events.empty());  // The join at 50 s has not happened yet.
   CHECK(OutcomeAt(outcome, 60.0).cluster_events.size() == 1u);
-  CHECK(OutcomeAt(outcome, 100.0).end_reason == "rendezvous");
+  CHECK(OutcomeAt(outcome, 100.0).end_reason == EndReason::kRendezvous);
 
   const TempDir directory;
   const GroundTruthMap map = testing::TwoClosedRooms();

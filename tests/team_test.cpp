@@ -25,7 +25,7 @@ RunConfig ThreeRobots(const std::string& method) {
 
 TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster") {
   const RunOutcome outcome = RunBatch(ThreeRobots("fbr"), testing::LoopCorridor());
-  REQUIRE(outcome.end_reason == "rendezvous");
+  REQUIRE(outcome.end_reason == EndReason::kRendezvous);
   REQUIRE(outcome.rendezvous_time_s);
   REQUIRE(outcome.cluster_times_s.size() == 3u);
   CHECK(*outcome.cluster_times_s[0] == 0.0);
@@ -51,7 +51,7 @@ TEST_CASE("team: with 30% of election messages lost the team still meets") {
   RunConfig config = ThreeRobots("fbr");
   config.team.bus.loss_probability = 0.3;
   const RunOutcome outcome = RunBatch(config, testing::LoopCorridor());
-  REQUIRE(outcome.end_reason == "rendezvous");
+  REQUIRE(outcome.end_reason == EndReason::kRendezvous);
   REQUIRE(outcome.cluster_times_s.size() == 3u);
   REQUIRE(outcome.cluster_times_s[1]);
   REQUIRE(outcome.cluster_times_s[2]);

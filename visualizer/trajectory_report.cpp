@@ -59,18 +59,18 @@ std::string Seconds(double seconds) { return std::to_string(std::lround(seconds)
 
 std::string OutcomeText(const RunOutcome& outcome) {
   const bool team = outcome.robots.size() > 1;
-  if (outcome.end_reason == "rendezvous" && outcome.rendezvous_time_s) {
+  if (outcome.end_reason == EndReason::kRendezvous && outcome.rendezvous_time_s) {
     return "rendezvous at " + Seconds(*outcome.rendezvous_time_s);
   }
-  if (outcome.end_reason == "time_limit") {
+  if (outcome.end_reason == EndReason::kTimeLimit) {
     return team ? "no rendezvous (time limit)" : "time limit at " + Seconds(outcome.sim_time_s);
   }
-  if (outcome.end_reason == "exploration_complete") {
+  if (outcome.end_reason == EndReason::kExplorationComplete) {
     return team ? "no rendezvous (exploration complete)"
                 : "exploration complete at " + Seconds(outcome.sim_time_s);
   }
-  if (outcome.end_reason == "running") return "at " + Seconds(outcome.sim_time_s);
-  return outcome.end_reason;
+  if (outcome.end_reason == EndReason::kRunning) return "at " + Seconds(outcome.sim_time_s);
+  return ToString(outcome.end_reason);
 }
 
 // The largest 1, 2 or 5 times a power of ten not above `limit`.
@@ -394,7 +394,7 @@ void WriteComparisonReport(const GroundTruthMap& map, const std::vector<RunOutco
 
 RunOutcome OutcomeAt(const RunOutcome& outcome, double time_s) {
   RunOutcome at = outcome;
-  at.end_reason = "running";
+  at.end_reason = EndReason::kRunning;
   at.rendezvous_time_s.reset();
   at.sim_time_s = std::min(time_s, outcome.sim_time_s);
   if (time_s >= outcome.sim_time_s) return outcome;

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "simulator/batch_run.h"
+#include "simulator/run_result.h"
 #include "simulator/ground_truth_map.h"
 #include "visualizer/canvas.h"
 #include "visualizer/gl_context.h"
