@@ -9,7 +9,7 @@
 namespace rendezvous {
 namespace {
 
-TEST_CASE("run result: every end reason is written and read back by its name; another name is an error") {
+TEST_CASE("run result: every end reason is written and read back by its name, and another name is an error") {
   for (const EndReason reason :
        {EndReason::kRendezvous, EndReason::kExplorationComplete, EndReason::kTimeLimit, EndReason::kRunning}) {
     CAPTURE(ToString(reason));

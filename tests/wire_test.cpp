@@ -211,23 +211,29 @@ TEST_CASE("wire: beams that saw nothing come back as exactly range_max") {
   scan.robot_id = 0;
   scan.scan.range_max = 5.0;
   scan.scan.angle_increment = 0.1;
-  scan.scan.ranges = {-1.0f, std::numeric_limits<float>::quiet_NaN(), 20.0f, std::numeric_limits<float>::infinity(),
-                      4.5f};
+  scan.scan.ranges = {20.0f, std::numeric_limits<float>::infinity(), 4.5f};
   wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
     const StampedScan back = wire::FromWire(sample);
-    CHECK(back.scan.ranges == std::vector<float>{5.0f, 5.0f, 5.0f, 5.0f, 4.5f});
+    CHECK(back.scan.ranges == std::vector<float>{5.0f, 5.0f, 4.5f});
   }));
 }
 
-TEST_CASE("wire: an empty scan round-trips") {
+TEST_CASE("wire: a scan without beams, or with a negative or NaN range, is refused") {
   StampedScan scan;
   scan.robot_id = 1;
   scan.scan.range_max = 5.0;
+  scan.scan.angle_increment = 0.1;
   wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
     CHECK(sample.ranges._length == 0u);
-    CHECK(sample.angle_max == 0.0f);
-    const StampedScan back = wire::FromWire(sample);
-    CHECK(back.scan.ranges.empty());
+    CHECK_THROWS_WITH_AS(wire::FromWire(sample), "ranges is empty: a scan has beams", WireError);
+  }));
+  scan.scan.ranges = {1.0f, -1.0f, 2.0f};
+  wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
+    CHECK_THROWS_WITH_AS(wire::FromWire(sample), "range -1 at beam 1 is not a distance", WireError);
+  }));
+  scan.scan.ranges = {1.0f, 2.0f, std::numeric_limits<float>::quiet_NaN()};
+  wire::ToWire(scan, MustRun()([&](const rendezvous_msg_LaserScan& sample) {
+    CHECK_THROWS_WITH_AS(wire::FromWire(sample), doctest::Contains("at beam 2 is not a distance"), WireError);
   }));
 }
 

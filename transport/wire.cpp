@@ -305,10 +305,16 @@ StampedScan FromWire(const rendezvous_msg_LaserScan& sample) {
   if (!(scan.scan.range_max > 0.0) || scan.scan.range_max > 1000.0) {
     throw WireError("range_max " + Text(scan.scan.range_max) + " is outside (0, 1000] m");
   }
+  // A lidar has beams (lidar.beam_count >= 4), and a range is a distance.
+  if (sample.ranges._length == 0) throw WireError("ranges is empty: a scan has beams");
   scan.scan.ranges.assign(sample.ranges._buffer, sample.ranges._buffer + sample.ranges._length);
-  for (float& range : scan.scan.ranges) {
-    // A NaN or negative range is a beam that saw nothing (REP 117 style).
-    if (!std::isfinite(range) || range < 0.0f || range > sample.range_max) range = sample.range_max;
+  for (std::size_t beam = 0; beam < scan.scan.ranges.size(); ++beam) {
+    float& range = scan.scan.ranges[beam];
+    if (std::isnan(range) || range < 0.0f) {
+      throw WireError("range " + Text(range) + " at beam " + std::to_string(beam) + " is not a distance");
+    }
+    // +Inf, or beyond range_max: a beam that saw nothing (REP 117).
+    if (range > sample.range_max) range = sample.range_max;
   }
   // The map expects beams that saw nothing to report exactly range_max.
   for (float& range : scan.scan.ranges) range = std::min(range, static_cast<float>(scan.scan.range_max));
