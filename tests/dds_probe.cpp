@@ -6,8 +6,9 @@
 //     names a leader, candidate or vote for a robot it has never shared a
 //     cluster with has heard it through the radio model's walls: printed as
 //     a violation. So is a link state whose epoch does not follow the last
-//     one heard (two simulators in one partition). Prints one JSON line:
-//     samples, link states, violations.
+//     one heard (two simulators in one partition). Samples that do not
+//     decode (a rogue's) are counted apart. Prints one JSON line: samples,
+//     link states, violations, malformed.
 //     Exits 1 on a violation or when it saw no election traffic at all.
 //
 //   dds_probe rogue --domain D --prefix P --robot R --seconds S [--wait-for-clock 0]
@@ -74,12 +75,18 @@ int Listen(const Arguments& arguments) {
   // together[i][j]: i and j have shared a cluster in some link state seen.
   std::vector<std::vector<bool>> together(robots, std::vector<bool>(robots, false));
   for (int robot = 0; robot < robots; ++robot) together[robot][robot] = true;
-  long samples = 0, states = 0, violations = 0;
+  long samples = 0, states = 0, violations = 0, malformed = 0;
   std::uint32_t last_epoch = 0;
   const Clock::time_point end = Clock::now() + std::chrono::milliseconds(static_cast<long>(arguments.seconds * 1000));
   while (Clock::now() < end) {
     links.TakeEach([&](const rendezvous_msg_LinkState& sample) {
-      const LinkState state = wire::FromWire(sample);
+      LinkState state;
+      try {
+        state = wire::FromWire(sample);
+      } catch (const wire::WireError&) {  // A rogue's, say: not the run's.
+        ++malformed;
+        return;
+      }
       ++states;
       if (state.epoch <= last_epoch) {
         ++violations;
@@ -95,7 +102,13 @@ int Listen(const Arguments& arguments) {
     });
     for (int robot = 0; robot < robots; ++robot) {
       elections[robot]->TakeEach([&](const rendezvous_msg_Election& sample) {
-        const ElectionMessage message = wire::FromWire(sample);
+        ElectionMessage message;
+        try {
+          message = wire::FromWire(sample);
+        } catch (const wire::WireError&) {
+          ++malformed;
+          return;
+        }
         ++samples;
         for (const int named : {message.leader, message.candidate}) {
           if (named < 0 || named >= robots || together[robot][named]) continue;
@@ -107,7 +120,8 @@ int Listen(const Arguments& arguments) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  std::printf("{\"election_samples\": %ld, \"link_states\": %ld, \"violations\": %ld}\n", samples, states, violations);
+  std::printf("{\"election_samples\": %ld, \"link_states\": %ld, \"violations\": %ld, \"malformed\": %ld}\n", samples,
+              states, violations, malformed);
   return violations == 0 && samples > 0 && states > 0 ? 0 : 1;
 }
 

@@ -256,7 +256,10 @@ std::pair<CliResult, json> RunBesideRogue(const TempDir& dir, const std::string&
                                           const std::string& launch_extra) {
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix(name);
-  const CliResult run = RunShell("(" + Probe("rogue", prefix, "--robot 0 " + rogue_options) + " > /dev/null) & " +
+  // A listener beside it, for what an outsider can read.
+  const CliResult run = RunShell("(" + Probe("rogue", prefix, "--robot 0 " + rogue_options) + " > /dev/null) & (" +
+                                 Probe("listen", prefix, "--robots 3 --seconds 6") + " > " +
+                                 ShellQuote(dir.File("listener.json")) + " 2> /dev/null) & " +
                                  Launch(Config("dds_three.json"), out, prefix,
                                         launch_extra + " --rtf 20 --set time_limit_s=120") +
                                  "; code=$?; wait; exit $code");
@@ -278,6 +281,10 @@ TEST_CASE("deployment: with DDS Security (the default) a rogue participant on th
   CHECK_FALSE(Contains(run.err, "dropped a"));
   for (const json& leader : result.at("final_leaders")) CHECK(leader.get<int>() < 3);
   CHECK(result.at("sim_time_s").get<double>() < 2e9);
+  // Nor can it read anything: the listener heard no election, no link state.
+  const json listener = ReadJson(dir.File("listener.json"));
+  CHECK(listener.at("election_samples").get<int>() == 0);
+  CHECK(listener.at("link_states").get<int>() == 0);
 }
 
 TEST_CASE("deployment: malformed samples from a rogue writer are dropped without a crash (plain DDS)") {
@@ -287,6 +294,8 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   const auto [run, result] = RunBesideRogue(dir, "rogue", "--seconds 4", "--insecure");
   INFO("stderr: " << run.err);
   CHECK(Contains(run.err, "dropped a robot_0/map sample"));
+  // In plain DDS anyone can read: the listener heard the run.
+  CHECK(ReadJson(dir.File("listener.json")).at("link_states").get<int>() > 0);
   CHECK(Contains(run.err, "dropped a robot_0/election sample"));
   CHECK(Contains(run.err, "dropped a link_state sample"));
   CHECK(Contains(run.err, "sim: dropped a robot_0/status sample"));
