@@ -162,36 +162,24 @@ TEST_CASE("deployment: kill -9 of the launcher while its children start leaves n
   }
 }
 
-TEST_CASE("deployment: kill -9 of the simulator or of a follower mid-run leaves no process behind") {
+TEST_CASE("deployment: kill -9 of the simulator mid-run leaves no process behind") {
+  // The launch fails, naming it, and stops the agents. (An agent killed
+  // mid-run: the kill -9 cases above, through --kill, which counts from the
+  // run's start. "[s]im", "[-]-prefix": patterns that do not match this
+  // shell's own command line.)
   TempDir dir;
-  // The simulator: the launch fails, naming it, and stops the agents. A
-  // follower (robot 2): the run goes on without it and records it lost,
-  // and the launch exits 1, naming it. ("[s]im", "[-]-prefix": patterns
-  // that do not match this shell's own command line.)
-  for (const std::string victim : {"[s]im", "[a]gent --id 2"}) {
-    CAPTURE(victim);
-    const bool sim = victim == "[s]im";
-    const std::string prefix = UniquePrefix(sim ? "kill-sim" : "kill-agent");
-    const std::string pattern = ShellQuote("[-]-prefix " + prefix);
-    const std::string victim_pattern = ShellQuote("rendezvous " + victim + ".*[-]-prefix " + prefix);
-    const CliResult run = RunShell(
-        Launch(Config("dds_three.json"), dir.File(prefix), prefix, "--rtf 5 --set time_limit_s=200") +
-        " > /dev/null 2> " + ShellQuote(dir.File(prefix + ".err")) + " & launcher=$!; sleep 4; pkill -9 -f -- " +
-        victim_pattern + "; wait $launcher; echo $?; sleep 1; pgrep -f -- " + pattern + " | wc -l; pkill -9 -f -- " +
-        pattern + "; true");
-    const std::string err = ReadFile(dir.File(prefix + ".err"));
-    INFO("stderr: " << err);
-    CHECK(run.out == "1\n0\n");
-    if (sim) {
-      CHECK(Contains(err, "launch: sim (pid"));
-      CHECK(Contains(err, "was ended by signal 9"));
-    } else {
-      CHECK(Contains(err, "launch: agent 2 (pid"));
-      const json result = ReadJson(dir.File(prefix) + "/result.json");
-      REQUIRE(result.at("deployment").at("lost_robots").size() == 1);
-      CHECK(result.at("deployment").at("lost_robots").at(0).at("robot") == 2);
-    }
-  }
+  const std::string prefix = UniquePrefix("kill-sim");
+  const std::string pattern = ShellQuote("[-]-prefix " + prefix);
+  const CliResult run = RunShell(
+      Launch(Config("dds_three.json"), dir.File("run"), prefix, "--rtf 5 --set time_limit_s=200") + " > /dev/null 2> " +
+      ShellQuote(dir.File("err")) + " & launcher=$!; sleep 4; pkill -9 -f -- " +
+      ShellQuote("rendezvous [s]im.*[-]-prefix " + prefix) + "; wait $launcher; echo $?; sleep 1; pgrep -f -- " +
+      pattern + " | wc -l; pkill -9 -f -- " + pattern + "; true");
+  const std::string err = ReadFile(dir.File("err"));
+  INFO("stderr: " << err);
+  CHECK(run.out == "1\n0\n");
+  CHECK(Contains(err, "launch: sim (pid"));
+  CHECK(Contains(err, "was ended by signal 9"));
 }
 
 TEST_CASE("deployment: a launch stopped before its result keeps the earlier result.json") {
