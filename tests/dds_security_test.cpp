@@ -5,6 +5,9 @@
 
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -114,6 +117,23 @@ TEST_CASE("dds security: a deployment's credentials are private, enforced by DDS
                     dds::DdsError);
   }
   CHECK_FALSE(fs::exists(directory));
+}
+
+TEST_CASE("dds security: credentials a dead launcher left behind are removed by the next") {
+  testing::TempDir dir;
+  // A pid no process has: one of a child that has been reaped.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  const std::string stale = dir.File("rendezvous-credentials-" + std::to_string(child) + "-abcdef");
+  const std::string alive = dir.File("rendezvous-credentials-" + std::to_string(getppid()) + "-abcdef");
+  fs::create_directories(stale);
+  fs::create_directories(alive);
+  const dds::DeploymentCredentials credentials(9, "unit", 1, dir.File(""));
+  CHECK_FALSE(fs::exists(stale));
+  CHECK(fs::exists(alive));
+  CHECK(fs::path(credentials.directory()).filename().string().rfind(
+            "rendezvous-credentials-" + std::to_string(getpid()) + "-", 0) == 0);
 }
 
 TEST_CASE("dds security: a missing credential is an error naming the file") {

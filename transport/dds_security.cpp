@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -213,7 +214,16 @@ DeploymentCredentials::DeploymentCredentials(int domain, const std::string& pref
                                              const std::string& parent) {
   const char* tmp = std::getenv("TMPDIR");
   const std::string base = !parent.empty() ? parent : tmp && *tmp ? tmp : "/tmp";
-  std::string pattern = base + "/rendezvous-credentials-XXXXXX";
+  // A launcher killed with -9 leaves its directory: remove those of launchers that are gone.
+  constexpr const char* kStem = "rendezvous-credentials-";
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(base, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(kStem, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + std::strlen(kStem), nullptr, 10);
+    if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), error);
+  }
+  std::string pattern = base + "/" + kStem + std::to_string(getpid()) + "-XXXXXX";
   if (!mkdtemp(pattern.data())) {
     throw DdsError("DDS Security: cannot make a directory like " + pattern + ": " + std::strerror(errno));
   }

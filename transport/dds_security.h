@@ -51,7 +51,9 @@ std::string PermissionsXml(const std::string& role, int domain, const std::strin
 std::string SubjectOf(const std::string& role);
 
 // A deployment's credentials, made with openssl in a new directory (mode
-// 0700) under `parent` (empty: TMPDIR, else /tmp), removed when this goes.
+// 0700) under `parent` (empty: TMPDIR, else /tmp), named with this
+// process's pid and removed when this goes; those left there by a process
+// that is gone (a launcher killed with -9) are removed first.
 // Throws DdsError (naming the openssl command) when they cannot be made.
 class DeploymentCredentials {
  public:
