@@ -60,6 +60,7 @@ add_library(rendezvous_simulator STATIC
   simulator/building_generator.cpp
   simulator/cluster_tracker.cpp
   simulator/campaign.cpp
+  simulator/campaign_runner.cpp
   simulator/communication_links.cpp
   simulator/coverage_tracker.cpp
   simulator/episode.cpp
@@ -77,7 +78,7 @@ add_library(rendezvous_simulator STATIC
   simulator/statistics.cpp
   simulator/team.cpp
   simulator/world_analyses.cpp)
-target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json
+target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json Threads::Threads
                                            PRIVATE yaml-cpp opencv)
 target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -87,6 +88,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL IMPORTED_TARGET egl)
 add_library(rendezvous_visualizer STATIC
+  visualizer/campaign_report.cpp
   visualizer/canvas.cpp
   visualizer/gl_context.cpp
   visualizer/line_plot.cpp
@@ -102,7 +104,8 @@ endif()
 find_package(CycloneDDS REQUIRED)
 find_package(ZLIB REQUIRED)
 idlc_generate(TARGET rendezvous_idl FILES idl/rendezvous.idl)
-add_library(rendezvous_transport STATIC transport/dds.cpp transport/dds_security.cpp transport/wire.cpp)
+add_library(rendezvous_transport STATIC transport/dds.cpp transport/dds_security.cpp transport/topics.cpp
+                                        transport/wire.cpp)
 # Debian's libddsc keeps the DDS Security plugins off the library path.
 find_path(DDS_SECURITY_DIR libdds_security_auth.so
           PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
@@ -115,10 +118,18 @@ target_include_directories(rendezvous_transport PUBLIC ${CMAKE_CURRENT_BINARY_DI
 target_compile_definitions(rendezvous_transport PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                          RENDEZVOUS_DDS_SECURITY_DIR="${DDS_SECURITY_DIR}")
 
-add_executable(rendezvous apps/rendezvous_main.cpp apps/commands.cpp apps/campaign_command.cpp
-                          apps/sim_command.cpp apps/agent_command.cpp apps/launch_command.cpp)
-target_link_libraries(rendezvous PRIVATE rendezvous_visualizer rendezvous_simulator rendezvous_transport CLI11::CLI11
-                                         Threads::Threads)
+add_library(rendezvous_deployment STATIC
+  deployment/agent_process.cpp
+  deployment/launcher.cpp
+  deployment/process_group.cpp
+  deployment/sim_process.cpp
+  deployment/team_radio.cpp)
+target_link_libraries(rendezvous_deployment PUBLIC rendezvous_visualizer rendezvous_simulator rendezvous_transport
+                                            Threads::Threads)
+
+add_executable(rendezvous apps/rendezvous_main.cpp apps/bench_command.cpp apps/campaign_command.cpp apps/map_commands.cpp
+                          apps/run_command.cpp apps/trace_map_command.cpp)
+target_link_libraries(rendezvous PRIVATE rendezvous_deployment CLI11::CLI11)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -46,26 +46,31 @@ AgentNode::AgentNode(int self_id, const TeamAgentOptions& options, AgentRadio& r
       next_status_s_(status_phase_s) {}
 
 void AgentNode::OnLinkState(const LinkState& state) { Handle(state); }
-void AgentNode::OnScan(const StampedScan& scan) { Handle(scan); }
-void AgentNode::OnPeerPose(const StampedPose& pose) { Handle(pose); }
-void AgentNode::OnPeerScan(const StampedScan& scan) {
-  if (scan.robot_id != agent_.id()) Handle(scan);
+void AgentNode::OnScan(const StampedScan& scan) { Handle(TeamMessage(scan)); }
+void AgentNode::OnPeerMessage(TeamMessage message) {
+  const auto* scan = std::get_if<StampedScan>(&message);
+  if (scan && scan->robot_id == agent_.id()) return;
+  Handle(std::move(message));
 }
-void AgentNode::OnPeerStatus(const AgentStatus& status) { Handle(status); }
-void AgentNode::OnPeerSnapshot(std::shared_ptr<const MapSnapshot> snapshot) { Handle(std::move(snapshot)); }
 
 void AgentNode::Handle(Event event) {
   if (busy_) {
     waiting_.push_back(std::move(event));
     return;
   }
-  if (auto* state = std::get_if<LinkState>(&event)) {
-    if (std::optional<MapSnapshot> snapshot = agent_.OnLinkState(*state)) {
-      radio_.SendSnapshot(std::make_shared<const MapSnapshot>(std::move(*snapshot)));
-    }
-    mates_ = agent_.ClusterMates();
-    StartMergeIfDue(last_time_s_);
-  } else if (auto* scan = std::get_if<StampedScan>(&event)) {
+  if (auto* message = std::get_if<TeamMessage>(&event)) {
+    HandleMessage(std::move(*message));
+    return;
+  }
+  if (std::optional<MapSnapshot> snapshot = agent_.OnLinkState(std::get<LinkState>(event))) {
+    radio_.Send(std::make_shared<const MapSnapshot>(std::move(*snapshot)));
+  }
+  mates_ = agent_.ClusterMates();
+  StartMergeIfDue(last_time_s_);
+}
+
+void AgentNode::HandleMessage(TeamMessage message) {
+  if (auto* scan = std::get_if<StampedScan>(&message)) {
     if (scan->robot_id != agent_.id()) {
       agent_.OnPeerScan(*scan);
       return;
@@ -74,14 +79,14 @@ void AgentNode::Handle(Event event) {
     if (on_map_changes_) on_map_changes_(agent_.explorer().map(), changes);
     if (const std::optional<int> leader = agent_.FollowedLeader()) {
       scan->following = *leader;
-      radio_.SendScan(*scan);
+      radio_.Send(std::move(*scan));
     }
-  } else if (auto* pose = std::get_if<StampedPose>(&event)) {
+  } else if (auto* pose = std::get_if<StampedPose>(&message)) {
     agent_.OnPeerPose(*pose);
-  } else if (auto* status = std::get_if<AgentStatus>(&event)) {
+  } else if (auto* status = std::get_if<AgentStatus>(&message)) {
     agent_.OnPeerStatus(*status);
   } else {
-    agent_.OnPeerSnapshot(std::move(std::get<std::shared_ptr<const MapSnapshot>>(event)));
+    agent_.OnPeerSnapshot(std::move(std::get<std::shared_ptr<const MapSnapshot>>(message)));
     StartMergeIfDue(last_time_s_);
   }
 }
@@ -122,11 +127,11 @@ VelocityCommand AgentNode::Step(double time_s, const Pose2& pose) {
     coasting_s_ += gap_s;
     if (coast_moving_) command = coast_.Command(pose);
   }
-  radio_.SendPose(StampedPose{agent_.id(), time_s, pose});
+  radio_.Send(StampedPose{agent_.id(), time_s, pose});
   constexpr double kEpsilon_s = 1e-9;
   if (time_s + kEpsilon_s >= next_status_s_) {
     while (next_status_s_ <= time_s + kEpsilon_s) next_status_s_ += kStatusPeriod_s;
-    radio_.SendStatus(Status(time_s));
+    radio_.Send(Status(time_s));
   }
   return command;
 }

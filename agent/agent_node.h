@@ -1,6 +1,6 @@
 // One robot's agent loop, the same in both modes: batch mode's team
 // (simulator/team.h, an in-process bus) and the deployment's agent process
-// (apps/agent_command.cpp, DDS) each implement the two seams and drive the
+// (deployment/agent_process.cpp, DDS) each implement the two seams and drive the
 // node with what arrives; every piece of team behaviour is here or in
 // TeamAgent, once.
 //  - AgentRadio: what the node says to its cluster (pose every step, status
@@ -41,11 +41,8 @@ namespace rendezvous {
 class AgentRadio {
  public:
   virtual ~AgentRadio() = default;
-  virtual void SendPose(const StampedPose& pose) = 0;
-  // To the leader the robot follows (scan.following).
-  virtual void SendScan(const StampedScan& scan) = 0;
-  virtual void SendStatus(const AgentStatus& status) = 0;
-  virtual void SendSnapshot(std::shared_ptr<const MapSnapshot> snapshot) = 0;
+  // To the recipients team_messages.h gives for the message's kind.
+  virtual void Send(TeamMessage message) = 0;
   // Bytes sent so far on every topic (0 where nothing is counted).
   virtual std::uint64_t bytes_sent() const { return 0; }
 };
@@ -102,10 +99,8 @@ class AgentNode {
 
   void OnLinkState(const LinkState& state);
   void OnScan(const StampedScan& scan);  // The robot's own lidar.
-  void OnPeerPose(const StampedPose& pose);
-  void OnPeerScan(const StampedScan& scan);
-  void OnPeerStatus(const AgentStatus& status);
-  void OnPeerSnapshot(std::shared_ptr<const MapSnapshot> snapshot);
+  // What a teammate said (a scan stamped with this robot's id is dropped).
+  void OnPeerMessage(TeamMessage message);
   // One control step: the robot's command at `time_s` from `pose` (odometry,
   // its map frame). Sends its pose and, when due, its status.
   VelocityCommand Step(double time_s, const Pose2& pose);
@@ -132,10 +127,11 @@ class AgentNode {
   }
 
  private:
-  using Event = std::variant<LinkState, StampedScan, StampedPose, AgentStatus, std::shared_ptr<const MapSnapshot>>;
   // What arrives while busy waits; own scans and teammates' are told apart
   // by their robot id.
+  using Event = std::variant<LinkState, TeamMessage>;
   void Handle(Event event);
+  void HandleMessage(TeamMessage message);
   void StartMergeIfDue(double time_s);
   // Handles what waited once the runner is done; true when not busy.
   bool Settle(double time_s);

@@ -6,8 +6,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "agent/explorer.h"
@@ -92,5 +94,26 @@ struct AgentStatus {
   // them, so that both ends of a link use one transform.
   std::vector<std::pair<int, Pose2>> mate_frames;
 };
+
+// What a robot says to its cluster. A new kind of message is a struct
+// here and an alternative of this variant, its wire conversion and topic
+// (transport/wire.h, transport/topics.h, transport/team_topics.h) and its
+// handling in the agent (AgentNode::Handle, TeamAgent).
+//  - StampedPose: every control step, to the cluster (best effort);
+//  - StampedScan: a follower's scans, to the leader it follows (scan.following);
+//  - AgentStatus: twice a second, to the cluster (and the simulator);
+//  - MapSnapshot: at a meeting, to the cluster, reliably.
+using TeamMessage = std::variant<StampedPose, StampedScan, AgentStatus, std::shared_ptr<const MapSnapshot>>;
+
+// When `message` was sent (its stamp).
+inline double SentAt(const TeamMessage& message) {
+  struct Stamp {
+    double operator()(const StampedPose& pose) const { return pose.time_s; }
+    double operator()(const StampedScan& scan) const { return scan.time_s; }
+    double operator()(const AgentStatus& status) const { return status.time_s; }
+    double operator()(const std::shared_ptr<const MapSnapshot>& snapshot) const { return snapshot->time_s; }
+  };
+  return std::visit(Stamp{}, message);
+}
 
 }  // namespace rendezvous

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
+#include "deployment/deployment.h"
 #include "common/input_error.h"
 #include "transport/dds.h"
 
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
   launch_command->add_option("--prefix", launch.prefix, "Partition prefix (default: unique per launch)")
       ->check(kPrefixes);
   launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
-  launch_command->add_option("--render-backend", launch.render_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
+  std::string launch_backend = "auto";
+  launch_command->add_option("--render-backend", launch_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   launch_command->add_flag("--quiet", launch.quiet, "No progress output");
   launch_command->add_flag("--insecure", launch.insecure,
                            "Plain DDS without DDS Security, for debugging: any program on the host can then read and "
@@ -151,9 +153,12 @@ int main(int argc, char** argv) {
     if (*describe_command) return DescribeMapCommand(describe_map, describe_json);
     if (*bench_command) return BenchCommand(bench);
     if (*campaign_command) return CampaignCommand(campaign);
-    if (*sim_command) return SimCommand(sim);
-    if (*agent_command) return AgentCommand(agent);
-    if (*launch_command) return LaunchCommand(launch);
+    if (*sim_command) return RunSimulatorProcess(sim);
+    if (*agent_command) return RunAgentProcess(agent);
+    if (*launch_command) {
+      launch.render_backend = BackendOption(launch_backend);
+      return Launch(launch);
+    }
   } catch (const InputError& error) {
     std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
     return 2;

@@ -72,4 +72,17 @@ inline void WriteTextAtomically(const std::string& path, const std::string& cont
   });
 }
 
+// Creates the output directory `directory` (an --out) if needed; returns
+// whether this call created it. Throws InputError when it exists as a file
+// or cannot be created.
+inline bool PrepareOutputDirectory(const std::string& directory) {
+  std::error_code error;
+  if (std::filesystem::is_directory(directory, error)) return false;
+  if (std::filesystem::exists(directory, error)) throw InputError(directory + ": --out exists and is not a directory");
+  if (!std::filesystem::create_directories(directory, error) || error) {
+    throw InputError(directory + ": --out cannot be created (" + error.message() + ")");
+  }
+  return true;
+}
+
 }  // namespace rendezvous

@@ -5,7 +5,7 @@
 // the outcome. What it knows of the agents is what they report (their
 // statuses); the driver says when an agent has fallen silent. Batch mode
 // (simulator/batch_run.cpp) drives it with the in-process team, the
-// deployment's simulator process (apps/sim_command.cpp) with what arrives
+// deployment's simulator process (deployment/sim_process.cpp) with what arrives
 // over DDS:
 //
 //   for (;;) {

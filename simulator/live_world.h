@@ -1,7 +1,7 @@
 // The simulated world: ground truth, robot motion under the agents'
 // commands, lidar, the radio (links, clusters, the relative-pose measurement
 // at each meeting) and the run's metrics. The deployment's simulator process
-// (apps/sim_command.cpp) steps it at a chosen real-time factor for agents in
+// (deployment/sim_process.cpp) steps it at a chosen real-time factor for agents in
 // other processes; batch mode (simulator/batch_run.cpp) steps it as fast as
 // it can for agents in-process (simulator/team.h). What the agents see and
 // command passes through the values here. Transport-free and deterministic

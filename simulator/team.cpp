@@ -19,16 +19,16 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
   return options;
 }
 
-void Team::BusRadio::SendPose(const StampedPose& pose) {
-  if (!alone_) bus_.Broadcast(robot_, pose.time_s, pose);
-}
-void Team::BusRadio::SendScan(const StampedScan& scan) { bus_.Send(robot_, scan.following, scan.time_s, scan); }
-void Team::BusRadio::SendStatus(const AgentStatus& status) {
-  if (!alone_) bus_.Broadcast(robot_, status.time_s, status);
-}
-void Team::BusRadio::SendSnapshot(std::shared_ptr<const MapSnapshot> snapshot) {
-  const double time_s = snapshot->time_s;
-  bus_.Broadcast(robot_, time_s, std::move(snapshot), Bus::Delivery::kReliable);
+void Team::BusRadio::Send(TeamMessage message) {
+  const double time_s = SentAt(message);
+  if (const auto* scan = std::get_if<StampedScan>(&message)) {
+    const int leader = scan->following;
+    bus_.Send(robot_, leader, time_s, std::move(message));
+  } else if (std::holds_alternative<std::shared_ptr<const MapSnapshot>>(message)) {
+    bus_.Broadcast(robot_, time_s, std::move(message), Bus::Delivery::kReliable);
+  } else if (!alone_) {
+    bus_.Broadcast(robot_, time_s, std::move(message));
+  }
 }
 
 Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes)
@@ -65,14 +65,8 @@ void Team::Deliver(int robot, double time_s) {
   for (Message& message : bus_.Deliver(robot, time_s)) {
     if (auto* election = std::get_if<ElectionMessage>(&message)) {
       node.agent().OnElection(*election, time_s);
-    } else if (auto* pose = std::get_if<StampedPose>(&message)) {
-      node.OnPeerPose(*pose);
-    } else if (auto* scan = std::get_if<StampedScan>(&message)) {
-      node.OnPeerScan(*scan);
-    } else if (auto* status = std::get_if<AgentStatus>(&message)) {
-      node.OnPeerStatus(*status);
     } else {
-      node.OnPeerSnapshot(std::move(std::get<std::shared_ptr<const MapSnapshot>>(message)));
+      node.OnPeerMessage(std::move(std::get<TeamMessage>(message)));
     }
   }
 }

@@ -60,17 +60,13 @@ class Team {
   const std::vector<VelocityCommand>& Step(double time_s, const std::vector<StampedPose>& odometry);
 
  private:
-  using Message = std::variant<ElectionMessage, StampedPose, StampedScan, AgentStatus,
-                               std::shared_ptr<const MapSnapshot>>;
+  using Message = std::variant<ElectionMessage, TeamMessage>;
   using Bus = InProcessBus<Message>;
   // A node's radio: the bus, from one robot.
   class BusRadio final : public AgentRadio {
    public:
     BusRadio(Bus& bus, int robot, bool alone) : bus_(bus), robot_(robot), alone_(alone) {}
-    void SendPose(const StampedPose& pose) override;
-    void SendScan(const StampedScan& scan) override;
-    void SendStatus(const AgentStatus& status) override;
-    void SendSnapshot(std::shared_ptr<const MapSnapshot> snapshot) override;
+    void Send(TeamMessage message) override;
 
    private:
     Bus& bus_;

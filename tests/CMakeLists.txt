@@ -1,6 +1,6 @@
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(rendezvous_tests test_main.cpp ${test_sources})
-target_link_libraries(rendezvous_tests PRIVATE rendezvous_visualizer rendezvous_simulator rendezvous_transport doctest::doctest
+target_link_libraries(rendezvous_tests PRIVATE rendezvous_deployment doctest::doctest
                                                yaml-cpp opencv)
 target_compile_definitions(rendezvous_tests PRIVATE
   RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -65,12 +65,12 @@ int Listen(const Arguments& arguments) {
   dds::Participant participant(arguments.domain);
   const int robots = arguments.robots;
   dds::Reader<rendezvous_msg_LinkState> links(participant, "link_state", &rendezvous_msg_LinkState_desc,
-                                              wire::SimPartition(arguments.prefix), dds::kLatchedQos);
+                                              dds::SimPartition(arguments.prefix), dds::kLatchedQos);
   std::vector<std::unique_ptr<dds::Reader<rendezvous_msg_Election>>> elections;
   for (int robot = 0; robot < robots; ++robot) {
     elections.push_back(std::make_unique<dds::Reader<rendezvous_msg_Election>>(
-        participant, wire::RobotTopic(robot, "election"), &rendezvous_msg_Election_desc,
-        wire::RobotPartition(arguments.prefix, robot), dds::kElectionQos));
+        participant, dds::RobotTopic(robot, "election"), &rendezvous_msg_Election_desc,
+        dds::RobotPartition(arguments.prefix, robot), dds::kElectionQos));
   }
   // together[i][j]: i and j have shared a cluster in some link state seen.
   std::vector<std::vector<bool>> together(robots, std::vector<bool>(robots, false));
@@ -131,7 +131,7 @@ int Rogue(const Arguments& arguments) {
     // Not before the run's clock ticks: a simulator refuses to start while
     // another participant writes a clock under its prefix, as this one will.
     dds::Reader<rendezvous_msg_Clock> clock(participant, "clock", &rendezvous_msg_Clock_desc,
-                                            wire::SimPartition(arguments.prefix), dds::kStreamQos);
+                                            dds::SimPartition(arguments.prefix), dds::kStreamQos);
     const Clock::time_point give_up = Clock::now() + std::chrono::seconds(60);
     bool ticking = false;
     while (!ticking && Clock::now() < give_up) {
@@ -141,22 +141,22 @@ int Rogue(const Arguments& arguments) {
     if (!ticking) throw std::runtime_error("no clock under this prefix within 60 s");
   }
   const int robot = arguments.robot;
-  const std::string partition = wire::RobotPartition(arguments.prefix, robot);
-  dds::Writer<rendezvous_msg_OccupancyGrid> maps(participant, wire::RobotTopic(robot, "map"),
+  const std::string partition = dds::RobotPartition(arguments.prefix, robot);
+  dds::Writer<rendezvous_msg_OccupancyGrid> maps(participant, dds::RobotTopic(robot, "map"),
                                                  &rendezvous_msg_OccupancyGrid_desc, partition, dds::kLatchedQos);
-  dds::Writer<rendezvous_msg_Election> elections(participant, wire::RobotTopic(robot, "election"),
+  dds::Writer<rendezvous_msg_Election> elections(participant, dds::RobotTopic(robot, "election"),
                                                  &rendezvous_msg_Election_desc, partition, dds::kElectionQos);
-  dds::Writer<rendezvous_msg_LaserScan> scans(participant, wire::RobotTopic(robot, "scan"),
+  dds::Writer<rendezvous_msg_LaserScan> scans(participant, dds::RobotTopic(robot, "scan"),
                                               &rendezvous_msg_LaserScan_desc, partition, dds::kScanQos);
-  dds::Writer<rendezvous_msg_AgentStatus> statuses(participant, wire::RobotTopic(robot, "status"),
+  dds::Writer<rendezvous_msg_AgentStatus> statuses(participant, dds::RobotTopic(robot, "status"),
                                                    &rendezvous_msg_AgentStatus_desc, partition, dds::kStreamQos);
   dds::Writer<rendezvous_msg_LinkState> links(participant, "link_state", &rendezvous_msg_LinkState_desc,
-                                              wire::SimPartition(arguments.prefix), dds::kLatchedQos);
+                                              dds::SimPartition(arguments.prefix), dds::kLatchedQos);
   dds::Writer<rendezvous_msg_Clock> clocks(participant, "clock", &rendezvous_msg_Clock_desc,
-                                           wire::SimPartition(arguments.prefix), dds::kStreamQos);
-  dds::Writer<rendezvous_msg_PoseStamped> odometry(participant, wire::RobotTopic(robot, "odom"),
+                                           dds::SimPartition(arguments.prefix), dds::kStreamQos);
+  dds::Writer<rendezvous_msg_PoseStamped> odometry(participant, dds::RobotTopic(robot, "odom"),
                                                    &rendezvous_msg_PoseStamped_desc,
-                                                   wire::SimPartition(arguments.prefix), dds::kStreamQos);
+                                                   dds::SimPartition(arguments.prefix), dds::kStreamQos);
   std::vector<std::uint8_t> garbage(4096, 0xAB);
   std::vector<std::uint8_t> bomb;
   {

@@ -87,33 +87,33 @@ TEST_CASE("dds security: a deployment's credentials are private, enforced by DDS
     // Agent 1's identity: its own status, yes; robot 0's, or the clock, no.
     const dds::SecurityFiles agent = dds::SecurityFilesIn(directory, dds::AgentRole(1));
     dds::Participant participant(9, &agent);
-    CHECK_NOTHROW(dds::Writer<rendezvous_msg_AgentStatus>(participant, wire::RobotTopic(1, "status"),
+    CHECK_NOTHROW(dds::Writer<rendezvous_msg_AgentStatus>(participant, dds::RobotTopic(1, "status"),
                                                           &rendezvous_msg_AgentStatus_desc,
-                                                          wire::RobotPartition("unit", 1), dds::kStreamQos));
-    CHECK_THROWS_AS(dds::Writer<rendezvous_msg_AgentStatus>(participant, wire::RobotTopic(0, "status"),
+                                                          dds::RobotPartition("unit", 1), dds::kStreamQos));
+    CHECK_THROWS_AS(dds::Writer<rendezvous_msg_AgentStatus>(participant, dds::RobotTopic(0, "status"),
                                                             &rendezvous_msg_AgentStatus_desc,
-                                                            wire::RobotPartition("unit", 0), dds::kStreamQos),
+                                                            dds::RobotPartition("unit", 0), dds::kStreamQos),
                     dds::DdsError);
     // Its own topic name in another robot's partition is no better.
-    CHECK_THROWS_AS(dds::Writer<rendezvous_msg_AgentStatus>(participant, wire::RobotTopic(1, "status"),
+    CHECK_THROWS_AS(dds::Writer<rendezvous_msg_AgentStatus>(participant, dds::RobotTopic(1, "status"),
                                                             &rendezvous_msg_AgentStatus_desc,
-                                                            wire::RobotPartition("unit", 0), dds::kStreamQos),
+                                                            dds::RobotPartition("unit", 0), dds::kStreamQos),
                     dds::DdsError);
     CHECK_THROWS_AS(dds::Writer<rendezvous_msg_Clock>(participant, "clock", &rendezvous_msg_Clock_desc,
-                                                      wire::SimPartition("unit"), dds::kStreamQos),
+                                                      dds::SimPartition("unit"), dds::kStreamQos),
                     dds::DdsError);
     CHECK_NOTHROW(dds::Reader<rendezvous_msg_Clock>(participant, "clock", &rendezvous_msg_Clock_desc,
-                                                    wire::SimPartition("unit"), dds::kStreamQos));
+                                                    dds::SimPartition("unit"), dds::kStreamQos));
 
     // The observer reads and writes nothing.
     const dds::SecurityFiles observer = dds::SecurityFilesIn(directory, dds::ObserverRole());
     dds::Participant watcher(9, &observer);
-    CHECK_NOTHROW(dds::Reader<rendezvous_msg_AgentStatus>(watcher, wire::RobotTopic(0, "status"),
+    CHECK_NOTHROW(dds::Reader<rendezvous_msg_AgentStatus>(watcher, dds::RobotTopic(0, "status"),
                                                           &rendezvous_msg_AgentStatus_desc,
-                                                          wire::RobotPartition("unit", 0), dds::kStreamQos));
-    CHECK_THROWS_AS(dds::Writer<rendezvous_msg_AgentStatus>(watcher, wire::RobotTopic(0, "status"),
+                                                          dds::RobotPartition("unit", 0), dds::kStreamQos));
+    CHECK_THROWS_AS(dds::Writer<rendezvous_msg_AgentStatus>(watcher, dds::RobotTopic(0, "status"),
                                                             &rendezvous_msg_AgentStatus_desc,
-                                                            wire::RobotPartition("unit", 0), dds::kStreamQos),
+                                                            dds::RobotPartition("unit", 0), dds::kStreamQos),
                     dds::DdsError);
   }
   CHECK_FALSE(fs::exists(directory));

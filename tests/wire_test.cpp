@@ -3,6 +3,7 @@
 // sequences live only for the call). Round trips keep the values; samples a
 // rogue or broken writer could send are rejected with a WireError that names
 // the field.
+#include "transport/topics.h"
 #include "transport/wire.h"
 
 #include <doctest/doctest.h>
@@ -75,10 +76,10 @@ MapSnapshot SnapshotOf(int robot, std::uint32_t epoch, const OccupancyMap& map,
 }
 
 TEST_CASE("wire: names of topics, partitions and frames") {
-  CHECK(wire::RobotTopic(3, "map") == "robot_3/map");
-  CHECK(wire::RobotTopic(0, "cmd_vel") == "robot_0/cmd_vel");
-  CHECK(wire::SimPartition("p") == "p/sim");
-  CHECK(wire::RobotPartition("p", 2) == "p/robot_2");
+  CHECK(dds::RobotTopic(3, "map") == "robot_3/map");
+  CHECK(dds::RobotTopic(0, "cmd_vel") == "robot_0/cmd_vel");
+  CHECK(dds::SimPartition("p") == "p/sim");
+  CHECK(dds::RobotPartition("p", 2) == "p/robot_2");
   CHECK(wire::MapFrame(7) == "robot_7/map");
 }
 

@@ -13,9 +13,11 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "transport/dds.h"
+#include "transport/topics.h"
 
 extern char** environ;
 
@@ -159,7 +161,6 @@ std::string GovernanceXml(int domain) {
 
 std::string PermissionsXml(const std::string& role, int domain, const std::string& prefix, int robots,
                            const std::string& not_before, const std::string& not_after) {
-  const std::string sim = prefix + "/sim", robot_partitions = prefix + "/robot_*";
   std::ostringstream out;
   out << R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -176,31 +177,35 @@ std::string PermissionsXml(const std::string& role, int domain, const std::strin
           <id>)" << domain << R"(</id>
         </domains>
 )";
+  // Topics by partition, from the topic table; "robot_*/<name>" for a
+  // per-robot topic of any robot.
+  using Rules = std::map<std::string, std::vector<std::string>>;
+  Rules publish, subscribe;
+  const auto any_robot = [&](const TopicRow& topic) { return topic.per_robot ? std::string("robot_*/") + topic.name : std::string(topic.name); };
+  const auto any_partition = [&](const TopicRow& topic) {
+    return topic.partition == Partition::kSim ? SimPartition(prefix) : prefix + "/robot_*";
+  };
   if (role == SimRole()) {
-    std::vector<std::string> sensors = {"clock", "link_state", "run_status"};
-    for (int robot = 0; robot < robots; ++robot) {
-      for (const char* topic : {"odom", "scan"}) sensors.push_back("robot_" + std::to_string(robot) + "/" + topic);
+    for (const TopicRow* topic : topics::kAll) {
+      if (topic->writer == Side::kSimulator) {
+        for (int robot = 0; robot < (topic->per_robot ? robots : 1); ++robot) {
+          publish[PartitionOf(*topic, prefix, robot)].push_back(TopicName(*topic, robot));
+        }
+      }
+      if (topic->simulator_reads) subscribe[any_partition(*topic)].push_back(any_robot(*topic));
     }
-    AddPublish(out, "publish", sensors, {sim});
-    AddPublish(out, "subscribe", {"robot_*/cmd_vel"}, {sim});
-    AddPublish(out, "subscribe", {"robot_*/status"}, {robot_partitions});
   } else if (role == ObserverRole()) {
-    AddPublish(out, "subscribe", {"*"}, {prefix + "/*"});
+    subscribe[prefix + "/*"].push_back("*");
   } else {
-    const std::string own = role.substr(role.find('_') + 1), topic_prefix = "robot_" + own + "/";
-    std::vector<std::string> topics;
-    for (const char* topic : {"pose", "scan", "election", "map", "trace", "status", "plan", "frontiers"}) {
-      topics.push_back(topic_prefix + topic);
+    const int self = std::stoi(role.substr(role.find('_') + 1));
+    for (const TopicRow* topic : topics::kAll) {
+      if (topic->writer == Side::kRobot) publish[PartitionOf(*topic, prefix, self)].push_back(TopicName(*topic, self));
+      if (topic->robot_reads) subscribe[PartitionOf(*topic, prefix, self)].push_back(TopicName(*topic, self));
+      if (topic->mates_read) subscribe[any_partition(*topic)].push_back(any_robot(*topic));
     }
-    AddPublish(out, "publish", topics, {prefix + "/robot_" + own});
-    AddPublish(out, "publish", {topic_prefix + "cmd_vel"}, {sim});
-    AddPublish(out, "subscribe", {topic_prefix + "odom", topic_prefix + "scan", "link_state", "run_status", "clock"}, {sim});
-    std::vector<std::string> peers;
-    for (const char* topic : {"election", "pose", "scan", "status", "map", "trace"}) {
-      peers.push_back(std::string("robot_*/") + topic);
-    }
-    AddPublish(out, "subscribe", peers, {robot_partitions});
   }
+  for (const auto& [partition, names] : publish) AddPublish(out, "publish", names, {partition});
+  for (const auto& [partition, names] : subscribe) AddPublish(out, "subscribe", names, {partition});
   out << R"(      </allow_rule>
       <default>DENY</default>
     </grant>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include <zlib.h>
@@ -221,11 +222,20 @@ void CheckTeam(const AgentStatus& status, const TeamBounds& bounds) {
   for (const auto& [mate, frame] : status.mate_frames) CheckMember(mate, bounds, "mate_frames robot");
 }
 
+void CheckSender(int sender, int topic_robot, const char* field) {
+  if (sender != topic_robot) {
+    throw WireError(std::string(field) + " " + Text(sender) + " on robot " + Text(topic_robot) + "'s topic");
+  }
+}
 
-std::string RobotTopic(int robot, const std::string& name) { return "robot_" + std::to_string(robot) + "/" + name; }
-std::string SimPartition(const std::string& prefix) { return prefix + "/sim"; }
-std::string RobotPartition(const std::string& prefix, int robot) { return prefix + "/robot_" + std::to_string(robot); }
-std::string MapFrame(int robot) { return RobotTopic(robot, "map"); }
+void CheckTeam(const StampedPose& pose, const TeamBounds& bounds) { CheckMember(pose.robot_id, bounds, "robot_id"); }
+
+void CheckTeam(const StampedScan& scan, const TeamBounds& bounds) {
+  CheckMember(scan.robot_id, bounds, "robot_id");
+  if (scan.following != -1) CheckMember(scan.following, bounds, "following");
+}
+
+std::string MapFrame(int robot) { return "robot_" + std::to_string(robot) + "/map"; }
 
 rendezvous_msg_Time ToTime(double time_s) {
   const double seconds = std::floor(time_s);
@@ -647,6 +657,41 @@ void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
   sample.header = Header(time_s, frame);
   sample.poses = View<dds_sequence_rendezvous_msg_PoseStamped>(poses);
   send(sample);
+}
+
+std::size_t PayloadBytes(const rendezvous_msg_Clock& sample) { return sizeof(sample); }
+std::size_t PayloadBytes(const rendezvous_msg_RunStatus& sample) {
+  return sizeof(sample) + (sample.end_reason ? std::strlen(sample.end_reason) : 0);
+}
+std::size_t PayloadBytes(const rendezvous_msg_LinkState& sample) {
+  return sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting);
+}
+std::size_t PayloadBytes(const rendezvous_msg_PoseStamped& sample) { return sizeof(sample); }
+std::size_t PayloadBytes(const rendezvous_msg_TwistStamped& sample) { return sizeof(sample); }
+std::size_t PayloadBytes(const rendezvous_msg_LaserScan& sample) {
+  return sizeof(sample) + sample.ranges._length * sizeof(float);
+}
+std::size_t PayloadBytes(const rendezvous_msg_AgentStatus& sample) {
+  return sizeof(sample) + sample.mate_frames._length * sizeof(rendezvous_msg_MateFrame);
+}
+std::size_t PayloadBytes(const rendezvous_msg_Election& sample) { return sizeof(sample); }
+std::size_t PayloadBytes(const rendezvous_msg_OccupancyGrid& sample) { return sizeof(sample) + sample.data._length; }
+std::size_t PayloadBytes(const rendezvous_msg_ExplorationTrace& sample) {
+  std::size_t size = sizeof(sample) + sample.poses._length * sizeof(rendezvous_msg_TracePose);
+  for (std::uint32_t i = 0; i < sample.virtual_frontiers._length; ++i) {
+    size += sample.virtual_frontiers._buffer[i].cells._length * sizeof(rendezvous_msg_Cell);
+  }
+  return size;
+}
+std::size_t PayloadBytes(const rendezvous_msg_Path& sample) {
+  return sizeof(sample) + sample.poses._length * sizeof(rendezvous_msg_PoseStamped);
+}
+std::size_t PayloadBytes(const rendezvous_msg_FrontierArray& sample) {
+  std::size_t size = sizeof(sample);
+  for (std::uint32_t i = 0; i < sample.frontiers._length; ++i) {
+    size += sample.frontiers._buffer[i].cells._length * sizeof(rendezvous_msg_Cell);
+  }
+  return size;
 }
 
 }  // namespace rendezvous::wire

@@ -1,6 +1,6 @@
 // The adapter between the agent core's values (agent/team_messages.h,
 // ElectionMessage, VelocityCommand) and the IDL types of idl/rendezvous.idl,
-// plus the deployment's topic and partition names. Conversions to the wire
+// and the bytes a sample carries. Conversions to the wire
 // hand the sample to a callback (its sequences point into buffers that live
 // only for the call); conversions from the wire validate what a rogue or
 // broken writer could send and throw WireError naming the field and value.
@@ -24,14 +24,7 @@ class WireError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Names. Per-robot topics are "robot_<id>/<name>"; a deployment's entities
-// live in partitions under its prefix: "<prefix>/sim" for the simulator's
-// traffic (sensors, commands, link state, clock, run status) and
-// "<prefix>/robot_<id>" for what robot <id> says to its cluster.
-std::string RobotTopic(int robot, const std::string& name);
-std::string SimPartition(const std::string& prefix);
-std::string RobotPartition(const std::string& prefix, int robot);
-// The map frame's name, "robot_<id>/map".
+// The map frame's name, "robot_<id>/map" (topic names: transport/topics.h).
 std::string MapFrame(int robot);
 
 // Bounds on what is accepted from the wire.
@@ -73,6 +66,10 @@ void CheckClock(double time_s, double clock_s, const TeamBounds& bounds);
 // Every robot id and leader inside the team.
 void CheckTeam(const LinkState& state, const TeamBounds& bounds);
 void CheckTeam(const AgentStatus& status, const TeamBounds& bounds);
+void CheckTeam(const StampedPose& pose, const TeamBounds& bounds);
+void CheckTeam(const StampedScan& scan, const TeamBounds& bounds);
+// A sample on robot `topic_robot`'s topic names that robot as its sender.
+void CheckSender(int sender, int topic_robot, const char* field);
 
 void ToWire(const StampedPose& pose, const std::function<void(const rendezvous_msg_PoseStamped&)>& send);
 StampedPose FromWire(const rendezvous_msg_PoseStamped& sample);
@@ -134,6 +131,21 @@ FrontierSet FromWire(const rendezvous_msg_FrontierArray& sample);
 // nav_msgs/Path of `points` (map frame of `robot`).
 void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
                 const std::function<void(const rendezvous_msg_Path&)>& send);
+
+// What a sample carries, as a writer counts it (dds::Writer::bytes): the
+// struct and its sequences' elements.
+std::size_t PayloadBytes(const rendezvous_msg_Clock& sample);
+std::size_t PayloadBytes(const rendezvous_msg_RunStatus& sample);
+std::size_t PayloadBytes(const rendezvous_msg_LinkState& sample);
+std::size_t PayloadBytes(const rendezvous_msg_PoseStamped& sample);
+std::size_t PayloadBytes(const rendezvous_msg_TwistStamped& sample);
+std::size_t PayloadBytes(const rendezvous_msg_LaserScan& sample);
+std::size_t PayloadBytes(const rendezvous_msg_AgentStatus& sample);
+std::size_t PayloadBytes(const rendezvous_msg_Election& sample);
+std::size_t PayloadBytes(const rendezvous_msg_OccupancyGrid& sample);
+std::size_t PayloadBytes(const rendezvous_msg_ExplorationTrace& sample);
+std::size_t PayloadBytes(const rendezvous_msg_Path& sample);
+std::size_t PayloadBytes(const rendezvous_msg_FrontierArray& sample);
 
 rendezvous_msg_Time ToTime(double time_s);
 double FromTime(const rendezvous_msg_Time& time);

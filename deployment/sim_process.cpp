@@ -1,4 +1,4 @@
-// `rendezvous sim`: the deployment's simulator process. It alone knows the
+// The deployment's simulator process. It alone knows the
 // true map and poses; it steps the world at the requested real-time factor,
 // publishes each robot's odometry and scans and the link state in the "sim"
 // partition, applies the agents' cmd_vel, watches their status (an agent
@@ -13,10 +13,9 @@
 #include <memory>
 #include <thread>
 
-#include "apps/commands.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "rendezvous.h"
+#include "deployment/deployment.h"
 #include "simulator/episode.h"
 #include "simulator/map_io.h"
 #include "simulator/run_config.h"
@@ -55,7 +54,7 @@ void ValidateSimOptions(const SimOptions& options) {
 
 }  // namespace
 
-int SimCommand(const SimOptions& options) {
+int RunSimulatorProcess(const SimOptions& options) {
   EndWithParent();
   ValidateSimOptions(options);
   const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
@@ -69,31 +68,24 @@ int SimCommand(const SimOptions& options) {
 
   const dds::SecurityFiles security = dds::SecurityFilesIn(options.address.credentials, dds::SimRole());
   dds::Participant participant(options.address.domain, options.address.credentials.empty() ? nullptr : &security);
-  const std::string sim_partition = wire::SimPartition(options.address.prefix);
+  const std::string& prefix = options.address.prefix;
+  namespace topics = dds::topics;
   // Another simulator on this domain and prefix would mix the two runs.
-  if (dds::SomeoneWrites(participant, "clock", sim_partition, std::chrono::milliseconds(1000))) {
-    throw InputError("--prefix: value '" + options.address.prefix + "' is in use by another deployment on domain " +
+  if (dds::SomeoneWrites(participant, topics::kClock.name, dds::SimPartition(prefix), std::chrono::milliseconds(1000))) {
+    throw InputError("--prefix: value '" + prefix + "' is in use by another deployment on domain " +
                      std::to_string(options.address.domain));
   }
   std::vector<AgentView> agents(robots);
   for (int id = 0; id < robots; ++id) {
     AgentView& agent = agents[id];
-    agent.odometry = std::make_unique<dds::Writer<rendezvous_msg_PoseStamped>>(
-        participant, wire::RobotTopic(id, "odom"), &rendezvous_msg_PoseStamped_desc, sim_partition, dds::kStreamQos);
-    agent.scan = std::make_unique<dds::Writer<rendezvous_msg_LaserScan>>(
-        participant, wire::RobotTopic(id, "scan"), &rendezvous_msg_LaserScan_desc, sim_partition, dds::kScanQos);
-    agent.command = std::make_unique<dds::Reader<rendezvous_msg_TwistStamped>>(
-        participant, wire::RobotTopic(id, "cmd_vel"), &rendezvous_msg_TwistStamped_desc, sim_partition, dds::kStreamQos);
-    agent.status = std::make_unique<dds::Reader<rendezvous_msg_AgentStatus>>(
-        participant, wire::RobotTopic(id, "status"), &rendezvous_msg_AgentStatus_desc,
-        wire::RobotPartition(options.address.prefix, id), dds::kStreamQos);
+    agent.odometry = dds::OpenWriter(participant, topics::kOdometry, prefix, id);
+    agent.scan = dds::OpenWriter(participant, topics::kSensorScan, prefix, id);
+    agent.command = dds::OpenReader(participant, topics::kCommand, prefix, id);
+    agent.status = dds::OpenReader(participant, topics::kStatus, prefix, id);
   }
-  dds::Writer<rendezvous_msg_LinkState> link_writer(participant, "link_state", &rendezvous_msg_LinkState_desc,
-                                                    sim_partition, dds::kLatchedQos);
-  dds::Writer<rendezvous_msg_Clock> clock_writer(participant, "clock", &rendezvous_msg_Clock_desc, sim_partition,
-                                                 dds::kStreamQos);
-  dds::Writer<rendezvous_msg_RunStatus> run_writer(participant, "run_status", &rendezvous_msg_RunStatus_desc,
-                                                   sim_partition, dds::kLatchedQos);
+  auto link_writer = dds::OpenWriter(participant, topics::kLinkState, prefix);
+  auto clock_writer = dds::OpenWriter(participant, topics::kClock, prefix);
+  auto run_writer = dds::OpenWriter(participant, topics::kRunStatus, prefix);
   const auto publish_run = [&](rendezvous_msg_RunState state, const std::string& reason) {
     std::string frame, end_reason = reason;
     rendezvous_msg_RunStatus sample{};
@@ -101,7 +93,7 @@ int SimCommand(const SimOptions& options) {
     sample.header.frame_id = frame.data();
     sample.state = state;
     sample.end_reason = end_reason.data();
-    run_writer.Write(sample, sizeof(sample) + reason.size());
+    run_writer->Write(sample, wire::PayloadBytes(sample));
   };
 
   dds::RejectionLog rejections("sim");
@@ -175,7 +167,7 @@ int SimCommand(const SimOptions& options) {
     }
     if (const std::optional<LinkState> links = episode.BeginStep()) {
       wire::ToWire(*links, [&](const rendezvous_msg_LinkState& sample) {
-        link_writer.Write(sample, sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting));
+        link_writer->Write(sample, wire::PayloadBytes(sample));
       });
     }
     if (const std::optional<EndReason> reason = episode.Ended()) {
@@ -190,14 +182,14 @@ int SimCommand(const SimOptions& options) {
     for (int id = 0; id < robots; ++id) {
       if (!episode.present(id)) continue;
       wire::ToWire(world.Odometry(id), [&](const rendezvous_msg_PoseStamped& sample) {
-        agents[id].odometry->Write(sample, sizeof(sample));
+        agents[id].odometry->Write(sample, wire::PayloadBytes(sample));
       });
     }
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
         if (!episode.present(id) || world.Vanished(id)) continue;
         wire::ToWire(world.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
-          agents[id].scan->Write(sample, sizeof(sample) + sample.ranges._length * sizeof(float));
+          agents[id].scan->Write(sample, wire::PayloadBytes(sample));
         });
       }
     }
@@ -207,7 +199,7 @@ int SimCommand(const SimOptions& options) {
       sample.sim_time = wire::ToTime(world.time_s());
       sample.requested_real_time_factor = options.real_time_factor;
       sample.achieved_real_time_factor = elapsed > 0 ? world.time_s() / elapsed : 0.0;
-      clock_writer.Write(sample, sizeof(sample));
+      clock_writer->Write(sample, wire::PayloadBytes(sample));
     }
     max_lag_s = std::max(max_lag_s, elapsed * options.real_time_factor - world.time_s());
     if (!options.quiet && Clock::now() >= next_progress) {

@@ -1,0 +1,76 @@
+// The DDS deployment: a simulator process and one agent process per robot,
+// started and watched by a launcher. Each is a function here, called by the
+// `rendezvous sim`, `agent` and `launch` subcommands; each returns the
+// process exit code and throws InputError for bad input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "visualizer/gl_context.h"
+
+namespace rendezvous {
+
+// Where a deployment's processes meet: the DDS domain and the partition
+// prefix that keeps deployments on one domain apart.
+struct DeploymentAddress {
+  int domain = 0;
+  std::string prefix = "rendezvous";
+  // The DDS Security credentials directory (transport/dds_security.h) that
+  // the launcher makes; empty: plain, unsecured DDS.
+  std::string credentials;
+};
+
+struct SimOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string output_directory;
+  DeploymentAddress address;
+  double real_time_factor = 10.0;
+  double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
+  double startup_timeout_s = 60.0; // Wall seconds to wait for every agent.
+  int ready_fd = -1;  // >= 0: write one byte to this descriptor when the run starts.
+  bool quiet = false;
+};
+// The simulator process: steps the world at the real-time factor, publishes
+// sensors and the link state, applies the agents' commands, writes result.json.
+int RunSimulatorProcess(const SimOptions& options);
+
+struct AgentOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  int id = 0;
+  DeploymentAddress address;
+};
+// One robot's process: the agent loop (agent/agent_node.h) over DDS.
+int RunAgentProcess(const AgentOptions& options);
+
+struct LaunchOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string output_directory;
+  double real_time_factor = 10.0;
+  int domain = 0;
+  std::string prefix;  // Empty: unique per launch.
+  // Fault injection: "ID@S" kills agent ID with SIGKILL S wall seconds after
+  // the run starts (every agent reported and the simulator's clock runs).
+  std::vector<std::string> kills;
+  RenderBackend render_backend = RenderBackend::kAuto;  // For trajectories.png.
+  bool quiet = false;
+  // Plain DDS, for debugging with DDS tools: any program on the host can
+  // then read and write the deployment's topics.
+  bool insecure = false;
+};
+// Starts the simulator and one agent per robot, watches them, forwards
+// Ctrl-C, renders the trajectory PNG from result.json.
+int Launch(const LaunchOptions& options);
+
+// A deployment process ends with the process that started it (the
+// launcher): SIGKILL arrives when it dies, set first thing, before the
+// config, map and world are loaded. The launcher names itself in this
+// environment variable; a child whose parent is another process by then
+// (the launcher died while it started) exits at once.
+inline constexpr const char* kLauncherPidVariable = "RENDEZVOUS_LAUNCHER_PID";
+void EndWithParent();
+
+}  // namespace rendezvous

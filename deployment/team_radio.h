@@ -1,0 +1,121 @@
+// An agent process's team over DDS: the node's radio (its own partition's
+// writers), the readers of its cluster mates (made and deleted as the link
+// state changes: partitions cannot change in place in Cyclone 0.10, so
+// nothing is heard from a robot outside the cluster), and the lane to the
+// map thread, which encodes this robot's snapshots, decodes teammates' and
+// runs the node's merges (ThreadedMerges).
+//
+// Threads: the control thread calls the radio's Send, Follow and
+// TakeMessages; the election thread TakeElections; the map thread
+// TakeSnapshots, Publish and the merges. Each reader is taken by one thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agent/agent_node.h"
+#include "rendezvous.h"
+#include "transport/dds.h"
+#include "transport/rejection_log.h"
+#include "transport/team_topics.h"
+#include "transport/wire.h"
+
+namespace rendezvous {
+
+// What passes between the control thread and the map thread.
+struct MapLane {
+  std::mutex mutex;
+  std::vector<std::shared_ptr<const MapSnapshot>> outgoing;  // To encode and send.
+  std::vector<std::shared_ptr<const MapSnapshot>> arrived;   // Decoded, for the node.
+  TeamAgent* merge = nullptr;                                // To run RunMerges on.
+  std::atomic<bool> merge_done{true};
+};
+
+// The node's merges, run by the map thread (RunMapLane).
+class ThreadedMerges final : public MergeRunner {
+ public:
+  explicit ThreadedMerges(MapLane& lane) : lane_(lane) {}
+  void Start(TeamAgent& agent, double time_s) override;
+  bool Done(double time_s) override;
+
+ private:
+  MapLane& lane_;
+};
+
+// The node's radio: streamed messages on this robot's writers, snapshots
+// to the map lane.
+class DdsTeamRadio final : public AgentRadio {
+ public:
+  DdsTeamRadio(dds::Participant& participant, const std::string& prefix, int self, MapLane& lane);
+  void Send(TeamMessage message) override;
+  // On the map thread: a snapshot as map and trace.
+  void Publish(const MapSnapshot& snapshot);
+  // Bytes of the process's other writers, added to bytes_sent.
+  std::function<std::uint64_t()> other_bytes;
+  std::uint64_t bytes_sent() const override;
+
+ private:
+  MapLane& lane_;
+  dds::TeamWriters<dds::StreamedMessages> streamed_;
+  std::unique_ptr<dds::Writer<rendezvous_msg_OccupancyGrid>> map_;
+  std::unique_ptr<dds::Writer<rendezvous_msg_ExplorationTrace>> trace_;
+};
+
+// What a teammate's samples must satisfy, and how its maps decode.
+struct TeamDecoding {
+  wire::TeamBounds bounds;
+  OccupancyMapOptions mapping;
+  ExplorationTraceOptions trace;
+};
+
+// Readers of the robot's cluster mates.
+class ClusterReaders {
+ public:
+  ClusterReaders(dds::Participant& participant, std::string prefix, TeamDecoding decoding, dds::RejectionLog& rejections);
+
+  // Control thread: readers for exactly `mates`.
+  void Follow(const std::vector<int>& mates);
+  // Control thread: every streamed message from a mate, to `handle`.
+  void TakeMessages(const std::function<void(TeamMessage)>& handle);
+  // Election thread: every election message from a mate.
+  void TakeElections(const std::function<void(const ElectionMessage&)>& handle);
+  // Map thread: the snapshots that are whole (map and trace of one epoch).
+  std::vector<std::shared_ptr<const MapSnapshot>> TakeSnapshots();
+
+ private:
+  struct Mate {
+    Mate(dds::Participant& participant, const std::string& prefix, int peer);
+    dds::TeamReaders<dds::StreamedMessages> streamed;
+    std::unique_ptr<dds::Reader<rendezvous_msg_Election>> election;
+    std::unique_ptr<dds::Reader<rendezvous_msg_OccupancyGrid>> map;
+    std::unique_ptr<dds::Reader<rendezvous_msg_ExplorationTrace>> trace;
+    std::optional<wire::ReceivedMap> received_map;
+    std::optional<wire::ReceivedTrace> received_trace;
+  };
+  void Warn(const std::string& topic, const char* what) { rejections_.Drop(topic, what); }
+  // Keeps in `latest` the newest sample of `reader` that decodes and names `peer`.
+  template <typename Sample, typename Received, typename Decode>
+  void TakeLatest(dds::Reader<Sample>& reader, int peer, std::optional<Received>* latest, const Decode& decode);
+  // The mates as of now; each thread takes from them without the lock.
+  std::vector<std::pair<int, std::shared_ptr<Mate>>> Current();
+
+  dds::Participant& participant_;
+  const std::string prefix_;
+  const TeamDecoding decoding_;
+  dds::RejectionLog& rejections_;
+  std::mutex mutex_;  // Guards the map only: no thread waits for another's reading.
+  std::map<int, std::shared_ptr<Mate>> mates_;
+};
+
+// One round of the map thread: sends what the node queued, runs a merge it
+// started, hands whole snapshots from mates to the node.
+void RunMapLane(MapLane& lane, DdsTeamRadio& radio, ClusterReaders& readers);
+
+}  // namespace rendezvous
