@@ -35,7 +35,7 @@ double GapHistogram::Percentile(double fraction) const {
 }
 
 AgentNode::AgentNode(int self_id, const TeamAgentOptions& options, AgentRadio& radio, MergeRunner& merges,
-                     TimingStats* timing, MapChanges on_map_changes, double status_phase_s)
+                     TimingStats* timing, MapChanges on_map_changes, LoopSchedule schedule)
     : agent_(self_id, options, timing),
       radio_(radio),
       merges_(merges),
@@ -43,7 +43,18 @@ AgentNode::AgentNode(int self_id, const TeamAgentOptions& options, AgentRadio& r
       coast_({options.exploration.max_speed_mps, options.exploration.max_turn_rate_rps,
               options.exploration.lookahead_m}),
       status_(agent_.Status(0.0, 0)),
-      next_status_s_(status_phase_s) {}
+      schedule_(schedule),
+      next_step_s_(schedule.phase_s),
+      next_status_s_(schedule.phase_s) {}
+
+VelocityCommand AgentNode::Tick(double time_s, const Pose2& pose) {
+  constexpr double kEpsilon_s = 1e-9;
+  if (time_s + kEpsilon_s < next_step_s_) return held_command_;
+  while (next_step_s_ <= time_s + kEpsilon_s) next_step_s_ += schedule_.period_s;
+  ++steps_;
+  held_command_ = Step(time_s, pose);
+  return held_command_;
+}
 
 void AgentNode::OnLinkState(const LinkState& state) { Handle(state); }
 void AgentNode::OnScan(const StampedScan& scan) { Handle(TeamMessage(scan)); }

@@ -87,23 +87,35 @@ class GapHistogram {
   double max_s_ = 0.0;
 };
 
+// When a node's control loop runs: at the first step at or after each due
+// time, every period_s from phase_s (the first due time).
+struct LoopSchedule {
+  double period_s = 0.1;
+  double phase_s = 0.0;
+};
+
 class AgentNode {
  public:
   // `radio` and `merges` outlive the node. `on_map_changes`, when set, hears
   // the class changes of each of the robot's own scans (batch mode's coverage).
   using MapChanges = std::function<void(const OccupancyMap& map, const std::vector<CellClassChange>& changes)>;
-  // The status goes out at the first step at or after status_phase_s, then
-  // every kStatusPeriod_s.
+  // The status goes out at the loop's first step, then every kStatusPeriod_s.
   AgentNode(int self_id, const TeamAgentOptions& options, AgentRadio& radio, MergeRunner& merges,
-            TimingStats* timing = nullptr, MapChanges on_map_changes = nullptr, double status_phase_s = 0.0);
+            TimingStats* timing = nullptr, MapChanges on_map_changes = nullptr, LoopSchedule schedule = {});
 
   void OnLinkState(const LinkState& state);
   void OnScan(const StampedScan& scan);  // The robot's own lidar.
   // What a teammate said (a scan stamped with this robot's id is dropped).
   void OnPeerMessage(TeamMessage message);
-  // One control step: the robot's command at `time_s` from `pose` (odometry,
-  // its map frame). Sends its pose and, when due, its status.
+  // Called at every simulation step with the robot's odometry (its map
+  // frame): runs a control step when the schedule says one is due, and
+  // returns the command, held between control steps.
+  VelocityCommand Tick(double time_s, const Pose2& pose);
+  // One control step: the robot's command at `time_s` from `pose`. Sends
+  // its pose and, when due, its status.
   VelocityCommand Step(double time_s, const Pose2& pose);
+  const LoopSchedule& schedule() const { return schedule_; }
+  long steps() const { return steps_; }
 
   // A merge is under way: the agent belongs to the runner.
   bool busy() const { return busy_; }
@@ -148,6 +160,10 @@ class AgentNode {
   bool coast_moving_ = false;
   double last_time_s_ = 0.0;
   AgentStatus status_;
+  const LoopSchedule schedule_;
+  double next_step_s_;
+  long steps_ = 0;
+  VelocityCommand held_command_;
   double next_status_s_;
   std::optional<double> last_step_s_;
   GapHistogram gaps_, stalls_;

@@ -108,6 +108,8 @@ int main(int argc, char** argv) {
   sim_command->add_option("--rtf", sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
   sim_command->add_option("--agent-timeout", sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
   sim_command->add_option("--ready-fd", sim.ready_fd, "Write one byte to this file descriptor when the run starts");
+  sim_command->add_flag("--lockstep", sim.lockstep,
+                        "Each step waits for every agent's command (the real-time factor becomes a cap)");
   sim_command->add_flag("--quiet", sim.quiet, "No progress output");
 
   AgentOptions agent;
@@ -134,6 +136,9 @@ int main(int argc, char** argv) {
   launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
   std::string launch_backend = "auto";
   launch_command->add_option("--render-backend", launch_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
+  launch_command->add_flag("--lockstep", launch.lockstep,
+                           "Each step waits for every agent's command, as batch mode steps: a slow agent slows the "
+                           "run instead of driving on its last command (the real-time factor becomes a cap)");
   launch_command->add_flag("--quiet", launch.quiet, "No progress output");
   launch_command->add_flag("--insecure", launch.insecure,
                            "Plain DDS without DDS Security, for debugging: any program on the host can then read and "

@@ -98,7 +98,8 @@ int RunAgentProcess(const AgentOptions& options) {
   // What no sample of this run can contradict; only the building's size is
   // read, to bound what teammates may send.
   const GridLimits building = LoadRosMap(ResolveMapPath(config)).limits();
-  TeamDecoding decoding{{config.robots, config.time_limit_s}, config.exploration.mapping, config.exploration.trace};
+  TeamDecoding decoding{{config.robots, config.time_limit_s}, config.exploration.mapping, config.exploration.trace,
+                        config.simulation.step_s};
   decoding.bounds.max_map_cells = wire::MaxMapCells(std::hypot(building.width, building.height) * building.resolution,
                                                     config.lidar.range_m, config.exploration.mapping.resolution_m);
   const wire::TeamBounds& bounds = decoding.bounds;
@@ -121,7 +122,7 @@ int RunAgentProcess(const AgentOptions& options) {
     return command_writer->bytes() + election_writer->bytes() + plan_writer->bytes() + frontier_writer->bytes();
   };
   ThreadedMerges merges(lane);
-  AgentNode node(self, TeamAgentOptionsFor(config), radio, merges);
+  AgentNode node(self, TeamAgentOptionsFor(config), radio, merges, nullptr, nullptr, AgentSchedules(config)[self]);
   TeamAgent& agent = node.agent();  // Election side only, from the election thread.
   dds::RejectionLog rejections(name);
   ClusterReaders mates(participant, prefix, decoding, rejections);
@@ -137,7 +138,7 @@ int RunAgentProcess(const AgentOptions& options) {
   election_thread.Start(name + ": election thread", 0, [&]() {
     clock->TakeEach([&](const rendezvous_msg_Clock& sample) {
       try {
-        const double time_s = wire::FromTime(sample.sim_time);
+        const double time_s = decoding.Snap(wire::FromTime(sample.sim_time));
         wire::CheckClock(time_s, clock_s, bounds);
         clock_s = std::max(clock_s, time_s);
         latest_clock_s = clock_s;
@@ -190,7 +191,8 @@ int RunAgentProcess(const AgentOptions& options) {
     }
 
     // Link state first, so the readers match the cluster.
-    TakeChecked(*link_state, rejections, [&](const LinkState& state) {
+    TakeChecked(*link_state, rejections, [&](LinkState state) {
+      state.time_s = decoding.Snap(state.time_s);
       wire::CheckTeam(state, bounds);
       wire::CheckStamp(state.time_s, latest_clock_s, bounds, "link state time_s");
       node.OnLinkState(state);
@@ -205,11 +207,13 @@ int RunAgentProcess(const AgentOptions& options) {
     for (auto& snapshot : arrived) node.OnPeerMessage(std::move(snapshot));
 
     // Own sensors.
-    TakeChecked(*sensor_scan, rejections, [&](const StampedScan& scan) {
+    TakeChecked(*sensor_scan, rejections, [&](StampedScan scan) {
+      scan.time_s = decoding.Snap(scan.time_s);
       if (scan.robot_id == self) node.OnScan(scan);
     });
     std::optional<StampedPose> pose;
-    TakeChecked(*odometry, rejections, [&](const StampedPose& received) {
+    TakeChecked(*odometry, rejections, [&](StampedPose received) {
+      received.time_s = decoding.Snap(received.time_s);
       wire::CheckStamp(received.time_s, latest_clock_s, bounds, "odometry time_s");
       if (received.robot_id == self && received.time_s >= time_s) pose = received;
     });
@@ -224,7 +228,9 @@ int RunAgentProcess(const AgentOptions& options) {
     last_odometry = Clock::now();
     time_s = pose->time_s;
 
-    const VelocityCommand command = node.Step(time_s, pose->pose);
+    // Answered at every odometry sample (a lockstep simulator waits for it);
+    // the node steps when its schedule says so and holds its command between.
+    const VelocityCommand command = node.Tick(time_s, pose->pose);
     wire::ToWire(wire::StampedCommand{self, time_s, command}, [&](const rendezvous_msg_TwistStamped& sample) {
       command_writer->Write(sample, wire::PayloadBytes(sample));
     });

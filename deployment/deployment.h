@@ -30,6 +30,10 @@ struct SimOptions {
   double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
   double startup_timeout_s = 60.0; // Wall seconds to wait for every agent.
   int ready_fd = -1;  // >= 0: write one byte to this descriptor when the run starts.
+  // Each step waits for every agent's command answering its odometry, as
+  // batch mode steps: the real-time factor becomes a cap, and a slow agent
+  // slows the run instead of driving on its last command.
+  bool lockstep = false;
   bool quiet = false;
 };
 // The simulator process: steps the world at the real-time factor, publishes
@@ -55,6 +59,7 @@ struct LaunchOptions {
   // Fault injection: "ID@S" kills agent ID with SIGKILL S wall seconds after
   // the run starts (every agent reported and the simulator's clock runs).
   std::vector<std::string> kills;
+  bool lockstep = false;  // SimOptions::lockstep.
   RenderBackend render_backend = RenderBackend::kAuto;  // For trajectories.png.
   bool quiet = false;
   // Plain DDS, for debugging with DDS tools: any program on the host can

@@ -131,6 +131,7 @@ int Launch(const LaunchOptions& options) {
                                   std::to_string(options.real_time_factor), "--ready-fd", "3"};
   sim.insert(sim.end(), common.begin(), common.end());
   if (options.quiet) sim.push_back("--quiet");
+  if (options.lockstep) sim.push_back("--lockstep");
   children.Start("sim", sim, ready[1]);
   close(ready[1]);
   for (int id = 0; id < config.robots; ++id) {

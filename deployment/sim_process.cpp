@@ -37,6 +37,7 @@ struct AgentView {
   std::unique_ptr<dds::Reader<rendezvous_msg_TwistStamped>> command;
   std::unique_ptr<dds::Reader<rendezvous_msg_AgentStatus>> status;
   VelocityCommand last_command;
+  double answered_s = -1.0;  // The latest odometry time a command answered.
   Clock::time_point last_heard;
 };
 
@@ -104,7 +105,9 @@ int RunSimulatorProcess(const SimOptions& options) {
       agent.command->TakeEach([&](const rendezvous_msg_TwistStamped& sample) {
         try {
           const wire::StampedCommand command = wire::FromWire(sample);
-          if (command.robot_id == id) agent.last_command = command.command;
+          if (command.robot_id != id) return;
+          agent.last_command = command.command;
+          agent.answered_s = std::max(agent.answered_s, command.time_s);
         } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           rejections.Drop(agent.command->topic(), error.what());
         }
@@ -179,12 +182,8 @@ int RunSimulatorProcess(const SimOptions& options) {
       return 1;
     }
 
-    for (int id = 0; id < robots; ++id) {
-      if (!episode.present(id)) continue;
-      wire::ToWire(world.Odometry(id), [&](const rendezvous_msg_PoseStamped& sample) {
-        agents[id].odometry->Write(sample, wire::PayloadBytes(sample));
-      });
-    }
+    // Scans before odometry, as batch mode hands them over: an agent steps
+    // when its odometry arrives, with the step's scan already in.
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
         if (!episode.present(id) || world.Vanished(id)) continue;
@@ -192,6 +191,12 @@ int RunSimulatorProcess(const SimOptions& options) {
           agents[id].scan->Write(sample, wire::PayloadBytes(sample));
         });
       }
+    }
+    for (int id = 0; id < robots; ++id) {
+      if (!episode.present(id)) continue;
+      wire::ToWire(world.Odometry(id), [&](const rendezvous_msg_PoseStamped& sample) {
+        agents[id].odometry->Write(sample, wire::PayloadBytes(sample));
+      });
     }
     const double elapsed = Seconds(Clock::now() - start);
     {
@@ -212,6 +217,19 @@ int RunSimulatorProcess(const SimOptions& options) {
     std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double>((world.step() + 1) * wall_per_step)));
     take_inputs(Clock::now());
+    // Lockstep: every present agent's answer to this step's odometry, or
+    // its silence for agent_timeout_s (then it is lost at the next step).
+    while (options.lockstep) {
+      const Clock::time_point now = Clock::now();
+      bool waiting = false;
+      for (int id = 0; id < robots; ++id) {
+        waiting |= episode.present(id) && agents[id].answered_s < world.time_s() - 1e-9 &&
+                   Seconds(now - agents[id].last_heard) <= options.agent_timeout_s;
+      }
+      if (!waiting || getppid() != parent) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      take_inputs(Clock::now());
+    }
     std::vector<VelocityCommand> commands(robots);
     for (int id = 0; id < robots; ++id) commands[id] = agents[id].last_command;
     episode.EndStep(commands);
@@ -242,6 +260,7 @@ int RunSimulatorProcess(const SimOptions& options) {
       {"domain", options.address.domain},
       {"partition_prefix", options.address.prefix},
       {"requested_real_time_factor", options.real_time_factor},
+      {"lockstep", options.lockstep},
       {"achieved_real_time_factor", wall_s > 0 ? world.time_s() / wall_s : 0.0},
       {"max_lag_s", max_lag_s},
       {"lost_robots", episode.LostRobots()},

@@ -1,9 +1,14 @@
 #include "deployment/team_radio.h"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace rendezvous {
+
+double TeamDecoding::Snap(double time_s) const {
+  return step_s > 0.0 ? static_cast<double>(std::llround(time_s / step_s)) * step_s : time_s;
+}
 
 void ThreadedMerges::Start(TeamAgent& agent, double) {
   std::lock_guard<std::mutex> lock(lane_.mutex);
@@ -81,7 +86,17 @@ std::vector<std::pair<int, std::shared_ptr<ClusterReaders::Mate>>> ClusterReader
 
 void ClusterReaders::TakeMessages(const std::function<void(TeamMessage)>& handle) {
   const auto warn = [this](const std::string& topic, const char* what) { Warn(topic, what); };
-  for (auto& [peer, mate] : Current()) mate->streamed.TakeAll(decoding_.bounds, handle, warn);
+  const auto snapped = [&](TeamMessage message) {
+    std::visit(
+        [&](auto& value) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::shared_ptr<const MapSnapshot>>) {
+            value.time_s = decoding_.Snap(value.time_s);
+          }
+        },
+        message);
+    handle(std::move(message));
+  };
+  for (auto& [peer, mate] : Current()) mate->streamed.TakeAll(decoding_.bounds, snapped, warn);
 }
 
 void ClusterReaders::TakeElections(const std::function<void(const ElectionMessage&)>& handle) {
@@ -125,7 +140,7 @@ std::vector<std::shared_ptr<const MapSnapshot>> ClusterReaders::TakeSnapshots() 
     });
     if (mate->received_map && mate->received_trace && mate->received_map->epoch == mate->received_trace->epoch) {
       whole.push_back(std::make_shared<const MapSnapshot>(
-          MapSnapshot{peer, mate->received_map->time_s, mate->received_map->epoch, std::move(mate->received_map->map),
+          MapSnapshot{peer, decoding_.Snap(mate->received_map->time_s), mate->received_map->epoch, std::move(mate->received_map->map),
                       std::move(mate->received_trace->trace)}));
       mate->received_map.reset();
       mate->received_trace.reset();

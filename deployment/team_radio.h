@@ -68,11 +68,17 @@ class DdsTeamRadio final : public AgentRadio {
   std::unique_ptr<dds::Writer<rendezvous_msg_ExplorationTrace>> trace_;
 };
 
-// What a teammate's samples must satisfy, and how its maps decode.
+// What a teammate's samples must satisfy, and how they decode.
 struct TeamDecoding {
   wire::TeamBounds bounds;
   OccupancyMapOptions mapping;
   ExplorationTraceOptions trace;
+  // > 0: every stamp snaps to the simulation's step grid (the simulator
+  // stamps step * step_s), so the agent sees the very times batch mode's
+  // agent sees: the wire's nanoseconds round them, and a periodic test at
+  // exactly its period (t - last >= period) could then flip.
+  double step_s = 0.0;
+  double Snap(double time_s) const;
 };
 
 // Readers of the robot's cluster mates.

@@ -4,7 +4,7 @@
 # requested real-time factor (default: 20 50 100). Prints, per run: requested
 # and achieved real-time factor, worst lag, DDS payload bytes per agent per
 # simulated second, and link-up-to-agreed-leader times (simulated seconds,
-# median and p95).
+# median and p95), and the agents' control-loop stalls (the worst agent's).
 # Usage: bash scripts/bench_deployment.sh [SECONDS] [RTF...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,8 +23,8 @@ done
 python3 - "$out" "${rtfs[@]}" <<'PY'
 import json, statistics, sys
 out, rtfs = sys.argv[1], sys.argv[2:]
-print("| agents | requested RTF | achieved RTF | max lag (sim s) | bytes/agent/sim-s (median) | link-up to leader, median / p95 (sim s) | meetings |")
-print("|---|---|---|---|---|---|---|")
+print("| agents | requested RTF | achieved RTF | max lag (sim s) | bytes/agent/sim-s (median) | link-up to leader, median / p95 (sim s) | meetings | stall p99, worst agent (sim s) | worst stall (sim s) | worst stall while merging (sim s) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for rtf in rtfs:
     for robots in (3, 5, 8):
         r = json.load(open(f"{out}/m{robots}-x{rtf}/result.json"))
@@ -36,6 +36,8 @@ for rtf in rtfs:
             leader = f"{statistics.median(agree):.1f} / {p95:.1f}"
         else:
             leader = "-"
+        stall = lambda key: max(a.get(key, 0.0) for a in d["agents"])
         print(f"| {robots} | {rtf} | {d['achieved_real_time_factor']:.1f} | {d['max_lag_s']:.1f} | "
-              f"{statistics.median(rates):.0f} | {leader} | {len(agree)} |")
+              f"{statistics.median(rates):.0f} | {leader} | {len(agree)} | {stall('control_stall_p99_s'):.2f} | "
+              f"{stall('control_stall_max_s'):.2f} | {stall('control_stall_merging_max_s'):.2f} |")
 PY

@@ -31,16 +31,23 @@ void Team::BusRadio::Send(TeamMessage message) {
   }
 }
 
-Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes)
-    : bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL), commands_(config.robots) {
-  const TeamAgentOptions options = TeamAgentOptionsFor(config);
+std::vector<LoopSchedule> AgentSchedules(const RunConfig& config) {
   std::mt19937_64 rng(config.seed ^ 0x94d049bb133111ebULL);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<LoopSchedule> schedules;
   for (int robot = 0; robot < config.robots; ++robot) {
     const double period_s =
         config.team.agent_period_s * (1.0 + config.team.agent_period_spread * (2.0 * unit(rng) - 1.0));
-    const double phase_s = period_s * unit(rng);
-    loops_.push_back({period_s, phase_s, phase_s});
+    schedules.push_back({period_s, period_s * unit(rng)});
+  }
+  return schedules;
+}
+
+Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes)
+    : bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL), commands_(config.robots) {
+  const TeamAgentOptions options = TeamAgentOptionsFor(config);
+  const std::vector<LoopSchedule> schedules = AgentSchedules(config);
+  for (int robot = 0; robot < config.robots; ++robot) {
     radios_.emplace_back(bus_, robot, config.robots == 1);
     merges_.emplace_back(config.team.merge_compute_s);
     AgentNode::MapChanges changes;
@@ -49,7 +56,7 @@ Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_chang
         on_map_changes(robot, map, cells);
       };
     }
-    nodes_.emplace_back(robot, options, radios_.back(), merges_.back(), timing, std::move(changes), phase_s);
+    nodes_.emplace_back(robot, options, radios_.back(), merges_.back(), timing, std::move(changes), schedules[robot]);
   }
 }
 
@@ -72,18 +79,11 @@ void Team::Deliver(int robot, double time_s) {
 }
 
 const std::vector<VelocityCommand>& Team::Step(double time_s, const std::vector<StampedPose>& odometry) {
-  constexpr double kEpsilon_s = 1e-9;
   for (int robot = 0; robot < size(); ++robot) {
     Deliver(robot, time_s);
     for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
   }
-  for (int robot = 0; robot < size(); ++robot) {
-    Loop& loop = loops_[robot];
-    if (time_s + kEpsilon_s < loop.next_s) continue;
-    while (loop.next_s <= time_s + kEpsilon_s) loop.next_s += loop.period_s;
-    ++loop.steps;
-    commands_[robot] = nodes_[robot].Step(time_s, odometry[robot].pose);
-  }
+  for (int robot = 0; robot < size(); ++robot) commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose);
   return commands_;
 }
 

@@ -5,7 +5,7 @@
 // says to its cluster (election messages, its pose, scans while following,
 // its status, map snapshots when it meets) reaches the nodes of its cluster
 // after the bus latency, best-effort messages subject to its loss. Each
-// node's control loop runs at its own period and phase (TeamOptions); the
+// node's control loop runs at its own period and phase (AgentSchedules); the
 // election is ticked every simulation step, as the deployment's election
 // thread runs beside the control loop; a merge takes team.merge_compute_s
 // (ModelledMerges). Deterministic for a seed.
@@ -27,6 +27,11 @@ namespace rendezvous {
 
 // The agent core's options for a run config (batch mode and the agent process).
 TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config);
+// Each robot's control-loop schedule for a run config: period_s
+// team.agent_period_s * (1 + team.agent_period_spread * u), u uniform in
+// [-1, 1], and a phase uniform in [0, period_s), drawn from the seed
+// (batch mode and the agent process).
+std::vector<LoopSchedule> AgentSchedules(const RunConfig& config);
 
 class Team {
  public:
@@ -44,9 +49,9 @@ class Team {
   bool finished(int robot) const { return agent(robot).state() == AgentState::kFinished; }
   // `robot`'s control loop: its period, its phase (first due time) and the
   // control steps it has run.
-  double period_s(int robot) const { return loops_[robot].period_s; }
-  double phase_s(int robot) const { return loops_[robot].phase_s; }
-  long steps(int robot) const { return loops_[robot].steps; }
+  double period_s(int robot) const { return nodes_[robot].schedule().period_s; }
+  double phase_s(int robot) const { return nodes_[robot].schedule().phase_s; }
+  long steps(int robot) const { return nodes_[robot].steps(); }
 
   // The simulator's new link state. Every node hears it at once; a robot
   // that took part in a meeting sends its snapshot to its (new) cluster.
@@ -73,12 +78,6 @@ class Team {
     const int robot_;
     const bool alone_;  // A team of one sends nothing.
   };
-  struct Loop {
-    double period_s;
-    double phase_s;
-    double next_s;  // Next due time.
-    long steps = 0;
-  };
   void Deliver(int robot, double time_s);
 
   Bus bus_;
@@ -86,7 +85,6 @@ class Team {
   std::deque<BusRadio> radios_;
   std::deque<ModelledMerges> merges_;
   std::deque<AgentNode> nodes_;
-  std::vector<Loop> loops_;
   std::vector<VelocityCommand> commands_;
 };
 

@@ -36,26 +36,29 @@ LinkState Apart() {
   return state;
 }
 
-TEST_CASE("agent node: a pose every step, the status from its phase and then every 0.5 s") {
+TEST_CASE("agent node: a control step when its schedule is due, a pose each step, the status every 0.5 s") {
   RecordingRadio radio;
   ModelledMerges merges(0.0);
-  AgentNode node(0, TwoRobots(), radio, merges, nullptr, nullptr, 0.25);
+  AgentNode node(0, TwoRobots(), radio, merges, nullptr, nullptr, LoopSchedule{0.2, 0.25});
   node.OnLinkState(Apart());
-  for (int step = 0; step < 20; ++step) node.Step(0.1 * step, Pose2{0.01 * step, 0.0, 0.0});
+  for (int tick = 0; tick < 20; ++tick) node.Tick(0.1 * tick, Pose2{0.01 * tick, 0.0, 0.0});
+  // Due at 0.25, 0.45, ...: steps at the first tick at or after each, 0.3, 0.5, ..., 1.9.
+  CHECK(node.steps() == 9);
   const std::vector<StampedPose> poses = radio.Sent<StampedPose>();
-  REQUIRE(poses.size() == 20);
-  CHECK(poses[7].robot_id == 0);
-  CHECK(poses[7].time_s == doctest::Approx(0.7));
-  CHECK(poses[7].pose.x == doctest::Approx(0.07));
+  REQUIRE(poses.size() == 9);
+  CHECK(poses[0].time_s == doctest::Approx(0.3));
+  CHECK(poses[3].robot_id == 0);
+  CHECK(poses[3].time_s == doctest::Approx(0.9));
+  CHECK(poses[3].pose.x == doctest::Approx(0.09));
   std::vector<double> status_times;
   for (const AgentStatus& status : radio.Sent<AgentStatus>()) status_times.push_back(status.time_s);
   REQUIRE(status_times.size() == 4);
   CHECK(status_times[0] == doctest::Approx(0.3));
-  CHECK(status_times[1] == doctest::Approx(0.8));
+  CHECK(status_times[1] == doctest::Approx(0.9));  // The first step at or after 0.8.
   CHECK(status_times[2] == doctest::Approx(1.3));
-  CHECK(status_times[3] == doctest::Approx(1.8));
-  // The gaps between control steps are what the steps were.
-  CHECK(node.Status(1.9).control_gap_max_s == doctest::Approx(0.1));
+  CHECK(status_times[3] == doctest::Approx(1.9));
+  // The gaps between control steps are the schedule's.
+  CHECK(node.Status(1.9).control_gap_max_s == doctest::Approx(0.2));
 }
 
 TEST_CASE("agent node: a teammate's message stamped with its own id is not taken for its own") {

@@ -13,12 +13,6 @@
 namespace rendezvous {
 namespace {
 
-RunConfig OneRobot(std::uint64_t seed) {
-  RunConfig config = ParseRunConfig({{"robots", 1}, {"seed", seed}, {"time_limit_s", 1200}}, "test");
-  config.starts.min_separation_m = 0.0;
-  return config;
-}
-
 TEST_CASE("batch run: the same seed gives the identical result, another seed another start") {
   const GroundTruthMap world = testing::SmallBuilding();
   const auto without_wall_time = [](nlohmann::json result) {
@@ -26,17 +20,17 @@ TEST_CASE("batch run: the same seed gives the identical result, another seed ano
     result.erase("real_time_factor");
     return result;
   };
-  const RunConfig config = OneRobot(7);
+  const RunConfig config = testing::OneRobot(7);
   const nlohmann::json first = without_wall_time(ResultJson(config, "inline", RunBatch(config, world)));
   const nlohmann::json second = without_wall_time(ResultJson(config, "inline", RunBatch(config, world)));
   CHECK(first == second);
-  const nlohmann::json other = without_wall_time(ResultJson(OneRobot(8), "inline", RunBatch(OneRobot(8), world)));
+  const nlohmann::json other = without_wall_time(ResultJson(testing::OneRobot(8), "inline", RunBatch(testing::OneRobot(8), world)));
   CHECK(other["robot_results"][0]["start_pose"] != first["robot_results"][0]["start_pose"]);
 }
 
 TEST_CASE("batch run: robots that cannot be placed are an input error naming the key") {
   const GroundTruthMap world = testing::SmallBuilding();
-  RunConfig config = OneRobot(1);
+  RunConfig config = testing::OneRobot(1);
   config.robots = 6;
   config.starts.min_separation_m = 20.0;
   CHECK_THROWS_WITH_AS(RunBatch(config, world), doctest::Contains("key 'robots'"), InputError);

@@ -100,6 +100,35 @@ TEST_CASE("deployment: two agent processes meet over DDS and leave result.json a
   CHECK(dir.Entries(dir.File("tmp")).empty());
 }
 
+TEST_CASE("deployment: in lockstep a run is batch mode's, to the last bit, until the first meeting") {
+  TempDir dir;
+  const std::string common = " --config " + ShellQuote(Config("dds_room.json")) +
+                             " --set simulation.trajectory_period_s=0.1 --set write_png=false";
+  const CliResult batch = RunShell(ShellQuote(RENDEZVOUS_BINARY) + " run --quiet" + common + " --out " +
+                                   ShellQuote(dir.File("batch")));
+  REQUIRE(batch.exit_code == 0);
+  const CliResult lockstep = RunShell(ShellQuote(RENDEZVOUS_BINARY) + " launch --quiet --lockstep --rtf 1000" + common +
+                                      " --prefix " + ShellQuote(UniquePrefix("lockstep")) + " --out " +
+                                      ShellQuote(dir.File("dds")));
+  INFO("stderr: " << lockstep.err);
+  REQUIRE(lockstep.exit_code == 0);
+  const json a = ReadJson(dir.File("batch") + "/result.json"), b = ReadJson(dir.File("dds") + "/result.json");
+  CHECK(b.at("deployment").at("lockstep").get<bool>());
+  const double first_meeting = a.at("cluster_events").at(0).at("time_s").get<double>();
+  CHECK(b.at("cluster_events").at(0).at("time_s").get<double>() == first_meeting);
+  for (int robot = 0; robot < 2; ++robot) {
+    const json& ta = a.at("robot_results").at(robot).at("trajectory");
+    const json& tb = b.at("robot_results").at(robot).at("trajectory");
+    int compared = 0;
+    for (size_t i = 0; i < ta.size() && i < tb.size() && ta[i][0].get<double>() <= first_meeting; ++i, ++compared) {
+      CAPTURE(robot);
+      CAPTURE(i);
+      REQUIRE(ta[i] == tb[i]);  // Exactly: time, x, y, theta.
+    }
+    CHECK(compared > 20);
+  }
+}
+
 TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself and goes on") {
   TempDir dir;
   const std::string out = dir.File("run");

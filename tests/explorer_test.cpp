@@ -14,12 +14,6 @@
 namespace rendezvous {
 namespace {
 
-RunConfig OneRobot(std::uint64_t seed) {
-  RunConfig config = ParseRunConfig({{"robots", 1}, {"seed", seed}, {"time_limit_s", 1200}}, "test");
-  config.starts.min_separation_m = 0.0;
-  return config;
-}
-
 TEST_CASE("exploration strategy: FBE utility is alpha * length - (1 - alpha) * distance") {
   const FrontierUtilityStrategy strategy(0.25, false);
   FrontierCandidate long_far, short_near;
@@ -62,7 +56,7 @@ TEST_CASE("explorer: one robot explores a small building to >= 95% coverage and 
   const GroundTruthMap world = testing::SmallBuilding();
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     CAPTURE(seed);
-    const RunOutcome outcome = RunBatch(OneRobot(seed), world);
+    const RunOutcome outcome = RunBatch(testing::OneRobot(seed), world);
     CHECK(outcome.end_reason == EndReason::kExplorationComplete);
     CHECK(outcome.coverage >= 0.95);
     CHECK(outcome.sim_time_s < 600.0);
@@ -88,7 +82,7 @@ TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up 
                                                        "#................#.................#",
                                                        "####################################"},
                                                       0.1);
-  RunConfig config = OneRobot(1);
+  RunConfig config = testing::OneRobot(1);
   config.starts.poses = {{0.8, 0.45, 0.0}};
   config.exploration.min_frontier_length_m = 0.5;
   const RunOutcome outcome = RunBatch(config, world);
@@ -110,7 +104,7 @@ namespace {
 
 TEST_CASE("explorer: FBR keeps driving to virtual frontiers after the real ones are exhausted") {
   const GroundTruthMap world = testing::SmallBuilding();
-  RunConfig fbe = OneRobot(1);
+  RunConfig fbe = testing::OneRobot(1);
   RunConfig fbr = fbe;
   fbr.method = "fbr";
   fbr.exploration.trace.decay_time_s = 60.0;  // Forget fast so the small building decays in time.
@@ -164,7 +158,7 @@ double CoverageAt(const RunOutcome& outcome, double time_s) {
 
 TEST_CASE("explorer: FBR with a large virtual-frontier handicap explores first and backtracks after") {
   const GroundTruthMap world = Zigzag();
-  RunConfig config = OneRobot(1);
+  RunConfig config = testing::OneRobot(1);
   config.method = "fbr";
   config.exploration.trace.decay_time_s = 20.0;
   config.time_limit_s = 900.0;
@@ -298,7 +292,7 @@ TEST_CASE("explorer: the authors' goal handling judges progress only when it re-
   // stops for good after 60 s.
   for (const double speed : {0.01, 0.0}) {
     CAPTURE(speed);
-    RunConfig config = OneRobot(1);
+    RunConfig config = testing::OneRobot(1);
     config.time_limit_s = 120.0;
     config.exploration.goal_handling = GoalHandling::kAuthors;
     config.exploration.max_speed_mps = speed;
@@ -318,7 +312,7 @@ TEST_CASE("explorer: the authors' goal handling judges progress only when it re-
 
 TEST_CASE("explorer: FBE that skips traced frontiers drives as explore-first FBR until FBR's first virtual goal") {
   const GroundTruthMap world = Zigzag();
-  RunConfig config = OneRobot(1);
+  RunConfig config = testing::OneRobot(1);
   config.exploration.trace.decay_time_s = 20.0;
   config.time_limit_s = 900.0;
   config.starts.poses = {{1.0, 12.5, 0.0}};

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "simulator/ground_truth_map.h"
+#include "simulator/run_config.h"
 
 namespace rendezvous::testing {
 
@@ -164,6 +165,14 @@ inline GroundTruthMap SmallBuilding() {
                                  "#.................................#",
                                  "###################################"},
                                 0.25);
+}
+
+// One robot with the default settings, at most 20 simulated minutes, on
+// whatever world the test gives it (no start separation to keep).
+inline RunConfig OneRobot(std::uint64_t seed) {
+  RunConfig config = ParseRunConfig({{"robots", 1}, {"seed", seed}, {"time_limit_s", 1200}}, "test");
+  config.starts.min_separation_m = 0.0;
+  return config;
 }
 
 }  // namespace rendezvous::testing

@@ -291,9 +291,9 @@ void ToWire(const StampedScan& scan, const std::function<void(const rendezvous_m
   rendezvous_msg_LaserScan sample{};
   sample.robot_id = scan.robot_id;
   sample.header = Header(scan.time_s, frame);
-  sample.angle_min = static_cast<float>(scan.scan.angle_min);
-  sample.angle_increment = static_cast<float>(scan.scan.angle_increment);
-  sample.angle_max = static_cast<float>(scan.scan.angle_min + scan.scan.angle_increment * std::max<int>(0, ranges.size() - 1));
+  sample.angle_min = scan.scan.angle_min;
+  sample.angle_increment = scan.scan.angle_increment;
+  sample.angle_max = scan.scan.angle_min + scan.scan.angle_increment * std::max<int>(0, ranges.size() - 1);
   sample.range_min = 0.0f;
   sample.range_max = static_cast<float>(scan.scan.range_max);
   sample.ranges = View<dds_sequence_float>(ranges);
