@@ -62,6 +62,7 @@ add_library(rendezvous_simulator STATIC
   simulator/campaign.cpp
   simulator/campaign_runner.cpp
   simulator/communication_links.cpp
+  simulator/config_reference.cpp
   simulator/coverage_tracker.cpp
   simulator/episode.cpp
   simulator/explorable_area.cpp
@@ -127,7 +128,8 @@ add_library(rendezvous_deployment STATIC
 target_link_libraries(rendezvous_deployment PUBLIC rendezvous_visualizer rendezvous_simulator rendezvous_transport
                                             Threads::Threads)
 
-add_executable(rendezvous apps/rendezvous_main.cpp apps/bench_command.cpp apps/campaign_command.cpp apps/map_commands.cpp
+add_executable(rendezvous apps/rendezvous_main.cpp apps/bench_command.cpp apps/campaign_command.cpp apps/deployment_commands.cpp
+                          apps/map_commands.cpp
                           apps/run_command.cpp apps/trace_map_command.cpp)
 target_link_libraries(rendezvous PRIVATE rendezvous_deployment CLI11::CLI11)
 

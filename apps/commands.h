@@ -2,8 +2,14 @@
 // InputError for bad input (the caller prints it and exits with 2).
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace rendezvous {
 
@@ -72,5 +78,18 @@ struct CampaignOptions {
   bool quiet = false;
 };
 int CampaignCommand(const CampaignOptions& options);
+
+// The deployment's subcommands (`launch`, `sim`, `agent`; deployment/),
+// added to `app`; RunParsed runs the one parsed, if any.
+class DeploymentCommands {
+ public:
+  std::optional<int> RunParsed() const;
+
+ private:
+  friend DeploymentCommands AddDeploymentCommands(CLI::App& app);
+  struct Parsed;
+  std::shared_ptr<Parsed> parsed_;
+};
+DeploymentCommands AddDeploymentCommands(CLI::App& app);
 
 }  // namespace rendezvous

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
-#include "deployment/deployment.h"
+#include "simulator/config_reference.h"
 #include "common/input_error.h"
 #include "transport/dds.h"
 
@@ -14,17 +14,6 @@ int main(int argc, char** argv) {
   CLI::App app{"rendezvous: multi-robot frontier-based exploration and rendezvous (FBE, FBR)"};
   app.require_subcommand(1);
   const CLI::Range kCounts(1, 1000000);
-  // Cyclone DDS maps domain d to UDP ports 7400 + 250 d + ..., so 232 is the last.
-  const CLI::Range kDomainIds(0, 232);
-  // A partition name: no DDS wildcards ('*', '?') that would match another deployment's.
-  const CLI::Validator kPrefixes(
-      [](std::string& prefix) -> std::string {
-        const bool ok = !prefix.empty() && prefix.size() <= 64 &&
-                        prefix.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
-                            std::string::npos;
-        return ok ? std::string() : "value '" + prefix + "' must be 1-64 letters, digits, '_' or '-'";
-      },
-      "PREFIX");
 
   RunCommandOptions run;
   CLI::App* run_command = app.add_subcommand("run", "Run one experiment in simulated time (batch mode)");
@@ -67,6 +56,11 @@ int main(int argc, char** argv) {
   describe_command->add_option("map", describe_map, "Shipped map name or ROS map YAML")->required();
   describe_command->add_flag("--json", describe_json, "Print JSON");
 
+  CLI::App* config_command = app.add_subcommand("config", "About run configs");
+  config_command->require_subcommand(1);
+  CLI::App* reference_command = config_command->add_subcommand(
+      "reference", "Print every config key with its default, what it accepts and what it means (Markdown)");
+
   BenchOptions bench;
   CLI::App* bench_command =
       app.add_subcommand("bench", "Simulation speed and per-component medians (default: one robot on Ring)");
@@ -95,54 +89,7 @@ int main(int argc, char** argv) {
                                "OpenGL backend for plots and reports: auto, osmesa or egl");
   campaign_command->add_flag("--quiet", campaign.quiet, "No progress output");
 
-  SimOptions sim;
-  CLI::App* sim_command = app.add_subcommand(
-      "sim", "Deployment: the simulator process (started by `launch`; needs its agents)");
-  sim_command->add_option("--config", sim.config_path, "JSON config (see config/)")->required();
-  sim_command->add_option("--set", sim.overrides, "Override a config key: key=value");
-  sim_command->add_option("--out", sim.output_directory, "Directory for result.json")->required();
-  sim_command->add_option("--domain", sim.address.domain, "DDS domain id")->check(kDomainIds);
-  sim_command->add_option("--prefix", sim.address.prefix, "Partition prefix of this deployment")
-      ->check(kPrefixes);
-  sim_command->add_option("--credentials", sim.address.credentials, "DDS Security credentials directory (made by launch)");
-  sim_command->add_option("--rtf", sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
-  sim_command->add_option("--agent-timeout", sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
-  sim_command->add_option("--ready-fd", sim.ready_fd, "Write one byte to this file descriptor when the run starts");
-  sim_command->add_flag("--lockstep", sim.lockstep,
-                        "Each step waits for every agent's command (the real-time factor becomes a cap)");
-  sim_command->add_flag("--quiet", sim.quiet, "No progress output");
-
-  AgentOptions agent;
-  CLI::App* agent_command = app.add_subcommand("agent", "Deployment: one robot's process (started by `launch`)");
-  agent_command->add_option("--config", agent.config_path, "JSON config (see config/)")->required();
-  agent_command->add_option("--set", agent.overrides, "Override a config key: key=value");
-  agent_command->add_option("--id", agent.id, "Robot id, 0 .. robots-1")->required();
-  agent_command->add_option("--domain", agent.address.domain, "DDS domain id")->check(kDomainIds);
-  agent_command->add_option("--prefix", agent.address.prefix, "Partition prefix of this deployment")
-      ->check(kPrefixes);
-  agent_command->add_option("--credentials", agent.address.credentials, "DDS Security credentials directory (made by launch)");
-
-  LaunchOptions launch;
-  CLI::App* launch_command = app.add_subcommand(
-      "launch", "Run a deployment: the simulator and one agent process per robot over Cyclone DDS (loopback)");
-  launch_command->add_option("--config", launch.config_path, "JSON config (see config/)")->required();
-  launch_command->add_option("--set", launch.overrides, "Override a config key: key=value");
-  launch_command->add_option("--out", launch.output_directory, "Directory for result.json and trajectories.png")
-      ->required();
-  launch_command->add_option("--rtf", launch.real_time_factor, "Real-time factor (default 10)");
-  launch_command->add_option("--domain", launch.domain, "DDS domain id (default 0)")->check(kDomainIds);
-  launch_command->add_option("--prefix", launch.prefix, "Partition prefix (default: unique per launch)")
-      ->check(kPrefixes);
-  launch_command->add_option("--kill", launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
-  std::string launch_backend = "auto";
-  launch_command->add_option("--render-backend", launch_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
-  launch_command->add_flag("--lockstep", launch.lockstep,
-                           "Each step waits for every agent's command, as batch mode steps: a slow agent slows the "
-                           "run instead of driving on its last command (the real-time factor becomes a cap)");
-  launch_command->add_flag("--quiet", launch.quiet, "No progress output");
-  launch_command->add_flag("--insecure", launch.insecure,
-                           "Plain DDS without DDS Security, for debugging: any program on the host can then read and "
-                           "write the deployment");
+  const DeploymentCommands deployment = AddDeploymentCommands(app);
 
   try {
     app.parse(argc, argv);
@@ -156,14 +103,13 @@ int main(int argc, char** argv) {
     if (*generate_command) return GenerateMapCommand(generate);
     if (*trace_command) return TraceMapCommand(trace);
     if (*describe_command) return DescribeMapCommand(describe_map, describe_json);
+    if (*reference_command) {
+      std::fputs(ConfigReferenceMarkdown().c_str(), stdout);
+      return 0;
+    }
     if (*bench_command) return BenchCommand(bench);
     if (*campaign_command) return CampaignCommand(campaign);
-    if (*sim_command) return RunSimulatorProcess(sim);
-    if (*agent_command) return RunAgentProcess(agent);
-    if (*launch_command) {
-      launch.render_backend = BackendOption(launch_backend);
-      return Launch(launch);
-    }
+    if (const std::optional<int> code = deployment.RunParsed()) return *code;
   } catch (const InputError& error) {
     std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
     return 2;

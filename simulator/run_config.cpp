@@ -34,12 +34,28 @@ std::string RangeText(double min, double max, bool min_open) {
   return text.str();
 }
 
-// One settable key: how to read it from JSON and how to write it back.
+// One settable key: how to read it from JSON, how to write it back, and
+// what it accepts (for the reference).
 struct Option {
   std::string key;
   std::function<void(const json&, const std::string& source)> read;
   std::function<json()> write;
+  std::string accepts;
 };
+
+std::string NumberText(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+std::string OrList(const std::vector<std::string>& names) {
+  std::string list;
+  for (size_t i = 0; i < names.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("`" + names[i] + "`");
+  }
+  return list;
+}
 
 class OptionTable {
  public:
@@ -71,7 +87,8 @@ class OptionTable {
            }
            field = number;
          },
-         [&field] { return json(field); }});
+         [&field] { return json(field); },
+         std::string("number in ") + (min_open ? "(" : "[") + NumberText(min) + ", " + NumberText(max) + "]"});
   }
   void Integer(const std::string& key, int& field, int min, int max) {
     options_.push_back({key,
@@ -84,7 +101,8 @@ class OptionTable {
                           }
                           field = value.get<int>();
                         },
-                        [&field] { return json(field); }});
+                        [&field] { return json(field); },
+                        "integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]"});
   }
   void Boolean(const std::string& key, bool& field) {
     options_.push_back({key,
@@ -92,7 +110,8 @@ class OptionTable {
                           if (!value.is_boolean()) Fail(source, key, value, "must be true or false");
                           field = value.get<bool>();
                         },
-                        [&field] { return json(field); }});
+                        [&field] { return json(field); },
+                        "`true` or `false`"});
   }
   void Text(const std::string& key, std::string& field, std::vector<std::string> allowed,
             bool may_be_empty = false) {
@@ -110,7 +129,8 @@ class OptionTable {
                           }
                           field = text;
                         },
-                        [&field] { return json(field); }});
+                        [&field] { return json(field); },
+                        allowed.empty() ? (may_be_empty ? "text" : "non-empty text") : OrList(allowed)});
   }
 
   // A key whose value is one of `names`, each standing for an enumerator.
@@ -133,7 +153,12 @@ class OptionTable {
                             if (enumerator == field) return json(name);
                           }
                           return json(nullptr);
-                        }});
+                        },
+                        [&names] {
+                          std::vector<std::string> list;
+                          for (const auto& name : names) list.push_back(name.first);
+                          return OrList(list);
+                        }()});
   }
 
   void Build(RunConfig& c) {
@@ -148,7 +173,8 @@ class OptionTable {
                           }
                           c.seed = value.get<std::uint64_t>();
                         },
-                        [&c] { return json(c.seed); }});
+                        [&c] { return json(c.seed); },
+                        "integer >= 0"});
     Number("time_limit_s", c.time_limit_s, 0.0, 1e7, true);
     Boolean("write_png", c.write_png);
 
@@ -196,7 +222,8 @@ class OptionTable {
            json poses = json::array();
            for (const Pose2& pose : starts.poses) poses.push_back({pose.x, pose.y, pose.theta});
            return poses;
-         }});
+         },
+         "`[[x, y, theta], ...]` (m, rad), one per robot, or `[]`"});
 
     ExplorerOptions& e = c.exploration;
     Number("mapping.resolution_m", e.mapping.resolution_m, 0.005, 1.0, false);
@@ -316,6 +343,14 @@ RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>&
   config.base_directory = std::filesystem::path(path).parent_path().string();
   if (config.base_directory.empty()) config.base_directory = ".";
   return config;
+}
+
+std::vector<ConfigKey> ConfigKeys() {
+  RunConfig defaults;
+  OptionTable table(defaults);
+  std::vector<ConfigKey> keys;
+  for (const Option& option : table.options()) keys.push_back({option.key, option.write(), option.accepts});
+  return keys;
 }
 
 json ToJson(const RunConfig& config) {

@@ -64,6 +64,15 @@ RunConfig ParseRunConfig(const nlohmann::json& json, const std::string& source,
 // The config as JSON with every key (defaults filled in), as result.json records it.
 nlohmann::json ToJson(const RunConfig& config);
 
+// Every key of the options table, in its order: the default and what the
+// key accepts (simulator/config_reference.h adds what it means).
+struct ConfigKey {
+  std::string key;
+  nlohmann::json default_value;
+  std::string accepts;
+};
+std::vector<ConfigKey> ConfigKeys();
+
 // Resolves `config.map` to a YAML path: a shipped map name ("ring", "intel",
 // ...) or a path relative to the config's directory. Throws InputError.
 std::string ResolveMapPath(const RunConfig& config);

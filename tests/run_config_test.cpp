@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/input_error.h"
+#include "simulator/config_reference.h"
 #include "simulator/run_config.h"
 
 namespace rendezvous {
@@ -19,6 +20,14 @@ std::string ErrorOf(const json& config, const std::vector<std::string>& override
     return error.what();
   }
   return "";
+}
+
+TEST_CASE("run config: every key of the options table has a meaning in the reference, and every meaning a key") {
+  CHECK(KeysWithoutMeaning().empty());
+  CHECK(MeaningsWithoutKey().empty());
+  CHECK(ConfigKeys().size() > 60);
+  const std::string table = ConfigReferenceMarkdown();
+  for (const ConfigKey& key : ConfigKeys()) CHECK(table.find("| `" + key.key + "` |") != std::string::npos);
 }
 
 TEST_CASE("run config: defaults are the paper's parameters") {

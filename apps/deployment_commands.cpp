@@ -1,0 +1,95 @@
+// The command line of the deployment's subcommands: `launch`, and the `sim`
+// and `agent` processes it starts.
+#include <CLI/CLI.hpp>
+
+#include "apps/commands.h"
+#include "deployment/deployment.h"
+
+namespace rendezvous {
+
+struct DeploymentCommands::Parsed {
+  SimOptions sim;
+  AgentOptions agent;
+  LaunchOptions launch;
+  std::string launch_backend = "auto";
+  CLI::App* sim_command = nullptr;
+  CLI::App* agent_command = nullptr;
+  CLI::App* launch_command = nullptr;
+};
+
+DeploymentCommands AddDeploymentCommands(CLI::App& app) {
+  DeploymentCommands commands;
+  commands.parsed_ = std::make_shared<DeploymentCommands::Parsed>();
+  DeploymentCommands::Parsed& p = *commands.parsed_;
+  // Cyclone DDS maps domain d to UDP ports 7400 + 250 d + ..., so 232 is the last.
+  const CLI::Range kDomainIds(0, 232);
+  // A partition name: no DDS wildcards ('*', '?') that would match another deployment's.
+  const CLI::Validator kPrefixes(
+      [](std::string& prefix) -> std::string {
+        const bool ok = !prefix.empty() && prefix.size() <= 64 &&
+                        prefix.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+                            std::string::npos;
+        return ok ? std::string() : "value '" + prefix + "' must be 1-64 letters, digits, '_' or '-'";
+      },
+      "PREFIX");
+  p.sim_command = app.add_subcommand(
+      "sim", "Deployment: the simulator process (started by `launch`; needs its agents)");
+  p.sim_command->add_option("--config", p.sim.config_path, "JSON config (see config/)")->required();
+  p.sim_command->add_option("--set", p.sim.overrides, "Override a config key: key=value");
+  p.sim_command->add_option("--out", p.sim.output_directory, "Directory for result.json")->required();
+  p.sim_command->add_option("--domain", p.sim.address.domain, "DDS domain id")->check(kDomainIds);
+  p.sim_command->add_option("--prefix", p.sim.address.prefix, "Partition prefix of this deployment")
+      ->check(kPrefixes);
+  p.sim_command->add_option("--credentials", p.sim.address.credentials, "DDS Security credentials directory (made by launch)");
+  p.sim_command->add_option("--rtf", p.sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
+  p.sim_command->add_option("--agent-timeout", p.sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
+  p.sim_command->add_option("--ready-fd", p.sim.ready_fd, "Write one byte to this file descriptor when the run starts");
+  p.sim_command->add_flag("--lockstep", p.sim.lockstep,
+                        "Each step waits for every agent's command (the real-time factor becomes a cap)");
+  p.sim_command->add_flag("--quiet", p.sim.quiet, "No progress output");
+
+  p.agent_command = app.add_subcommand("agent", "Deployment: one robot's process (started by `launch`)");
+  p.agent_command->add_option("--config", p.agent.config_path, "JSON config (see config/)")->required();
+  p.agent_command->add_option("--set", p.agent.overrides, "Override a config key: key=value");
+  p.agent_command->add_option("--id", p.agent.id, "Robot id, 0 .. robots-1")->required();
+  p.agent_command->add_option("--domain", p.agent.address.domain, "DDS domain id")->check(kDomainIds);
+  p.agent_command->add_option("--prefix", p.agent.address.prefix, "Partition prefix of this deployment")
+      ->check(kPrefixes);
+  p.agent_command->add_option("--credentials", p.agent.address.credentials, "DDS Security credentials directory (made by launch)");
+
+  p.launch_command = app.add_subcommand(
+      "launch", "Run a deployment: the simulator and one agent process per robot over Cyclone DDS (loopback)");
+  p.launch_command->add_option("--config", p.launch.config_path, "JSON config (see config/)")->required();
+  p.launch_command->add_option("--set", p.launch.overrides, "Override a config key: key=value");
+  p.launch_command->add_option("--out", p.launch.output_directory, "Directory for result.json and trajectories.png")
+      ->required();
+  p.launch_command->add_option("--rtf", p.launch.real_time_factor, "Real-time factor (default 10)");
+  p.launch_command->add_option("--domain", p.launch.domain, "DDS domain id (default 0)")->check(kDomainIds);
+  p.launch_command->add_option("--prefix", p.launch.prefix, "Partition prefix (default: unique per launch)")
+      ->check(kPrefixes);
+  p.launch_command->add_option("--kill", p.launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
+  p.launch_command->add_option("--render-backend", p.launch_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
+  p.launch_command->add_flag("--lockstep", p.launch.lockstep,
+                           "Each step waits for every agent's command, as batch mode steps: a slow agent slows the "
+                           "run instead of driving on its last command (the real-time factor becomes a cap)");
+  p.launch_command->add_flag("--quiet", p.launch.quiet, "No progress output");
+  p.launch_command->add_flag("--insecure", p.launch.insecure,
+                           "Plain DDS without DDS Security, for debugging: any program on the host can then read and "
+                           "write the deployment");
+
+  return commands;
+}
+
+std::optional<int> DeploymentCommands::RunParsed() const {
+  const Parsed& p = *parsed_;
+  if (*p.sim_command) return RunSimulatorProcess(p.sim);
+  if (*p.agent_command) return RunAgentProcess(p.agent);
+  if (*p.launch_command) {
+    LaunchOptions launch = p.launch;
+    launch.render_backend = BackendOption(p.launch_backend);
+    return Launch(launch);
+  }
+  return std::nullopt;
+}
+
+}  // namespace rendezvous
