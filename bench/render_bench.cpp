@@ -44,7 +44,7 @@ struct CampusRun {
       }
       outcome.robots.push_back(robot);
     }
-    outcome.cluster_events = {{3000.0, "merge", {{0, 1}, {2}}}, {5000.0, "merge", {{0, 1, 2}}}};
+    outcome.cluster_events = {{3000.0, ClusterEventKind::kMerge, {{0, 1}, {2}}}, {5000.0, ClusterEventKind::kMerge, {{0, 1, 2}}}};
     outcome.end_reason = EndReason::kRendezvous;
     outcome.rendezvous_time_s = 5000.0;
   }

@@ -1,9 +1,19 @@
 #include "simulator/cluster_tracker.h"
 
+#include "common/input_error.h"
+
 #include <algorithm>
 #include <numeric>
 
 namespace rendezvous {
+
+const char* ToString(ClusterEventKind kind) { return kind == ClusterEventKind::kMerge ? "merge" : "split"; }
+
+ClusterEventKind ClusterEventKindFromString(const std::string& text, const std::string& source) {
+  if (text == "merge") return ClusterEventKind::kMerge;
+  if (text == "split") return ClusterEventKind::kSplit;
+  throw InputError(source + ": cluster event kind '" + text + "' is not merge or split");
+}
 
 ClusterTracker::ClusterTracker(int robot_count, const LinkOptions& options)
     : options_(options), cluster_of_(robot_count), cluster_times_s_(robot_count) {
@@ -73,8 +83,8 @@ ClusterUpdate ClusterTracker::Update(double time_s, const GroundTruthMap& map, c
   update.previous_clusters = std::move(clusters_);
   clusters_ = std::move(clusters);
   cluster_of_ = std::move(cluster_of);
-  if (!update.meetings.empty()) events_.push_back({time_s, "merge", clusters_});
-  if (split) events_.push_back({time_s, "split", clusters_});
+  if (!update.meetings.empty()) events_.push_back({time_s, ClusterEventKind::kMerge, clusters_});
+  if (split) events_.push_back({time_s, ClusterEventKind::kSplit, clusters_});
   for (int size = 1; size <= largest_cluster_size(); ++size) {
     if (!cluster_times_s_[size - 1]) cluster_times_s_[size - 1] = time_s;
   }

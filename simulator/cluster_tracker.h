@@ -16,9 +16,15 @@
 
 namespace rendezvous {
 
+enum class ClusterEventKind { kMerge, kSplit };
+// "merge", "split", as result.json writes them.
+const char* ToString(ClusterEventKind kind);
+// Throws InputError naming `source` for any other text.
+ClusterEventKind ClusterEventKindFromString(const std::string& text, const std::string& source);
+
 struct ClusterEvent {
   double time_s;
-  std::string kind;                        // "merge" or "split".
+  ClusterEventKind kind;
   std::vector<std::vector<int>> clusters;  // After the event.
 };
 

@@ -68,7 +68,7 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
   }
   json events = json::array();
   for (const ClusterEvent& event : outcome.cluster_events) {
-    events.push_back({{"time_s", event.time_s}, {"kind", event.kind}, {"clusters", event.clusters}});
+    events.push_back({{"time_s", event.time_s}, {"kind", ToString(event.kind)}, {"clusters", event.clusters}});
   }
   json leaders = json::array();
   for (const std::optional<int>& leader : outcome.final_leaders) leaders.push_back(leader ? json(*leader) : json(nullptr));
@@ -118,7 +118,8 @@ RunOutcome OutcomeFromResultJson(const nlohmann::json& result, const std::string
     outcome.rendezvous_time_s = optional_double(result.at("time_s"));
     for (const json& time_s : result.at("cluster_times_s")) outcome.cluster_times_s.push_back(optional_double(time_s));
     for (const json& event : result.at("cluster_events")) {
-      outcome.cluster_events.push_back({event.at("time_s").get<double>(), event.at("kind").get<std::string>(),
+      outcome.cluster_events.push_back({event.at("time_s").get<double>(),
+                                        ClusterEventKindFromString(event.at("kind").get<std::string>(), source),
                                         event.at("clusters").get<std::vector<std::vector<int>>>()});
     }
     for (const json& leader : result.at("final_leaders")) {

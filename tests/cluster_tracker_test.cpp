@@ -24,8 +24,8 @@ TEST_CASE("clusters: robots out of range or sight stay apart, and a split is rec
   CHECK(second.meetings.empty());
   CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}});
   REQUIRE(tracker.events().size() == 2u);
-  CHECK(tracker.events()[0].kind == "merge");
-  CHECK(tracker.events()[1].kind == "split");
+  CHECK(tracker.events()[0].kind == ClusterEventKind::kMerge);
+  CHECK(tracker.events()[1].kind == ClusterEventKind::kSplit);
   CHECK(tracker.largest_cluster_size() == 1);
   CHECK(*tracker.cluster_times_s()[1] == 0.0);
   // In range (2 m) but a wall between: no link either.
@@ -55,7 +55,7 @@ TEST_CASE("clusters: a link survives a break of up to hold_s, but a new link nee
   tracker.Update(3.0, world, apart);
   CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0}, {1}, {2}});
   REQUIRE(tracker.events().size() == 2u);
-  CHECK(tracker.events()[1].kind == "split");
+  CHECK(tracker.events()[1].kind == ClusterEventKind::kSplit);
   CHECK(tracker.events()[1].time_s == 3.0);
   // A robot that is gone (present false) loses its held links at once.
   tracker.Update(3.5, world, together);
@@ -82,7 +82,7 @@ TEST_CASE("clusters: the authors' model links leaders only, with a range that gr
   const ClusterUpdate later = tracker.Update(60.0, world, {{4.0, 1.5}, {18.5, 7.0}, {18.5, 12.0}});
   CHECK(later.links.size() == 2u);
   CHECK(tracker.clusters() == std::vector<std::vector<int>>{{0, 1, 2}});
-  for (const ClusterEvent& event : tracker.events()) CHECK(event.kind == "merge");
+  for (const ClusterEvent& event : tracker.events()) CHECK(event.kind == ClusterEventKind::kMerge);
   // A lone pair at 3 m: the plain range 2.7 m, no link.
   ClusterTracker fresh(2, options);
   fresh.Update(0.0, world, {{4.0, 1.5}, {7.0, 1.5}});

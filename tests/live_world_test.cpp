@@ -196,7 +196,7 @@ TEST_CASE("live world: robots in range and in sight link, meet once, and stay me
   REQUIRE(outcome.cluster_times_s[1]);
   CHECK(*outcome.cluster_times_s[1] == doctest::Approx(0.5));
   REQUIRE_FALSE(outcome.cluster_events.empty());
-  CHECK(outcome.cluster_events.front().kind == "merge");
+  CHECK(outcome.cluster_events.front().kind == ClusterEventKind::kMerge);
   CHECK(outcome.cluster_events.front().time_s == doctest::Approx(0.5));
 }
 

@@ -69,7 +69,7 @@ RunOutcome TwoRobotsJoiningAtHalfTime() {
     }
     outcome.robots.push_back(robot);
   }
-  outcome.cluster_events = {{50.0, "merge", {{0, 1}}}};
+  outcome.cluster_events = {{50.0, ClusterEventKind::kMerge, {{0, 1}}}};
   outcome.end_reason = EndReason::kRendezvous;
   outcome.rendezvous_time_s = 50.0;
   return outcome;
@@ -176,7 +176,7 @@ TEST_CASE("canvas: shapes land where the view maps them, image texels stay sharp
 
 TEST_CASE("reported paths: a follower's path stops at its join and resumes after a split") {
   RunOutcome outcome = TwoRobotsJoiningAtHalfTime();
-  outcome.cluster_events.push_back({80.0, "split", {{0}, {1}}});
+  outcome.cluster_events.push_back({80.0, ClusterEventKind::kSplit, {{0}, {1}}});
   const std::vector<ReportedPath> paths = ReportedPaths(outcome);
   REQUIRE(paths.size() == 2);
   // The leader: one piece, the whole trajectory, no join.
@@ -193,7 +193,7 @@ TEST_CASE("reported paths: a follower's path stops at its join and resumes after
   CHECK(paths[1].pieces[1].front().x() == doctest::Approx(4.2));
   CHECK(paths[1].pieces[1].back().x() == doctest::Approx(5.0));
   // Joining between samples interpolates the join point.
-  outcome.cluster_events = {{50.5, "merge", {{0, 1}}}};
+  outcome.cluster_events = {{50.5, ClusterEventKind::kMerge, {{0, 1}}}};
   CHECK(ReportedPaths(outcome)[1].joins.at(0).x() == doctest::Approx(3.02));
 }
 

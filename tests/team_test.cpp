@@ -35,7 +35,7 @@ TEST_CASE("team: three FBR robots in a loop corridor meet and end in one cluster
   CHECK(*outcome.cluster_times_s[1] <= *outcome.cluster_times_s[2]);
   CHECK(*outcome.cluster_times_s[2] == doctest::Approx(*outcome.rendezvous_time_s));
   REQUIRE_FALSE(outcome.cluster_events.empty());
-  CHECK(outcome.cluster_events.back().kind == "merge");
+  CHECK(outcome.cluster_events.back().kind == ClusterEventKind::kMerge);
   CHECK(outcome.cluster_events.back().clusters == std::vector<std::vector<int>>{{0, 1, 2}});
   // The first pair merged each other's snapshots before the third robot
   // came (the run ends at the last meeting, before its merges).
@@ -262,7 +262,7 @@ TEST_CASE("team: agents with loops of different periods meet, deterministically"
   REQUIRE(outcome.cluster_times_s.size() == 3u);
   REQUIRE(outcome.cluster_times_s[1]);  // Two of them met.
   REQUIRE_FALSE(outcome.cluster_events.empty());
-  CHECK(outcome.cluster_events.front().kind == "merge");
+  CHECK(outcome.cluster_events.front().kind == ClusterEventKind::kMerge);
   // The same seed, the same asynchronous run.
   const RunOutcome again = RunBatch(config, world);
   CHECK(again.sim_time_s == outcome.sim_time_s);
