@@ -50,14 +50,27 @@ std::optional<OracleMeeting> ComputeOracleMeeting(const GroundTruthMap& map, con
   }
   const float diagonal = static_cast<float>(std::sqrt(2.0) * limits.resolution);
   const float straight = static_cast<float>(limits.resolution);
+  // The robot whose queue holds the least entry (ties: the lowest robot),
+  // each robot's top entry once: O(log robots) per step, not O(robots).
+  using Head = std::pair<Entry, int>;  // A robot's top entry, the robot.
+  using Heads = std::priority_queue<Head, std::vector<Head>, std::greater<Head>>;
+  Heads heads;
+  for (int r = 0; r < robots; ++r) heads.push({open[r].top(), r});
   while (true) {
-    int r = -1;
-    for (int candidate = 0; candidate < robots; ++candidate) {
-      if (!open[candidate].empty() && (r < 0 || open[candidate].top() < open[r].top())) r = candidate;
-    }
-    if (r < 0) return std::nullopt;  // Every search is exhausted: no place all reach.
+    if (heads.empty()) return std::nullopt;  // Every search is exhausted: no place all reach.
+    const int r = heads.top().second;
+    heads.pop();
     const auto [cost, flat] = open[r].top();
     open[r].pop();
+    // Back among the heads with its next entry once this step has pushed its neighbours.
+    struct Requeue {
+      const Queue& queue;
+      Heads& all;
+      int robot;
+      ~Requeue() {
+        if (!queue.empty()) all.push({queue.top(), robot});
+      }
+    } requeue{open[r], heads, r};
     std::vector<float>& lengths = length[r];
     if (cost > lengths[flat]) continue;
     const CellIndex cell = limits.Unflat(flat);
