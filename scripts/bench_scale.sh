@@ -6,12 +6,12 @@
 # Prints, per run: wall time, wall milliseconds per robot-second (simulated),
 # peak memory (maximum resident set, /usr/bin/time) and MB per robot, and
 # the ratio of the cost per robot-second to that at 8 robots.
-# Usage: bash scripts/bench_scale.sh [SECONDS] [BINARY]
+# Usage: bash scripts/bench_scale.sh [SECONDS] [BINARY] [OUT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
 binary="${2:-./build/bin/rendezvous}"
-out=out/bench-scale
+out="${3:-out/bench-scale}"
 mkdir -p "$out"
 rows=()
 for map in campus-1 authors-ring; do
