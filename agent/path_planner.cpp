@@ -19,12 +19,31 @@ float Octile(const CellIndex& a, const CellIndex& b) {
 
 }  // namespace
 
+struct PlannerScratch {
+  struct OpenEntry {
+    float priority;
+    std::int32_t flat;
+    bool operator>(const OpenEntry& other) const {
+      return priority != other.priority ? priority > other.priority : flat > other.flat;
+    }
+  };
+  std::vector<OpenEntry> open;
+  std::uint32_t generation = 0;
+  GrowableGrid<std::uint32_t> stamp{0};
+  GrowableGrid<float> cost{kInfinity};
+  // The step (index into kSteps) that reached each cell; kNoStep at the start.
+  GrowableGrid<std::uint8_t> parent_step{kNoStep};
+};
+
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
     : costmap_(costmap),
       options_(options),
-      stamp_(0),
-      cost_(kInfinity),
-      parent_step_(kNoStep) {}
+      scratch_(options.shared_scratch ? options.shared_scratch : std::make_shared<PlannerScratch>()) {}
+
+std::shared_ptr<PlannerScratch> MakePlannerScratch() { return std::make_shared<PlannerScratch>(); }
+
+std::uint32_t PathPlanner::open_stamp() const { return 2 * scratch_->generation; }
+std::uint32_t PathPlanner::closed_stamp() const { return 2 * scratch_->generation + 1; }
 
 bool PathPlanner::CanEnter(const CellIndex& cell, int flat) const {
   if (flat >= 0) {
@@ -60,10 +79,16 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     box = CellBox{{x0, y0}, x1 - x0, y1 - y0};
   }
   const auto map_flat = [&](const CellIndex& cell) { return map_box.Contains(cell) ? map_box.Flat(cell) : -1; };
-  stamp_.Reshape(box);
-  cost_.Reshape(box);
-  parent_step_.Reshape(box);
-  ++generation_;
+  // Laid over this search's box afresh: what other searches left there is
+  // stamped with earlier generations.
+  PlannerScratch& scratch = *scratch_;
+  GrowableGrid<std::uint32_t>& stamp_ = scratch.stamp;
+  GrowableGrid<float>& cost_ = scratch.cost;
+  GrowableGrid<std::uint8_t>& parent_step_ = scratch.parent_step;
+  stamp_.Relay(box);
+  cost_.Relay(box);
+  parent_step_.Relay(box);
+  ++scratch.generation;
   const std::uint32_t open = open_stamp(), closed = closed_stamp();
   last_expansion_count_ = 0;
   last_search_exhausted_ = false;
@@ -71,11 +96,11 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   if (!box.Contains(start)) return false;
 
   // A binary heap over a member vector, so its storage is reused across searches.
-  std::vector<OpenEntry>& heap = open_storage_;
+  std::vector<PlannerScratch::OpenEntry>& heap = scratch.open;
   heap.clear();
-  const auto push = [&heap](const OpenEntry& entry) {
+  const auto push = [&heap](const PlannerScratch::OpenEntry& entry) {
     heap.push_back(entry);
-    std::push_heap(heap.begin(), heap.end(), std::greater<OpenEntry>());
+    std::push_heap(heap.begin(), heap.end(), std::greater<PlannerScratch::OpenEntry>());
   };
   const int start_flat = box.Flat(start);
   stamp_[start_flat] = open;
@@ -85,8 +110,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   push({goal ? weight * Octile(start, *goal) : 0.0f, start_flat});
   const int goal_flat = goal && box.Contains(*goal) ? box.Flat(*goal) : -1;
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<OpenEntry>());
-    const OpenEntry entry = heap.back();
+    std::pop_heap(heap.begin(), heap.end(), std::greater<PlannerScratch::OpenEntry>());
+    const PlannerScratch::OpenEntry entry = heap.back();
     heap.pop_back();
     const CellIndex cell = box.Unflat(entry.flat);
     const float cell_cost = cost_[entry.flat];
@@ -152,9 +177,9 @@ std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Poin
 PlannedPath PathPlanner::TracePath(const CellIndex& goal) const {
   const OccupancyMap& map = costmap_.map();
   PlannedPath path;
-  path.cost = cost_.at(goal) * map.resolution();
+  path.cost = scratch_->cost.at(goal) * map.resolution();
   CellIndex cell = goal;
-  for (std::uint8_t step = parent_step_.at(cell);; step = parent_step_.at(cell)) {
+  for (std::uint8_t step = scratch_->parent_step.at(cell);; step = scratch_->parent_step.at(cell)) {
     path.points.push_back(map.CenterOf(cell));
     if (step == kNoStep) break;
     cell = {cell.x - kSteps[step].x, cell.y - kSteps[step].y};
@@ -173,10 +198,10 @@ void PathPlanner::ComputeCostsFrom(const Point2& start) {
 }
 
 double PathPlanner::CostTo(const CellIndex& cell) const {
-  if (stamp_.Get(cell) < open_stamp()) {
+  if (scratch_->stamp.Get(cell) < open_stamp()) {
     return std::numeric_limits<double>::infinity();
   }
-  return cost_.at(cell) * costmap_.map().resolution();
+  return scratch_->cost.at(cell) * costmap_.map().resolution();
 }
 
 }  // namespace rendezvous

@@ -7,12 +7,21 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "agent/costmap.h"
 
 namespace rendezvous {
+
+// What a search writes: per cell its stamp, cost and parent step, and the
+// open list. Its contents mean nothing between searches (a generation stamp
+// invalidates them), so planners that never search at the same time may
+// share one: batch mode's team, whose robots plan one after another on one
+// thread, keeps one scratch instead of one per robot.
+struct PlannerScratch;
+std::shared_ptr<PlannerScratch> MakePlannerScratch();
 
 struct PathPlannerOptions {
   // Cost factor for driving through unseen gaps (Costmap::IsUnseenGap); 0
@@ -35,7 +44,11 @@ struct PathPlannerOptions {
   // through a gap too narrow to pass) is then known to be unreachable without
   // searching everything the robot can reach. 0 disables the check.
   double pocket_check_area_m2 = 50.0;
+  // Set: the scratch this planner shares with others (see PlannerScratch);
+  // null: its own.
+  std::shared_ptr<PlannerScratch> shared_scratch;
 };
+
 
 struct PlannedPath {
   std::vector<Point2> points;  // Cell centres from start to goal.
@@ -87,28 +100,15 @@ class PathPlanner {
   // Follows parents from `goal` (visited by the last search) to the start.
   PlannedPath TracePath(const CellIndex& goal) const;
 
-  struct OpenEntry {
-    float priority;
-    std::int32_t flat;
-    bool operator>(const OpenEntry& other) const {
-      return priority != other.priority ? priority > other.priority : flat > other.flat;
-    }
-  };
-
   // This search's stamps: a cell stamped at least open_stamp() has a
   // tentative cost this search, one stamped closed_stamp() was expanded.
   // Stamps of earlier searches are smaller.
-  std::uint32_t open_stamp() const { return 2 * generation_; }
-  std::uint32_t closed_stamp() const { return 2 * generation_ + 1; }
+  std::uint32_t open_stamp() const;
+  std::uint32_t closed_stamp() const;
 
   const Costmap& costmap_;
   const PathPlannerOptions options_;
-  std::vector<OpenEntry> open_storage_;
-  std::uint32_t generation_ = 0;
-  GrowableGrid<std::uint32_t> stamp_;
-  GrowableGrid<float> cost_;
-  // The step (index into kSteps) that reached each cell; kNoStep at the start.
-  GrowableGrid<std::uint8_t> parent_step_;
+  const std::shared_ptr<PlannerScratch> scratch_;
   int last_expansion_count_ = 0;
   bool last_search_exhausted_ = false;
   bool last_search_left_start_ = false;

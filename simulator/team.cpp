@@ -45,7 +45,10 @@ std::vector<LoopSchedule> AgentSchedules(const RunConfig& config) {
 
 Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes)
     : bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL), commands_(config.robots) {
-  const TeamAgentOptions options = TeamAgentOptionsFor(config);
+  TeamAgentOptions options = TeamAgentOptionsFor(config);
+  // The robots plan one after another on this thread: one search scratch
+  // serves them all (agent/path_planner.h).
+  options.exploration.planner.shared_scratch = MakePlannerScratch();
   const std::vector<LoopSchedule> schedules = AgentSchedules(config);
   for (int robot = 0; robot < config.robots; ++robot) {
     radios_.emplace_back(bus_, robot, config.robots == 1);

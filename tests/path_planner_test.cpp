@@ -14,9 +14,11 @@ namespace {
 struct KnownWorld {
   OccupancyMap map{OccupancyMapOptions{}};
   Costmap costmap{map, CostmapOptions{}};
-  PathPlanner planner{costmap, PathPlannerOptions{}};
+  PathPlanner planner;
 
-  KnownWorld(const GroundTruthMap& world, const std::vector<Point2>& viewpoints) {
+  KnownWorld(const GroundTruthMap& world, const std::vector<Point2>& viewpoints,
+             const PathPlannerOptions& planner_options = {})
+      : planner(costmap, planner_options) {
     std::mt19937_64 rng(1);
     LidarOptions options;
     options.range_noise_stddev_m = 0.0;
@@ -32,6 +34,35 @@ double Length(const std::vector<Point2>& points) {
   double length = 0.0;
   for (size_t i = 1; i < points.size(); ++i) length += (points[i] - points[i - 1]).norm();
   return length;
+}
+
+TEST_CASE("path planner: planners sharing one scratch, searching in turn, find what each finds alone") {
+  const GroundTruthMap world = testing::FourRoomBuilding();
+  PathPlannerOptions shared;
+  shared.shared_scratch = MakePlannerScratch();
+  // Two robots' maps of different extents (so different search boxes), each
+  // with a planner of its own scratch and one sharing.
+  KnownWorld a_alone(world, {{2.5, 2.5}}), b_alone(world, {{2.5, 2.5}, {8.5, 7.5}, {3.5, 12.5}});
+  KnownWorld a_shared(world, {{2.5, 2.5}}, shared), b_shared(world, {{2.5, 2.5}, {8.5, 7.5}, {3.5, 12.5}}, shared);
+  const std::vector<std::pair<Point2, Point2>> trips = {{{2.5, 2.5}, {12.5, 2.5}}, {{2.5, 2.5}, {8.5, 7.5}},
+                                                        {{8.5, 7.5}, {3.5, 12.5}}, {{12.5, 2.5}, {2.5, 2.5}}};
+  int found = 0;
+  for (const auto& [from, to] : trips) {
+    for (auto [alone, sharing] : {std::pair{&a_alone, &a_shared}, std::pair{&b_alone, &b_shared}}) {
+      const std::optional<PlannedPath> expected = alone->planner.PlanPath(from, to);
+      const std::optional<PlannedPath> path = sharing->planner.PlanPath(from, to);
+      REQUIRE(path.has_value() == expected.has_value());
+      if (!path) continue;
+      ++found;
+      CHECK(path->cost == expected->cost);
+      CHECK(path->points == expected->points);
+      // Costs of the last search, read before the other planner searches.
+      sharing->planner.ComputeCostsFrom(from);
+      alone->planner.ComputeCostsFrom(from);
+      CHECK(sharing->planner.CostTo(sharing->map.CellOf(to)) == alone->planner.CostTo(alone->map.CellOf(to)));
+    }
+  }
+  CHECK(found >= 4);
 }
 
 TEST_CASE("path planner: open room gives a straight shortest path") {
