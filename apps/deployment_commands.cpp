@@ -32,15 +32,18 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
         return ok ? std::string() : "value '" + prefix + "' must be 1-64 letters, digits, '_' or '-'";
       },
       "PREFIX");
+  // Where a started process finds its deployment (the launcher passes them).
+  const auto add_address = [&](CLI::App* command, DeploymentAddress& address) {
+    command->add_option("--domain", address.domain, "DDS domain id")->check(kDomainIds);
+    command->add_option("--prefix", address.prefix, "Partition prefix of this deployment")->check(kPrefixes);
+    command->add_option("--credentials", address.credentials, "DDS Security credentials directory (made by launch)");
+  };
   p.sim_command = app.add_subcommand(
       "sim", "Deployment: the simulator process (started by `launch`; needs its agents)");
   p.sim_command->add_option("--config", p.sim.config_path, "JSON config (see config/)")->required();
   p.sim_command->add_option("--set", p.sim.overrides, "Override a config key: key=value");
   p.sim_command->add_option("--out", p.sim.output_directory, "Directory for result.json")->required();
-  p.sim_command->add_option("--domain", p.sim.address.domain, "DDS domain id")->check(kDomainIds);
-  p.sim_command->add_option("--prefix", p.sim.address.prefix, "Partition prefix of this deployment")
-      ->check(kPrefixes);
-  p.sim_command->add_option("--credentials", p.sim.address.credentials, "DDS Security credentials directory (made by launch)");
+  add_address(p.sim_command, p.sim.address);
   p.sim_command->add_option("--rtf", p.sim.real_time_factor, "Real-time factor: simulated seconds per wall second");
   p.sim_command->add_option("--agent-timeout", p.sim.agent_timeout_s, "Wall seconds of silence after which an agent is lost");
   p.sim_command->add_option("--ready-fd", p.sim.ready_fd, "Write one byte to this file descriptor when the run starts");
@@ -52,10 +55,7 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.agent_command->add_option("--config", p.agent.config_path, "JSON config (see config/)")->required();
   p.agent_command->add_option("--set", p.agent.overrides, "Override a config key: key=value");
   p.agent_command->add_option("--id", p.agent.id, "Robot id, 0 .. robots-1")->required();
-  p.agent_command->add_option("--domain", p.agent.address.domain, "DDS domain id")->check(kDomainIds);
-  p.agent_command->add_option("--prefix", p.agent.address.prefix, "Partition prefix of this deployment")
-      ->check(kPrefixes);
-  p.agent_command->add_option("--credentials", p.agent.address.credentials, "DDS Security credentials directory (made by launch)");
+  add_address(p.agent_command, p.agent.address);
 
   p.launch_command = app.add_subcommand(
       "launch", "Run a deployment: the simulator and one agent process per robot over Cyclone DDS (loopback)");
