@@ -54,33 +54,38 @@ add_library(rendezvous_agent STATIC
   agent/team_agent.cpp)
 target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)
 
-# The world: maps, buildings, lidar, motion, starts, metrics, batch runs.
+# The simulated world: maps and buildings, physics, lidar, the radio model.
+# It depends on the agents' types only, never on the experiment harness.
+add_library(rendezvous_world STATIC
+  simulator/world/building_generator.cpp
+  simulator/world/cluster_tracker.cpp
+  simulator/world/communication_links.cpp
+  simulator/world/floor_plan_tracer.cpp
+  simulator/world/lidar.cpp
+  simulator/world/live_world.cpp
+  simulator/world/map_description.cpp
+  simulator/world/map_io.cpp
+  simulator/world/robot_motion.cpp
+  simulator/world/start_poses.cpp)
+target_link_libraries(rendezvous_world PUBLIC rendezvous_agent nlohmann_json::nlohmann_json PRIVATE yaml-cpp opencv)
+
+# The experiment harness: configs, the referee (episode), batch runs and the
+# in-process team, campaigns, statistics, the oracle and coverage.
 add_library(rendezvous_simulator STATIC
-  simulator/batch_run.cpp
-  simulator/building_generator.cpp
-  simulator/cluster_tracker.cpp
-  simulator/campaign.cpp
-  simulator/campaign_runner.cpp
-  simulator/communication_links.cpp
-  simulator/config_reference.cpp
-  simulator/coverage_tracker.cpp
-  simulator/episode.cpp
-  simulator/explorable_area.cpp
-  simulator/floor_plan_tracer.cpp
-  simulator/lidar.cpp
-  simulator/live_world.cpp
-  simulator/map_description.cpp
-  simulator/map_io.cpp
-  simulator/oracle_meeting.cpp
-  simulator/robot_motion.cpp
-  simulator/run_config.cpp
-  simulator/run_result.cpp
-  simulator/start_poses.cpp
-  simulator/statistics.cpp
-  simulator/team.cpp
-  simulator/world_analyses.cpp)
-target_link_libraries(rendezvous_simulator PUBLIC rendezvous_agent nlohmann_json::nlohmann_json Threads::Threads
-                                           PRIVATE yaml-cpp opencv)
+  simulator/experiment/batch_run.cpp
+  simulator/experiment/campaign.cpp
+  simulator/experiment/campaign_runner.cpp
+  simulator/experiment/config_reference.cpp
+  simulator/experiment/coverage_tracker.cpp
+  simulator/experiment/episode.cpp
+  simulator/experiment/explorable_area.cpp
+  simulator/experiment/oracle_meeting.cpp
+  simulator/experiment/run_config.cpp
+  simulator/experiment/run_result.cpp
+  simulator/experiment/statistics.cpp
+  simulator/experiment/team.cpp
+  simulator/experiment/world_analyses.cpp)
+target_link_libraries(rendezvous_simulator PUBLIC rendezvous_world nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Pictures of runs and campaigns, rendered offscreen with OpenGL: OSMesa always,

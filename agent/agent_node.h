@@ -1,5 +1,5 @@
 // One robot's agent loop, the same in both modes: batch mode's team
-// (simulator/team.h, an in-process bus) and the deployment's agent process
+// (simulator/experiment/team.h, an in-process bus) and the deployment's agent process
 // (deployment/agent_process.cpp, DDS) each implement the two seams and drive the
 // node with what arrives; every piece of team behaviour is here or in
 // TeamAgent, once.

@@ -5,9 +5,9 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/timing_stats.h"
-#include "simulator/batch_run.h"
-#include "simulator/map_io.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/batch_run.h"
+#include "simulator/world/map_io.h"
+#include "simulator/experiment/run_config.h"
 
 namespace rendezvous {
 

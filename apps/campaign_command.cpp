@@ -1,4 +1,4 @@
-// `rendezvous campaign`: runs a campaign (simulator/campaign_runner.h) and,
+// `rendezvous campaign`: runs a campaign (simulator/experiment/campaign_runner.h) and,
 // once every run is in, writes its table and pictures
 // (visualizer/campaign_report.h).
 #include <algorithm>
@@ -9,8 +9,8 @@
 #include "apps/commands.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "simulator/campaign.h"
-#include "simulator/campaign_runner.h"
+#include "simulator/experiment/campaign.h"
+#include "simulator/experiment/campaign_runner.h"
 #include "visualizer/campaign_report.h"
 
 namespace rendezvous {

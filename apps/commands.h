@@ -51,7 +51,7 @@ struct TraceMapOptions {
   std::string overlay_png;  // Optional.
   std::string report_json;  // Optional: the fit, markers, areas.
 };
-// Traces a floor-plan picture into a ROS map (simulator/floor_plan_tracer.h)
+// Traces a floor-plan picture into a ROS map (simulator/world/floor_plan_tracer.h)
 // and prints the fit and its residual.
 int TraceMapCommand(const TraceMapOptions& options);
 

@@ -4,10 +4,10 @@
 
 #include "apps/commands.h"
 #include "common/input_error.h"
-#include "simulator/building_generator.h"
-#include "simulator/map_description.h"
-#include "simulator/map_io.h"
-#include "simulator/run_config.h"
+#include "simulator/world/building_generator.h"
+#include "simulator/world/map_description.h"
+#include "simulator/world/map_io.h"
+#include "simulator/experiment/run_config.h"
 
 namespace rendezvous {
 namespace {

@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
-#include "simulator/config_reference.h"
+#include "simulator/experiment/config_reference.h"
 #include "common/input_error.h"
 #include "transport/dds.h"
 

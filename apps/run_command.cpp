@@ -1,4 +1,4 @@
-// `rendezvous run`: one batch run (simulator/batch_run.h) and its pictures.
+// `rendezvous run`: one batch run (simulator/experiment/batch_run.h) and its pictures.
 #include <cstdio>
 #include <filesystem>
 
@@ -6,9 +6,9 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/text.h"
-#include "simulator/batch_run.h"
-#include "simulator/map_io.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/batch_run.h"
+#include "simulator/world/map_io.h"
+#include "simulator/experiment/run_config.h"
 #include "visualizer/trajectory_report.h"
 
 namespace rendezvous {

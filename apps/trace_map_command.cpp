@@ -1,5 +1,5 @@
 // `rendezvous map trace`: a floor-plan picture into a ROS map
-// (simulator/floor_plan_tracer.h).
+// (simulator/world/floor_plan_tracer.h).
 #include <cstdio>
 #include <filesystem>
 
@@ -9,9 +9,9 @@
 #include "apps/commands.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "simulator/floor_plan_tracer.h"
-#include "simulator/map_description.h"
-#include "simulator/map_io.h"
+#include "simulator/world/floor_plan_tracer.h"
+#include "simulator/world/map_description.h"
+#include "simulator/world/map_io.h"
 #include "visualizer/canvas.h"
 
 namespace rendezvous {

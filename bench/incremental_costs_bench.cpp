@@ -14,7 +14,7 @@
 #include "agent/costmap.h"
 #include "agent/frontier_detector.h"
 #include "agent/path_planner.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 
 namespace rendezvous {
 namespace {

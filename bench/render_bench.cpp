@@ -10,7 +10,7 @@
 #include <string>
 
 #include "common/input_error.h"
-#include "simulator/building_generator.h"
+#include "simulator/world/building_generator.h"
 #include "visualizer/gl_context.h"
 #include "visualizer/trajectory_report.h"
 

@@ -21,9 +21,9 @@
 #include "common/input_error.h"
 #include "deployment/deployment.h"
 #include "deployment/team_radio.h"
-#include "simulator/map_io.h"
-#include "simulator/run_config.h"
-#include "simulator/team.h"
+#include "simulator/world/map_io.h"
+#include "simulator/experiment/run_config.h"
+#include "simulator/experiment/team.h"
 #include "transport/dds_security.h"
 
 namespace rendezvous {

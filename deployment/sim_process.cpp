@@ -16,9 +16,9 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "deployment/deployment.h"
-#include "simulator/episode.h"
-#include "simulator/map_io.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/episode.h"
+#include "simulator/world/map_io.h"
+#include "simulator/experiment/run_config.h"
 #include "transport/dds_security.h"
 #include "transport/topics.h"
 #include "transport/rejection_log.h"
@@ -187,7 +187,7 @@ int RunSimulatorProcess(const SimOptions& options) {
     if (world.scan_due()) {
       for (int id = 0; id < robots; ++id) {
         if (!episode.present(id) || world.Vanished(id)) continue;
-        wire::ToWire(world.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
+        wire::ToWire(episode.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
           agents[id].scan->Write(sample, wire::PayloadBytes(sample));
         });
       }

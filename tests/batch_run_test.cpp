@@ -1,13 +1,13 @@
-// Batch runs (simulator/batch_run.h): deterministic per seed, and bad
+// Batch runs (simulator/experiment/batch_run.h): deterministic per seed, and bad
 // placements are input errors.
-#include "simulator/batch_run.h"
+#include "simulator/experiment/batch_run.h"
 
 #include <doctest/doctest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "common/input_error.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/run_config.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

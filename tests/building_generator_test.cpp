@@ -1,4 +1,4 @@
-#include "simulator/building_generator.h"
+#include "simulator/world/building_generator.h"
 
 #include <doctest/doctest.h>
 
@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/input_error.h"
-#include "simulator/map_description.h"
+#include "simulator/world/map_description.h"
 
 namespace rendezvous {
 namespace {

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "common/input_error.h"
-#include "simulator/campaign.h"
+#include "simulator/experiment/campaign.h"
 #include "tests/temp_dir.h"
 
 namespace rendezvous {

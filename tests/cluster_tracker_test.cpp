@@ -1,6 +1,6 @@
-// The simulator's clusters (simulator/cluster_tracker.h): links need range
+// The simulator's clusters (simulator/world/cluster_tracker.h): links need range
 // and line of sight, survive short breaks, and split; the authors' model.
-#include "simulator/cluster_tracker.h"
+#include "simulator/world/cluster_tracker.h"
 
 #include <doctest/doctest.h>
 

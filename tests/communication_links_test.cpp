@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "simulator/communication_links.h"
+#include "simulator/world/communication_links.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -3,7 +3,7 @@
 #include <random>
 
 #include "agent/costmap.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -1,7 +1,7 @@
 // Tests for coverage tracking: robot maps in frames rotated and translated
 // from the world, scans of closed rooms, rooms behind walls and the
 // explorable mask.
-#include "simulator/coverage_tracker.h"
+#include "simulator/experiment/coverage_tracker.h"
 
 #include <doctest/doctest.h>
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "agent/occupancy_map.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

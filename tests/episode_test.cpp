@@ -1,12 +1,12 @@
-// The referee both modes share (simulator/episode.h): who moves, links,
+// The referee both modes share (simulator/experiment/episode.h): who moves, links,
 // why a run ends, lost agents, leader agreement, leader events.
-#include "simulator/episode.h"
+#include "simulator/experiment/episode.h"
 
 #include <doctest/doctest.h>
 
 #include <nlohmann/json.hpp>
 
-#include "simulator/run_config.h"
+#include "simulator/experiment/run_config.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -1,6 +1,6 @@
 // Tests for the explorable area: what the robot can reach, plus what its
 // lidar sees from there, and nothing else.
-#include "simulator/explorable_area.h"
+#include "simulator/experiment/explorable_area.h"
 
 #include <doctest/doctest.h>
 

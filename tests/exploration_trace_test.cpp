@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "agent/exploration_trace.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -7,8 +7,8 @@
 #include "agent/exploration_strategy.h"
 #include "agent/explorer.h"
 #include "common/input_error.h"
-#include "simulator/batch_run.h"
-#include "simulator/lidar.h"
+#include "simulator/experiment/batch_run.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -1,4 +1,4 @@
-#include "simulator/floor_plan_tracer.h"
+#include "simulator/world/floor_plan_tracer.h"
 
 #include <doctest/doctest.h>
 

@@ -6,7 +6,7 @@
 
 #include "agent/frame_matcher.h"
 #include "agent/occupancy_map.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "agent/frontier_detector.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

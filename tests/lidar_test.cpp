@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -1,17 +1,22 @@
-// Tests for the deployment simulator's world (simulator/live_world.h): starts
-// as a batch run places them, odometry in each robot's own map frame, motion
-// under commands, the radio (links, clusters, meetings, epochs), the sensor
-// and link schedules, and the lidar's contribution to coverage.
-#include "simulator/live_world.h"
+// Tests for the simulated world (simulator/world/live_world.h): odometry in
+// each robot's own map frame, motion under commands, the radio (links,
+// clusters, meetings, epochs), the sensor and link schedules, the lidar; and
+// what the referee (simulator/experiment/episode.h) adds on top: starts as a
+// batch run places them, coverage and the recorded finish.
+#include "simulator/world/live_world.h"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
-#include "simulator/batch_run.h"
-#include "simulator/map_io.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/batch_run.h"
+#include "simulator/experiment/episode.h"
+#include "simulator/world/map_io.h"
+#include "simulator/experiment/run_config.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {
@@ -29,19 +34,23 @@ RunConfig RoomConfig(const nlohmann::json& starts, const nlohmann::json& extra =
   return ParseRunConfig(json, "test");
 }
 
+LiveWorld WorldOf(const RunConfig& config, const GroundTruthMap& map) {
+  return LiveWorld(WorldOptionsOf(config), map, StartPosesOf(config, map));
+}
+
 void CheckPose(const Pose2& actual, const Pose2& expected, double tolerance = 1e-9) {
   CHECK(actual.x == doctest::Approx(expected.x).epsilon(tolerance));
   CHECK(actual.y == doctest::Approx(expected.y).epsilon(tolerance));
   CHECK(std::abs(NormalizeAngle(actual.theta - expected.theta)) <= tolerance);
 }
 
-TEST_CASE("live world: random starts are those of a batch run with the same seed") {
+TEST_CASE("episode: random starts are those of a batch run with the same seed") {
   const GroundTruthMap map = Building();
   for (const std::uint64_t seed : {1u, 7u}) {
     CAPTURE(seed);
     RunConfig config = ParseRunConfig({{"robots", 3}, {"seed", seed}, {"time_limit_s", 0.5}}, "test");
-    const LiveWorld world(config, map);
-    const RunOutcome live = world.Outcome(EndReason::kTimeLimit);
+    const Episode episode(config, map);
+    const RunOutcome live = episode.Outcome(EndReason::kTimeLimit);
     const RunOutcome batch = RunBatch(config, map);
     REQUIRE(live.robots.size() == 3u);
     REQUIRE(batch.robots.size() == 3u);
@@ -58,16 +67,16 @@ TEST_CASE("live world: random starts are those of a batch run with the same seed
     CHECK(*live.oracle_time_s == doctest::Approx(*batch.oracle_time_s));
   }
   // Another seed places them elsewhere.
-  const LiveWorld one(ParseRunConfig({{"robots", 3}, {"seed", 1}}, "test"), map);
-  const LiveWorld seven(ParseRunConfig({{"robots", 3}, {"seed", 7}}, "test"), map);
-  CHECK(one.Outcome(EndReason::kTimeLimit).robots[0].start.position() != seven.Outcome(EndReason::kTimeLimit).robots[0].start.position());
+  const LiveWorld one = WorldOf(ParseRunConfig({{"robots", 3}, {"seed", 1}}, "test"), map);
+  const LiveWorld seven = WorldOf(ParseRunConfig({{"robots", 3}, {"seed", 7}}, "test"), map);
+  CHECK(one.start(0).position() != seven.start(0).position());
 }
 
-TEST_CASE("live world: on the shipped ring map a seed gives the batch run's starts") {
+TEST_CASE("episode: on the shipped ring map a seed gives the batch run's starts") {
   RunConfig config = ParseRunConfig({{"map", "ring"}, {"robots", 2}, {"seed", 3}, {"time_limit_s", 0.2}}, "test");
   const GroundTruthMap map = LoadRosMap(ResolveMapPath(config));
-  const LiveWorld world(config, map);
-  const RunOutcome live = world.Outcome(EndReason::kTimeLimit);
+  const Episode episode(config, map);
+  const RunOutcome live = episode.Outcome(EndReason::kTimeLimit);
   const RunOutcome batch = RunBatch(config, map);
   REQUIRE(live.robots.size() == 2u);
   REQUIRE(batch.robots.size() == 2u);
@@ -81,7 +90,7 @@ TEST_CASE("live world: on the shipped ring map a seed gives the batch run's star
 TEST_CASE("live world: odometry starts at the identity and follows the robot in its own frame") {
   const GroundTruthMap map = testing::ClosedRoom();
   const RunConfig config = RoomConfig({{2.0, 2.0, M_PI / 2}, {4.5, 4.5, 0.3}});
-  LiveWorld world(config, map);
+  LiveWorld world = WorldOf(config, map);
   CHECK(world.robot_count() == 2);
   CHECK(world.step() == 0);
   CHECK(world.time_s() == 0.0);
@@ -104,28 +113,27 @@ TEST_CASE("live world: odometry starts at the identity and follows the robot in 
   CheckPose(odometry.pose, Pose2{0.3, 0.0, 0.0}, 1e-6);
   CheckPose(world.Odometry(1).pose, Pose2{});
 
-  RunOutcome outcome = world.Outcome(EndReason::kTimeLimit);
-  CHECK(outcome.robots[0].distance_m == doctest::Approx(0.3).epsilon(1e-6));
-  CHECK(outcome.robots[1].distance_m == 0.0);
+  CHECK(world.Track(0).distance_m == doctest::Approx(0.3).epsilon(1e-6));
+  CHECK(world.Track(1).distance_m == 0.0);
   // World poses: robot 0 went up (+y) from its start.
-  REQUIRE_FALSE(outcome.robots[0].trajectory.empty());
-  CHECK(outcome.robots[0].trajectory.front().time_s == 0.0);
-  CHECK(outcome.robots[0].trajectory.back().time_s == doctest::Approx(1.0));
-  CheckPose(outcome.robots[0].trajectory.back().pose, Pose2{2.0, 2.3, M_PI / 2}, 1e-6);
-  CheckPose(outcome.robots[1].trajectory.back().pose, Pose2{4.5, 4.5, 0.3});
+  const RobotTrack track = world.Track(0);
+  REQUIRE_FALSE(track.trajectory.empty());
+  CHECK(track.trajectory.front().time_s == 0.0);
+  CHECK(track.trajectory.back().time_s == doctest::Approx(1.0));
+  CheckPose(track.trajectory.back().pose, Pose2{2.0, 2.3, M_PI / 2}, 1e-6);
+  CheckPose(world.true_pose(0), Pose2{2.0, 2.3, M_PI / 2}, 1e-6);
+  CheckPose(world.Track(1).trajectory.back().pose, Pose2{4.5, 4.5, 0.3});
 
   // Turning in place changes the heading, not the distance.
   for (int step = 0; step < 10; ++step) world.Step({{0.0, 1.0}, {0.0, 0.0}}, {true, true});
   CHECK(world.Odometry(0).pose.theta == doctest::Approx(1.0).epsilon(1e-6));
   CHECK(world.Odometry(0).pose.x == doctest::Approx(0.3).epsilon(1e-6));
-  outcome = world.Outcome(EndReason::kTimeLimit);
-  CHECK(outcome.robots[0].distance_m == doctest::Approx(0.3).epsilon(1e-6));
+  CHECK(world.Track(0).distance_m == doctest::Approx(0.3).epsilon(1e-6));
 
   // Driving on accumulates distance.
   for (int step = 0; step < 5; ++step) world.Step({{0.2, 0.0}, {0.2, 0.0}}, {true, true});
-  outcome = world.Outcome(EndReason::kTimeLimit);
-  CHECK(outcome.robots[0].distance_m == doctest::Approx(0.4).epsilon(1e-6));
-  CHECK(outcome.robots[1].distance_m == doctest::Approx(0.1).epsilon(1e-6));
+  CHECK(world.Track(0).distance_m == doctest::Approx(0.4).epsilon(1e-6));
+  CHECK(world.Track(1).distance_m == doctest::Approx(0.1).epsilon(1e-6));
   CHECK(world.Odometry(0).pose.x == doctest::Approx(0.3 + 0.1 * std::cos(1.0)).epsilon(1e-6));
   CHECK(world.Odometry(0).pose.y == doctest::Approx(0.1 * std::sin(1.0)).epsilon(1e-6));
 }
@@ -134,7 +142,7 @@ TEST_CASE("live world: robots in range and in sight link, meet once, and stay me
   const GroundTruthMap map = testing::ClosedRoom();
   // 0 and 1 are 2 m apart in sight; 2 is 3.8 m from 1 and 5 m from 0.
   const RunConfig config = RoomConfig({{1.5, 1.5, 0.0}, {3.5, 1.5, 2.0}, {5.0, 5.0, -1.0}});
-  LiveWorld world(config, map);
+  LiveWorld world = WorldOf(config, map);
   const std::vector<bool> all(3, true);
   for (int step = 0; step < 5; ++step) world.Step({{}, {}, {}}, {false, false, false});
 
@@ -191,13 +199,10 @@ TEST_CASE("live world: robots in range and in sight link, meet once, and stay me
   // t_2 keeps the first time.
   CHECK(*world.clusters().cluster_times_s()[1] == doctest::Approx(0.5));
 
-  const RunOutcome outcome = world.Outcome(EndReason::kTimeLimit);
-  REQUIRE(outcome.cluster_times_s.size() == 3u);
-  REQUIRE(outcome.cluster_times_s[1]);
-  CHECK(*outcome.cluster_times_s[1] == doctest::Approx(0.5));
-  REQUIRE_FALSE(outcome.cluster_events.empty());
-  CHECK(outcome.cluster_events.front().kind == ClusterEventKind::kMerge);
-  CHECK(outcome.cluster_events.front().time_s == doctest::Approx(0.5));
+  const std::vector<ClusterEvent>& events = world.clusters().events();
+  REQUIRE_FALSE(events.empty());
+  CHECK(events.front().kind == ClusterEventKind::kMerge);
+  CHECK(events.front().time_s == doctest::Approx(0.5));
 }
 
 // A room split by a wall half across it (x in [2.0, 2.5], y in [0.5, 2.0]).
@@ -216,16 +221,15 @@ TEST_CASE("live world: a wall between robots in range keeps them apart unless si
   const GroundTruthMap map = SplitRoom();
   // 2.1 m apart, the wall between them.
   const nlohmann::json starts = {{1.2, 1.0, 0.0}, {3.3, 1.0, 0.0}};
-  LiveWorld world(RoomConfig(starts), map);
+  LiveWorld world = WorldOf(RoomConfig(starts), map);
   const LinkState state = world.UpdateLinks({true, true});
   CHECK(state.links.empty());
   CHECK(state.cluster_of == std::vector<int>{0, 1});
   CHECK(state.meetings.empty());
   CHECK_FALSE(world.AllPresentMet({true, true}));
   CHECK_FALSE(world.clusters().cluster_times_s()[1]);
-  CHECK_FALSE(world.Outcome(EndReason::kTimeLimit).cluster_times_s[1]);
 
-  LiveWorld radio_through_walls(RoomConfig(starts, {{"team", {{"line_of_sight", false}}}}), map);
+  LiveWorld radio_through_walls = WorldOf(RoomConfig(starts, {{"team", {{"line_of_sight", false}}}}), map);
   const LinkState linked = radio_through_walls.UpdateLinks({true, true});
   CHECK(linked.links == std::vector<std::pair<int, int>>{{0, 1}});
   CHECK(linked.meetings.size() == 1u);
@@ -237,7 +241,7 @@ TEST_CASE("live world: scans and link updates follow their rates") {
   const RunConfig config =
       RoomConfig({{1.5, 1.5, 0.0}, {4.5, 4.5, 0.0}},
                  {{"simulation", {{"scan_rate_hz", 5.0}}}, {"team", {{"link_period_s", 0.3}}}});
-  LiveWorld world(config, map);
+  LiveWorld world = WorldOf(config, map);
   std::vector<long> scans, links;
   for (int step = 0; step <= 12; ++step) {
     if (world.scan_due()) scans.push_back(world.step());
@@ -248,7 +252,7 @@ TEST_CASE("live world: scans and link updates follow their rates") {
   CHECK(links == std::vector<long>{0, 3, 6, 9, 12});
 
   // The defaults: 2 Hz scans and links every 0.5 s, at 0.1 s steps.
-  LiveWorld defaults(RoomConfig({{1.5, 1.5, 0.0}, {4.5, 4.5, 0.0}}), map);
+  LiveWorld defaults = WorldOf(RoomConfig({{1.5, 1.5, 0.0}, {4.5, 4.5, 0.0}}), map);
   std::vector<long> due;
   for (int step = 0; step <= 10; ++step) {
     if (defaults.scan_due() && defaults.links_due()) due.push_back(defaults.step());
@@ -257,14 +261,15 @@ TEST_CASE("live world: scans and link updates follow their rates") {
   CHECK(due == std::vector<long>{0, 5, 10});
 }
 
-TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
+TEST_CASE("episode: a scan carries the odometry pose and adds to coverage") {
   const GroundTruthMap map = testing::ClosedRoom();
   const RunConfig config = RoomConfig({{1.5, 1.5, 0.5}, {4.5, 4.5, 0.0}});
-  LiveWorld world(config, map);
-  CHECK(world.Outcome(EndReason::kTimeLimit).coverage == 0.0);
+  Episode episode(config, map);
+  LiveWorld& world = episode.world();
+  CHECK(episode.Outcome(EndReason::kTimeLimit).coverage == 0.0);
 
   for (int step = 0; step < 4; ++step) world.Step({{0.3, 0.0}, {}}, {true, false});
-  const StampedScan scan = world.Scan(0);
+  const StampedScan scan = episode.Scan(0);
   CHECK(scan.robot_id == 0);
   CHECK(scan.time_s == doctest::Approx(0.4));
   CHECK(scan.following == -1);
@@ -280,15 +285,15 @@ TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
   }
   CHECK(returns == config.lidar.beam_count);
 
-  const RunOutcome after_one = world.Outcome(EndReason::kTimeLimit);
+  const RunOutcome after_one = episode.Outcome(EndReason::kTimeLimit);
   CHECK(after_one.coverage > 0.5);
   CHECK(after_one.coverage <= 1.0);
   CHECK(after_one.known_free_area_m2 > 10.0);
   CHECK(after_one.free_area_m2 == doctest::Approx(25.0).epsilon(0.05));
   CHECK(after_one.explorable_coverage > 0.5);
 
-  world.Scan(1);
-  const RunOutcome after_two = world.Outcome(EndReason::kTimeLimit);
+  episode.Scan(1);
+  const RunOutcome after_two = episode.Outcome(EndReason::kTimeLimit);
   CHECK(after_two.coverage >= after_one.coverage);
   CHECK(after_two.known_free_area_m2 >= after_one.known_free_area_m2);
   // The coverage series ends at the current time.
@@ -297,15 +302,19 @@ TEST_CASE("live world: a scan carries the odometry pose and adds to coverage") {
   CHECK(after_two.coverage_series.back().second == after_two.coverage);
 }
 
-TEST_CASE("live world: finishing and the end of the run are recorded") {
+TEST_CASE("episode: finishing (the first report of it) and the end of the run are recorded") {
   const GroundTruthMap map = testing::ClosedRoom();
-  LiveWorld world(RoomConfig({{1.5, 1.5, 0.0}, {3.5, 1.5, 0.0}}), map);
-  for (int step = 0; step < 3; ++step) world.Step({{}, {}}, {false, false});
-  world.MarkFinished(1);
-  for (int step = 0; step < 3; ++step) world.Step({{}, {}}, {false, false});
-  world.MarkFinished(1);  // Only the first time counts.
-  world.UpdateLinks({true, true});
-  const RunOutcome outcome = world.Outcome(EndReason::kRendezvous);
+  Episode episode(RoomConfig({{1.5, 1.5, 0.0}, {3.5, 1.5, 0.0}}), map);
+  AgentStatus finished;
+  finished.robot_id = 1;
+  finished.state = AgentState::kFinished;
+  for (int step = 0; step < 6; ++step) {
+    if (step == 3) episode.OnStatus(1, finished);
+    episode.BeginStep();
+    if (step == 5) episode.OnStatus(1, finished);  // Reported again: only the first time counts.
+    episode.EndStep({{}, {}});
+  }
+  const RunOutcome outcome = episode.Outcome(EndReason::kRendezvous);
   CHECK(outcome.end_reason == EndReason::kRendezvous);
   REQUIRE(outcome.rendezvous_time_s);
   CHECK(*outcome.rendezvous_time_s == doctest::Approx(0.6));
@@ -313,7 +322,20 @@ TEST_CASE("live world: finishing and the end of the run are recorded") {
   CHECK_FALSE(outcome.robots[0].finished_exploring);
   CHECK(outcome.robots[1].finished_exploring);
   CHECK(outcome.robots[1].finish_time_s == doctest::Approx(0.3));
-  CHECK_FALSE(world.Outcome(EndReason::kTimeLimit).rendezvous_time_s);
+  CHECK_FALSE(episode.Outcome(EndReason::kTimeLimit).rendezvous_time_s);
+}
+
+TEST_CASE("world: no file of the simulated world includes the experiment harness") {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(RENDEZVOUS_SOURCE_DIR "/simulator/world")) {
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    CAPTURE(entry.path().string());
+    CHECK(text.str().find("#include \"simulator/experiment/") == std::string::npos);
+    ++files;
+  }
+  CHECK(files >= 10);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "simulator/map_description.h"
+#include "simulator/world/map_description.h"
 
 #include <doctest/doctest.h>
 

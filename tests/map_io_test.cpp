@@ -1,7 +1,7 @@
 // Tests for loading and saving ROS map_server maps: every image format, the
 // classification rules, placement in the metric frame, the round trip, and
 // the one-line diagnostics for each kind of bad input.
-#include "simulator/map_io.h"
+#include "simulator/world/map_io.h"
 
 #include <doctest/doctest.h>
 #include <stdlib.h>

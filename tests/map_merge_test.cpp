@@ -7,7 +7,7 @@
 
 #include "agent/occupancy_map.h"
 #include "agent/relative_pose.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "simulator/oracle_meeting.h"
+#include "simulator/experiment/oracle_meeting.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -4,7 +4,7 @@
 
 #include "agent/costmap.h"
 #include "agent/path_planner.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

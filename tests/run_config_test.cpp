@@ -5,8 +5,8 @@
 #include <string>
 
 #include "common/input_error.h"
-#include "simulator/config_reference.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/config_reference.h"
+#include "simulator/experiment/run_config.h"
 
 namespace rendezvous {
 namespace {

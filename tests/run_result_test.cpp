@@ -1,6 +1,6 @@
-// result.json (simulator/run_result.h): the end reason is typed, written and
+// result.json (simulator/experiment/run_result.h): the end reason is typed, written and
 // read back as its name, and an unknown one is an input error.
-#include "simulator/run_result.h"
+#include "simulator/experiment/run_result.h"
 
 #include <doctest/doctest.h>
 

@@ -1,7 +1,7 @@
 // Tests for choosing start poses: random starts respect clearance, separation
 // and line of sight and stay in the largest free component; explicit starts
 // are checked; impossible requests fail with an InputError naming the key.
-#include "simulator/start_poses.h"
+#include "simulator/world/start_poses.h"
 
 #include <doctest/doctest.h>
 
@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "common/input_error.h"
-#include "simulator/lidar.h"
-#include "simulator/map_description.h"
-#include "simulator/robot_motion.h"
+#include "simulator/world/lidar.h"
+#include "simulator/world/map_description.h"
+#include "simulator/world/robot_motion.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -2,7 +2,7 @@
 // success rates, and the paired bootstrap.
 #include <doctest/doctest.h>
 
-#include "simulator/statistics.h"
+#include "simulator/experiment/statistics.h"
 
 namespace rendezvous {
 namespace {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "agent/relative_pose.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -4,12 +4,13 @@
 #include <cmath>
 #include <random>
 
-#include "simulator/batch_run.h"
-#include "simulator/cluster_tracker.h"
-#include "simulator/lidar.h"
-#include "simulator/live_world.h"
-#include "simulator/robot_motion.h"
-#include "simulator/team.h"
+#include "simulator/experiment/batch_run.h"
+#include "simulator/experiment/episode.h"
+#include "simulator/world/cluster_tracker.h"
+#include "simulator/world/lidar.h"
+#include "simulator/world/live_world.h"
+#include "simulator/world/robot_motion.h"
+#include "simulator/experiment/team.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {
@@ -281,7 +282,7 @@ TEST_CASE("team: with the authors' cluster model a follower stops and stops scan
                                      {"starts", {{"poses", {{4.0, 1.5, 0.0}, {6.0, 1.5, 0.0}}}}},
                                      {"team", {{"cluster_model", "authors"}}}},
                                     "test");
-  LiveWorld live(config, world);
+  LiveWorld live(WorldOptionsOf(config), world, StartPosesOf(config, world));
   live.UpdateLinks({true, true});
   REQUIRE(live.clusters().clusters().size() == 1u);
   CHECK_FALSE(live.Vanished(1));
@@ -319,7 +320,7 @@ TEST_CASE("team: a follower keeps up with its leader through a door") {
                                                       0.25);
   RunConfig config = ParseRunConfig({{"robots", 2}, {"method", "fbe"}}, "test");
   config.starts.poses = {{2.0, 2.0, 0.0}, {1.0, 1.0, 0.5}};  // In range and sight: linked at once.
-  LiveWorld world(config, rooms);
+  LiveWorld world(WorldOptionsOf(config), rooms, StartPosesOf(config, rooms));
   Team team(config);
   // The leader is driven (scripted) through the door to the far room at
   // 0.3 m/s; its agent still leads the cluster, its own commands are ignored.

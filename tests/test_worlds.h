@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "simulator/ground_truth_map.h"
-#include "simulator/run_config.h"
+#include "simulator/world/ground_truth_map.h"
+#include "simulator/experiment/run_config.h"
 
 namespace rendezvous::testing {
 

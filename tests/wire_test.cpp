@@ -18,7 +18,7 @@
 #include "agent/exploration_trace.h"
 #include "agent/frontier_detector.h"
 #include "agent/occupancy_map.h"
-#include "simulator/lidar.h"
+#include "simulator/world/lidar.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

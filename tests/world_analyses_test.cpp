@@ -1,14 +1,14 @@
 // Tests for the one-off analyses a campaign's runs share
-// (simulator/world_analyses.h): each answer is the one the plain function
+// (simulator/experiment/world_analyses.h): each answer is the one the plain function
 // gives, and it is computed once per free space or set of starts.
-#include "simulator/world_analyses.h"
+#include "simulator/experiment/world_analyses.h"
 
 #include <doctest/doctest.h>
 
 #include <vector>
 
-#include "simulator/batch_run.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/batch_run.h"
+#include "simulator/experiment/run_config.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {

@@ -9,7 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/json_input.h"
 #include "common/text.h"
-#include "simulator/run_result.h"
+#include "simulator/experiment/run_result.h"
 #include "visualizer/line_plot.h"
 #include "visualizer/trajectory_report.h"
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "simulator/campaign.h"
-#include "simulator/campaign_runner.h"
+#include "simulator/experiment/campaign.h"
+#include "simulator/experiment/campaign_runner.h"
 #include "visualizer/gl_context.h"
 
 namespace rendezvous {

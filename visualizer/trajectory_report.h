@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "simulator/run_result.h"
-#include "simulator/ground_truth_map.h"
+#include "simulator/experiment/run_result.h"
+#include "simulator/world/ground_truth_map.h"
 #include "visualizer/canvas.h"
 #include "visualizer/gl_context.h"
 

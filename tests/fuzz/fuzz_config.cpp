@@ -7,7 +7,7 @@
 
 #include "common/input_error.h"
 #include "common/json_input.h"
-#include "simulator/run_config.h"
+#include "simulator/experiment/run_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "common/input_error.h"
-#include "simulator/map_io.h"
+#include "simulator/world/map_io.h"
 
 namespace {
 
