@@ -56,12 +56,14 @@ struct Worker {
 };
 
 // Takes each sample of `reader`, decodes it and hands the value to `handle`;
-// one that does not decode or check goes to `rejections`.
+// one that does not decode or check goes to `rejections`. Stamps are snapped
+// to the step grid (TeamDecoding::Snapped).
 template <typename Sample, typename Handle>
-void TakeChecked(dds::Reader<Sample>& reader, dds::RejectionLog& rejections, const Handle& handle) {
+void TakeChecked(dds::Reader<Sample>& reader, const TeamDecoding& decoding, dds::RejectionLog& rejections,
+                 const Handle& handle) {
   reader.TakeEach([&](const Sample& sample) {
     try {
-      handle(wire::FromWire(sample));
+      handle(decoding.Snapped(wire::FromWire(sample)));
     } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
       rejections.Drop(reader.topic(), error.what());
     }
@@ -191,8 +193,7 @@ int RunAgentProcess(const AgentOptions& options) {
     }
 
     // Link state first, so the readers match the cluster.
-    TakeChecked(*link_state, rejections, [&](LinkState state) {
-      state.time_s = decoding.Snap(state.time_s);
+    TakeChecked(*link_state, decoding, rejections, [&](const LinkState& state) {
       wire::CheckTeam(state, bounds);
       wire::CheckStamp(state.time_s, latest_clock_s, bounds, "link state time_s");
       node.OnLinkState(state);
@@ -207,13 +208,11 @@ int RunAgentProcess(const AgentOptions& options) {
     for (auto& snapshot : arrived) node.OnPeerMessage(std::move(snapshot));
 
     // Own sensors.
-    TakeChecked(*sensor_scan, rejections, [&](StampedScan scan) {
-      scan.time_s = decoding.Snap(scan.time_s);
+    TakeChecked(*sensor_scan, decoding, rejections, [&](const StampedScan& scan) {
       if (scan.robot_id == self) node.OnScan(scan);
     });
     std::optional<StampedPose> pose;
-    TakeChecked(*odometry, rejections, [&](StampedPose received) {
-      received.time_s = decoding.Snap(received.time_s);
+    TakeChecked(*odometry, decoding, rejections, [&](const StampedPose& received) {
       wire::CheckStamp(received.time_s, latest_clock_s, bounds, "odometry time_s");
       if (received.robot_id == self && received.time_s >= time_s) pose = received;
     });

@@ -90,7 +90,7 @@ void ClusterReaders::TakeMessages(const std::function<void(TeamMessage)>& handle
     std::visit(
         [&](auto& value) {
           if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::shared_ptr<const MapSnapshot>>) {
-            value.time_s = decoding_.Snap(value.time_s);
+            value = decoding_.Snapped(std::move(value));
           }
         },
         message);

@@ -79,6 +79,12 @@ struct TeamDecoding {
   // exactly its period (t - last >= period) could then flip.
   double step_s = 0.0;
   double Snap(double time_s) const;
+  // `value` with its stamp (time_s) snapped: every decoded message goes through this.
+  template <typename Stamped>
+  Stamped Snapped(Stamped value) const {
+    value.time_s = Snap(value.time_s);
+    return value;
+  }
 };
 
 // Readers of the robot's cluster mates.
