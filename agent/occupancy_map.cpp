@@ -55,6 +55,12 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   GridLimits frame;  // Cell (0, 0) has its corner at this map's origin.
   frame.resolution = options_.resolution_m;
   std::vector<CellClassChange> changes;
+  // The beam loop's state, local so that it stays in registers across the
+  // (rare) out-of-line Apply: storage does not move during a scan.
+  const CellBox box = classes_.box();
+  const std::uint8_t* const saturated = &saturated_free_[0];
+  const float miss = options_.log_odds_miss;
+  const bool misses_skip_saturated = miss < 0.0f;
   for (int beam = 0; beam < static_cast<int>(scan.ranges.size()); ++beam) {
     const double range = std::min<double>(scan.ranges[beam], scan.range_max);
     const double angle = sensor_pose.theta + scan.AngleOf(beam);
@@ -64,9 +70,11 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
     // Every cell the beam crosses before its end cell gets a miss. Crossed
     // cells share edges, so even far out, where beams are further apart than
     // a cell, each beam leaves a 4-connected free line the planner can follow.
-    TraverseRay(frame, sensor_pose.position(), direction_x, direction_y, range, [&](const CellIndex& cell) {
+    TraverseRay(frame, sensor_pose.position(), direction_x, direction_y, range, [&](const CellIndex cell) {
       if (cell == end_cell) return false;
-      Update(cell, options_.log_odds_miss, &changes);
+      const int flat = box.Flat(cell);
+      // Saturated free cells stay free: skip the write (Update's test).
+      if (!(misses_skip_saturated && saturated[flat])) Apply(cell, flat, miss, &changes);
       return true;
     });
     if (scan.IsReturn(beam)) Update(end_cell, options_.log_odds_hit, &changes);
