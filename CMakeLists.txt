@@ -23,6 +23,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
 
 # Debian's split OpenCV packages ship no CMake config: find the three modules.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
@@ -34,10 +35,10 @@ target_include_directories(opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(opencv INTERFACE ${OPENCV_imgcodecs_LIBRARY} ${OPENCV_imgproc_LIBRARY}
                                        ${OPENCV_core_LIBRARY})
 
-# Value types shared by every module (header-only).
-add_library(rendezvous_common INTERFACE)
-target_include_directories(rendezvous_common INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rendezvous_common INTERFACE Eigen3::Eigen)
+# Value types shared by every module, and the worker pool (TBB).
+add_library(rendezvous_common STATIC common/worker_pool.cpp)
+target_include_directories(rendezvous_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rendezvous_common PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
 
 # The robot: mapping, frontiers, costmap, planning, exploration. No transport, no GL.
 add_library(rendezvous_agent STATIC

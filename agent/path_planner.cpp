@@ -38,12 +38,18 @@ struct PlannerScratch {
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
     : costmap_(costmap),
       options_(options),
-      scratch_(options.shared_scratch ? options.shared_scratch : std::make_shared<PlannerScratch>()) {}
+      own_scratch_(options.thread_scratch ? nullptr : std::make_unique<PlannerScratch>()) {}
 
-std::shared_ptr<PlannerScratch> MakePlannerScratch() { return std::make_shared<PlannerScratch>(); }
+PathPlanner::~PathPlanner() = default;
 
-std::uint32_t PathPlanner::open_stamp() const { return 2 * scratch_->generation; }
-std::uint32_t PathPlanner::closed_stamp() const { return 2 * scratch_->generation + 1; }
+PlannerScratch& PathPlanner::scratch() const {
+  if (own_scratch_) return *own_scratch_;
+  thread_local PlannerScratch thread_scratch;
+  return thread_scratch;
+}
+
+std::uint32_t PathPlanner::open_stamp() const { return 2 * scratch().generation; }
+std::uint32_t PathPlanner::closed_stamp() const { return 2 * scratch().generation + 1; }
 
 bool PathPlanner::CanEnter(const CellIndex& cell, int flat) const {
   if (flat >= 0) {
@@ -81,7 +87,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   const auto map_flat = [&](const CellIndex& cell) { return map_box.Contains(cell) ? map_box.Flat(cell) : -1; };
   // Laid over this search's box afresh: what other searches left there is
   // stamped with earlier generations.
-  PlannerScratch& scratch = *scratch_;
+  PlannerScratch& scratch = this->scratch();
   GrowableGrid<std::uint32_t>& stamp_ = scratch.stamp;
   GrowableGrid<float>& cost_ = scratch.cost;
   GrowableGrid<std::uint8_t>& parent_step_ = scratch.parent_step;
@@ -177,9 +183,9 @@ std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Poin
 PlannedPath PathPlanner::TracePath(const CellIndex& goal) const {
   const OccupancyMap& map = costmap_.map();
   PlannedPath path;
-  path.cost = scratch_->cost.at(goal) * map.resolution();
+  path.cost = scratch().cost.at(goal) * map.resolution();
   CellIndex cell = goal;
-  for (std::uint8_t step = scratch_->parent_step.at(cell);; step = scratch_->parent_step.at(cell)) {
+  for (std::uint8_t step = scratch().parent_step.at(cell);; step = scratch().parent_step.at(cell)) {
     path.points.push_back(map.CenterOf(cell));
     if (step == kNoStep) break;
     cell = {cell.x - kSteps[step].x, cell.y - kSteps[step].y};
@@ -198,10 +204,10 @@ void PathPlanner::ComputeCostsFrom(const Point2& start) {
 }
 
 double PathPlanner::CostTo(const CellIndex& cell) const {
-  if (scratch_->stamp.Get(cell) < open_stamp()) {
+  if (scratch().stamp.Get(cell) < open_stamp()) {
     return std::numeric_limits<double>::infinity();
   }
-  return scratch_->cost.at(cell) * costmap_.map().resolution();
+  return scratch().cost.at(cell) * costmap_.map().resolution();
 }
 
 }  // namespace rendezvous

@@ -18,10 +18,10 @@ namespace rendezvous {
 // What a search writes: per cell its stamp, cost and parent step, and the
 // open list. Its contents mean nothing between searches (a generation stamp
 // invalidates them), so planners that never search at the same time may
-// share one: batch mode's team, whose robots plan one after another on one
-// thread, keeps one scratch instead of one per robot.
+// share one: batch mode's team, whose robots each plan within one step of
+// their own on some thread, keeps one scratch per thread instead of one per
+// robot.
 struct PlannerScratch;
-std::shared_ptr<PlannerScratch> MakePlannerScratch();
 
 struct PathPlannerOptions {
   // Cost factor for driving through unseen gaps (Costmap::IsUnseenGap); 0
@@ -44,9 +44,11 @@ struct PathPlannerOptions {
   // through a gap too narrow to pass) is then known to be unreachable without
   // searching everything the robot can reach. 0 disables the check.
   double pocket_check_area_m2 = 50.0;
-  // Set: the scratch this planner shares with others (see PlannerScratch);
-  // null: its own.
-  std::shared_ptr<PlannerScratch> shared_scratch;
+  // true: the planner searches in the scratch of the thread it runs on,
+  // shared with every such planner on that thread (see PlannerScratch); a
+  // search and the reading of its costs (CostTo, the path) must then happen
+  // on one thread with no other such planner searching between. false: its own.
+  bool thread_scratch = false;
 };
 
 
@@ -58,6 +60,7 @@ struct PlannedPath {
 class PathPlanner {
  public:
   PathPlanner(const Costmap& costmap, const PathPlannerOptions& options);
+  ~PathPlanner();
 
   // Shortest path from `start` to `goal`, or nullopt when the goal is not
   // traversable (CanGoTo) or not reachable.
@@ -105,10 +108,12 @@ class PathPlanner {
   // Stamps of earlier searches are smaller.
   std::uint32_t open_stamp() const;
   std::uint32_t closed_stamp() const;
+  // The scratch searches use: this thread's (thread_scratch) or its own.
+  PlannerScratch& scratch() const;
 
   const Costmap& costmap_;
   const PathPlannerOptions options_;
-  const std::shared_ptr<PlannerScratch> scratch_;
+  const std::unique_ptr<PlannerScratch> own_scratch_;  // Null with thread_scratch.
   int last_expansion_count_ = 0;
   bool last_search_exhausted_ = false;
   bool last_search_left_start_ = false;

@@ -22,7 +22,10 @@ int BenchCommand(const BenchOptions& options) {
   std::vector<double> factors;
   RunOutcome outcome;
   for (int repeat = 0; repeat < options.repeats; ++repeat) {
-    outcome = RunBatch(config, map, &timing);
+    BatchOptions batch;
+    batch.timing = &timing;
+    batch.threads = options.threads;
+    outcome = RunBatch(config, map, batch);
     factors.push_back(outcome.sim_time_s / outcome.wall_time_s);
     std::fprintf(stderr, "  run %d/%d: %.0f s simulated in %.2f s wall, coverage %.1f%%\n", repeat + 1,
                  options.repeats, outcome.sim_time_s, outcome.wall_time_s, 100.0 * outcome.coverage);
@@ -31,6 +34,7 @@ int BenchCommand(const BenchOptions& options) {
                             {"robots", config.robots},
                             {"seed", config.seed},
                             {"repeats", options.repeats},
+                            {"threads", options.threads},
                             {"sim_time_s", outcome.sim_time_s},
                             {"coverage", outcome.coverage},
                             {"median_sim_seconds_per_wall_second", TimingStats::Median(factors)}};

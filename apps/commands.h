@@ -27,6 +27,7 @@ struct RunCommandOptions {
   // >= 0: also layers.png, what the exploring robots knew at this simulated
   // time (cluster maps, traces, real and virtual frontiers).
   double layers_at_s = -1.0;
+  int threads = 0;  // 0: the machine's cores.
   bool quiet = false;
 };
 int RunCommand(const RunCommandOptions& options);
@@ -62,6 +63,7 @@ struct BenchOptions {
   std::string config_path;  // Empty: the built-in one-robot Ring run.
   std::vector<std::string> overrides;
   int repeats = 3;
+  int threads = 1;
   std::string json_path;  // Optional machine-readable copy of the figures.
 };
 int BenchCommand(const BenchOptions& options);

@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
                           "Also write an animation: frames/frame_NNNN.png every this many simulated seconds");
   run_command->add_option("--layers-at", run.layers_at_s,
                           "Also write layers.png: cluster maps, traces, real and virtual frontiers at this simulated time");
+  run_command->add_option("--threads", run.threads,
+                          "Threads a team's robots run on (default: every core); the result is the same for any count")
+      ->check(CLI::Range(1, 1024));
   run_command->add_flag("--quiet", run.quiet, "No progress output");
 
   CLI::App* map_command = app.add_subcommand("map", "Generate or describe building maps");
@@ -67,6 +70,8 @@ int main(int argc, char** argv) {
   bench_command->add_option("--config", bench.config_path, "JSON config instead of the built-in run");
   bench_command->add_option("--set", bench.overrides, "Override a config key: key=value");
   bench_command->add_option("--repeats", bench.repeats, "Runs to take medians over")->check(kCounts);
+  bench_command->add_option("--threads", bench.threads, "Threads a team's robots run on (default 1)")
+      ->check(CLI::Range(1, 1024));
   bench_command->add_option("--json", bench.json_path, "Also write the figures as JSON");
 
   CampaignOptions campaign;

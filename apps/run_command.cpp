@@ -6,6 +6,7 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/text.h"
+#include "common/worker_pool.h"
 #include "simulator/experiment/batch_run.h"
 #include "simulator/world/map_io.h"
 #include "simulator/experiment/run_config.h"
@@ -57,7 +58,12 @@ int RunCommand(const RunCommandOptions& options) {
   };
   RunOutcome outcome;
   try {
-    outcome = RunBatch(config, map, nullptr, progress, 10.0, layers_at);
+    BatchOptions batch;
+    batch.progress = progress;
+    batch.progress_period_s = 10.0;
+    batch.layers_at_s = layers_at;
+    batch.threads = options.threads > 0 ? options.threads : DefaultThreadCount();
+    outcome = RunBatch(config, map, batch);
   } catch (...) {
     if (created) fs::remove(options.output_directory);
     throw;

@@ -1,10 +1,11 @@
 // Wall-clock samples per named component, summarised as medians for the
-// benchmark. Collecting is optional: code takes a nullable pointer.
+// benchmark. Components timed on a worker pool's threads overlap in time. Collecting is optional: code takes a nullable pointer.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,11 @@ namespace rendezvous {
 
 class TimingStats {
  public:
-  void Add(const std::string& component, double seconds) { samples_[component].push_back(seconds); }
+  // Safe from several threads at once (a run's robots on a worker pool).
+  void Add(const std::string& component, double seconds) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    samples_[component].push_back(seconds);
+  }
 
   // Component name -> samples, sorted by name.
   const std::map<std::string, std::vector<double>>& samples() const { return samples_; }
@@ -27,6 +32,7 @@ class TimingStats {
   }
 
  private:
+  std::mutex mutex_;
   std::map<std::string, std::vector<double>> samples_;
 };
 

@@ -185,10 +185,13 @@ int RunSimulatorProcess(const SimOptions& options) {
     // Scans before odometry, as batch mode hands them over: an agent steps
     // when its odometry arrives, with the step's scan already in.
     if (world.scan_due()) {
+      std::vector<int> scanning;
       for (int id = 0; id < robots; ++id) {
-        if (!episode.present(id) || world.Vanished(id)) continue;
-        wire::ToWire(episode.Scan(id), [&](const rendezvous_msg_LaserScan& sample) {
-          agents[id].scan->Write(sample, wire::PayloadBytes(sample));
+        if (episode.present(id) && !world.Vanished(id)) scanning.push_back(id);
+      }
+      for (const StampedScan& scan : episode.Scans(scanning)) {
+        wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& sample) {
+          agents[scan.robot_id].scan->Write(sample, wire::PayloadBytes(sample));
         });
       }
     }

@@ -8,7 +8,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev nlohmann-json3-dev doctest-dev libcli11-dev libyaml-cpp-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libosmesa6-dev libegl-dev libbenchmark-dev
+  libosmesa6-dev libegl-dev libbenchmark-dev libtbb-dev
   openssl
 )
 

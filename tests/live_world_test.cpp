@@ -269,7 +269,7 @@ TEST_CASE("episode: a scan carries the odometry pose and adds to coverage") {
   CHECK(episode.Outcome(EndReason::kTimeLimit).coverage == 0.0);
 
   for (int step = 0; step < 4; ++step) world.Step({{0.3, 0.0}, {}}, {true, false});
-  const StampedScan scan = episode.Scan(0);
+  const StampedScan scan = episode.Scans({0}).front();
   CHECK(scan.robot_id == 0);
   CHECK(scan.time_s == doctest::Approx(0.4));
   CHECK(scan.following == -1);
@@ -292,7 +292,7 @@ TEST_CASE("episode: a scan carries the odometry pose and adds to coverage") {
   CHECK(after_one.free_area_m2 == doctest::Approx(25.0).epsilon(0.05));
   CHECK(after_one.explorable_coverage > 0.5);
 
-  episode.Scan(1);
+  episode.Scans({1});
   const RunOutcome after_two = episode.Outcome(EndReason::kTimeLimit);
   CHECK(after_two.coverage >= after_one.coverage);
   CHECK(after_two.known_free_area_m2 >= after_one.known_free_area_m2);

@@ -36,10 +36,10 @@ double Length(const std::vector<Point2>& points) {
   return length;
 }
 
-TEST_CASE("path planner: planners sharing one scratch, searching in turn, find what each finds alone") {
+TEST_CASE("path planner: planners sharing their thread's scratch, searching in turn, find what each finds alone") {
   const GroundTruthMap world = testing::FourRoomBuilding();
   PathPlannerOptions shared;
-  shared.shared_scratch = MakePlannerScratch();
+  shared.thread_scratch = true;
   // Two robots' maps of different extents (so different search boxes), each
   // with a planner of its own scratch and one sharing.
   KnownWorld a_alone(world, {{2.5, 2.5}}), b_alone(world, {{2.5, 2.5}, {8.5, 7.5}, {3.5, 12.5}});

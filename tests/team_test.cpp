@@ -94,7 +94,7 @@ struct MetPair {
   Pose2 Odometry(int robot) const { return starts[robot].inverse() * poses[robot]; }
   void Scan(int robot, const LidarOptions& lidar = LidarOptions{}) {
     std::mt19937_64 rng(3 + robot);
-    team.OnScan({robot, time_s, Odometry(robot), SimulateScan(world, poses[robot], lidar, rng)});
+    team.OnScans({{robot, time_s, Odometry(robot), SimulateScan(world, poses[robot], lidar, rng)}});
   }
   // The simulator's link state: linked (one cluster, with the exact meeting
   // measured now) or apart.
@@ -337,7 +337,7 @@ TEST_CASE("team: a follower keeps up with its leader through a door") {
     const double time_s = world.time_s();
     if (world.links_due()) team.OnLinkState(world.UpdateLinks({true, true}));
     if (world.scan_due()) {
-      for (int robot = 0; robot < 2; ++robot) team.OnScan(world.Scan(robot));
+      team.OnScans(world.Scans({0, 1}));
     }
     std::vector<VelocityCommand> commands = team.Step(time_s, {world.Odometry(0), world.Odometry(1)});
     if (leg < route.size() && (route[leg] - world_pose(0).position()).norm() < 0.05) ++leg;

@@ -84,7 +84,7 @@ TEST_CASE("world analyses: a team run that shares them has the outcome of one th
         ParseRunConfig({{"robots", 2}, {"method", method}, {"seed", 3}, {"time_limit_s", 120}}, "test");
     nlohmann::json plain = ResultJson(config, "inline", RunBatch(config, map));
     nlohmann::json shared =
-        ResultJson(config, "inline", RunBatch(config, map, nullptr, nullptr, 60.0, std::nullopt, &analyses));
+        ResultJson(config, "inline", RunBatch(config, map, BatchOptions{nullptr, nullptr, 60.0, std::nullopt, &analyses}));
     for (nlohmann::json* result : {&plain, &shared}) {
       result->erase("wall_time_s");
       result->erase("real_time_factor");

@@ -44,16 +44,18 @@ LayerSnapshot TakeLayers(double time_s, const RunConfig& config, const LiveWorld
 
 }  // namespace
 
-RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing,
-                    const ProgressCallback& progress, double progress_period_s, std::optional<double> layers_at_s,
-                    WorldAnalyses* analyses) {
+RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const BatchOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  TimingStats* const timing = options.timing;
+  const ProgressCallback& progress = options.progress;
+  const std::optional<double>& layers_at_s = options.layers_at_s;
+  WorkerPool pool(config.robots > 1 ? options.threads : 1);
   // The world and the agents, as in a deployment, with the bus for DDS.
-  Episode episode(config, map, CoverageSource::kAgentMaps, timing, analyses);
+  Episode episode(config, map, CoverageSource::kAgentMaps, timing, options.analyses);
   LiveWorld& world = episode.world();
   Team team(config, timing, [&episode](int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {
     episode.RecordAgentMap(robot, map, changes);
-  });
+  }, &pool);
   const int robots = config.robots;
   double next_progress_s = 0.0;
 
@@ -73,16 +75,18 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingSt
     }
 
     if (world.scan_due()) {
+      std::vector<int> scanning;
       for (int id = 0; id < robots; ++id) {
-        if (!world.Vanished(id)) team.OnScan(episode.Scan(id));
+        if (!world.Vanished(id)) scanning.push_back(id);
       }
+      team.OnScans(episode.Scans(scanning, &pool));
     }
     std::vector<StampedPose> odometry;
     for (int id = 0; id < robots; ++id) odometry.push_back(world.Odometry(id));
     const std::vector<VelocityCommand>& commands = team.Step(time_s, odometry);
     if (progress && time_s >= next_progress_s - 1e-9) {
       progress(time_s, episode.coverage());
-      next_progress_s += progress_period_s;
+      next_progress_s += options.progress_period_s;
     }
     episode.EndStep(commands);
   }

@@ -18,14 +18,22 @@ namespace rendezvous {
 // Called every `progress_period_s` of simulated time with the time and coverage.
 using ProgressCallback = std::function<void(double time_s, double coverage)>;
 
-// Runs `config` on `map`. `timing` (nullable) receives component times.
-// Throws InputError when the robots cannot be placed.
-// With `layers_at_s`, the outcome also holds a LayerSnapshot taken at the
-// first step at or after that simulated time (at the end if it ends before).
-// `analyses` (nullable) shares the one-off analyses with other runs on `map`
-// (world_analyses.h); the outcome is the same either way.
-RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, TimingStats* timing = nullptr,
-                    const ProgressCallback& progress = nullptr, double progress_period_s = 60.0,
-                    std::optional<double> layers_at_s = std::nullopt, WorldAnalyses* analyses = nullptr);
+// How a batch run is carried out; none of it changes the outcome.
+struct BatchOptions {
+  TimingStats* timing = nullptr;  // Receives component times.
+  ProgressCallback progress;      // Called every progress_period_s of simulated time.
+  double progress_period_s = 60.0;
+  // The outcome also holds a LayerSnapshot taken at the first step at or
+  // after this simulated time (at the end if the run ends before).
+  std::optional<double> layers_at_s;
+  // Shares the one-off analyses with other runs on the map (world_analyses.h).
+  WorldAnalyses* analyses = nullptr;
+  // Threads the robots' scans, mapping and control steps run on (a team of
+  // several robots); the outcome is the same for any count.
+  int threads = 1;
+};
+
+// Runs `config` on `map`. Throws InputError when the robots cannot be placed.
+RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const BatchOptions& options = {});
 
 }  // namespace rendezvous

@@ -126,9 +126,11 @@ CampaignProgress RunCampaign(const CampaignPlan& plan, const CampaignRunOptions&
       try {
         const std::string map_path = ResolveMapPath(run.config);
         const std::shared_ptr<const GroundTruthMap> map = maps.Get(map_path);
-        const RunOutcome outcome = RunBatch(
-            run.config, *map, nullptr, [](double, double) { if (interrupted) throw Interrupted{}; }, 10.0,
-            std::nullopt, &analyses);
+        BatchOptions batch;
+        batch.progress = [](double, double) { if (interrupted) throw Interrupted{}; };
+        batch.progress_period_s = 10.0;
+        batch.analyses = &analyses;
+        const RunOutcome outcome = RunBatch(run.config, *map, batch);
         WriteTextAtomically(RunPath(directory, run), ResultJson(run.config, map_path, outcome).dump(1) + "\n");
         char text[200];
         std::snprintf(text, sizeof text, "%s: %s at %.0f s (%.1f s wall)", run.id.c_str(),

@@ -59,14 +59,16 @@ Episode::Episode(const RunConfig& config, const GroundTruthMap& map, CoverageSou
   }
 }
 
-StampedScan Episode::Scan(int robot) {
-  StampedScan scan = world_.Scan(robot);
+std::vector<StampedScan> Episode::Scans(const std::vector<int>& robots, WorkerPool* pool) {
+  std::vector<StampedScan> scans = world_.Scans(robots, pool);
   if (coverage_source_ == CoverageSource::kScans) {
-    const std::vector<CellClassChange> changes = sensed_.IntegrateScan(world_.true_pose(robot), scan.scan);
-    ScopedTimer timer(timing_, "coverage");
-    coverage_->Update(sensed_, Pose2{}, changes);
+    for (const StampedScan& scan : scans) {
+      const std::vector<CellClassChange> changes = sensed_.IntegrateScan(world_.true_pose(scan.robot_id), scan.scan);
+      ScopedTimer timer(timing_, "coverage");
+      coverage_->Update(sensed_, Pose2{}, changes);
+    }
   }
-  return scan;
+  return scans;
 }
 
 void Episode::RecordAgentMap(int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {

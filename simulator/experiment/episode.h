@@ -61,9 +61,9 @@ class Episode {
   const LiveWorld& world() const { return world_; }
   int robot_count() const { return world_.robot_count(); }
 
-  // A lidar scan of `robot` (LiveWorld::Scan); with CoverageSource::kScans
-  // it also counts for coverage.
-  StampedScan Scan(int robot);
+  // Lidar scans of `robots` (LiveWorld::Scans, rays cast on `pool`); with
+  // CoverageSource::kScans they also count for coverage.
+  std::vector<StampedScan> Scans(const std::vector<int>& robots, WorkerPool* pool = nullptr);
   // With CoverageSource::kAgentMaps: `robot`'s own map (in its start frame)
   // changed by `changes` when it integrated its scan.
   void RecordAgentMap(int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes);

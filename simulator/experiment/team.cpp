@@ -20,6 +20,20 @@ TeamAgentOptions TeamAgentOptionsFor(const RunConfig& config) {
 }
 
 void Team::BusRadio::Send(TeamMessage message) {
+  if (held_) {
+    waiting_.push_back(std::move(message));
+  } else {
+    Put(std::move(message));
+  }
+}
+
+void Team::BusRadio::Release() {
+  held_ = false;
+  for (TeamMessage& message : waiting_) Put(std::move(message));
+  waiting_.clear();
+}
+
+void Team::BusRadio::Put(TeamMessage message) {
   const double time_s = SentAt(message);
   if (const auto* scan = std::get_if<StampedScan>(&message)) {
     const int leader = scan->following;
@@ -43,23 +57,44 @@ std::vector<LoopSchedule> AgentSchedules(const RunConfig& config) {
   return schedules;
 }
 
-Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes)
-    : bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL), commands_(config.robots) {
+Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_changes, WorkerPool* pool)
+    : pool_(pool),
+      on_map_changes_(std::move(on_map_changes)),
+      scan_changes_(config.robots),
+      bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL),
+      commands_(config.robots) {
   TeamAgentOptions options = TeamAgentOptionsFor(config);
-  // The robots plan one after another on this thread: one search scratch
-  // serves them all (agent/path_planner.h).
-  options.exploration.planner.shared_scratch = MakePlannerScratch();
+  // Each robot plans within its own control step, on whichever thread runs
+  // it: one search scratch per thread serves them all (agent/path_planner.h).
+  options.exploration.planner.thread_scratch = true;
   const std::vector<LoopSchedule> schedules = AgentSchedules(config);
   for (int robot = 0; robot < config.robots; ++robot) {
     radios_.emplace_back(bus_, robot, config.robots == 1);
     merges_.emplace_back(config.team.merge_compute_s);
     AgentNode::MapChanges changes;
-    if (on_map_changes) {
-      changes = [on_map_changes, robot](const OccupancyMap& map, const std::vector<CellClassChange>& cells) {
-        on_map_changes(robot, map, cells);
+    if (on_map_changes_) {
+      changes = [this, robot](const OccupancyMap&, const std::vector<CellClassChange>& cells) {
+        scan_changes_[robot].insert(scan_changes_[robot].end(), cells.begin(), cells.end());
       };
     }
     nodes_.emplace_back(robot, options, radios_.back(), merges_.back(), timing, std::move(changes), schedules[robot]);
+  }
+}
+
+void Team::ForEachHeld(const std::vector<int>& robots, const std::function<void(int robot)>& body) {
+  for (const int robot : robots) radios_[robot].Hold();
+  const auto run = [&](int index) { body(robots[index]); };
+  if (pool_) {
+    pool_->ForEach(static_cast<int>(robots.size()), run);
+  } else {
+    for (int index = 0; index < static_cast<int>(robots.size()); ++index) run(index);
+  }
+  for (const int robot : robots) radios_[robot].Release();
+  if (!on_map_changes_) return;
+  for (const int robot : robots) {  // Own scans handled (now or queued behind a merge).
+    if (scan_changes_[robot].empty()) continue;
+    on_map_changes_(robot, nodes_[robot].agent().explorer().map(), scan_changes_[robot]);
+    scan_changes_[robot].clear();
   }
 }
 
@@ -68,7 +103,15 @@ void Team::OnLinkState(const LinkState& state) {
   for (AgentNode& node : nodes_) node.OnLinkState(state);
 }
 
-void Team::OnScan(const StampedScan& scan) { nodes_[scan.robot_id].OnScan(scan); }
+void Team::OnScans(const std::vector<StampedScan>& scans) {
+  std::vector<int> robots;
+  for (const StampedScan& scan : scans) robots.push_back(scan.robot_id);
+  ForEachHeld(robots, [&](int robot) {
+    for (const StampedScan& scan : scans) {
+      if (scan.robot_id == robot) nodes_[robot].OnScan(scan);
+    }
+  });
+}
 
 void Team::Deliver(int robot, double time_s) {
   AgentNode& node = nodes_[robot];
@@ -86,7 +129,9 @@ const std::vector<VelocityCommand>& Team::Step(double time_s, const std::vector<
     Deliver(robot, time_s);
     for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
   }
-  for (int robot = 0; robot < size(); ++robot) commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose);
+  std::vector<int> robots(size());
+  for (int robot = 0; robot < size(); ++robot) robots[robot] = robot;
+  ForEachHeld(robots, [&](int robot) { commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose); });
   return commands_;
 }
 

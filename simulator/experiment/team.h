@@ -8,7 +8,10 @@
 // node's control loop runs at its own period and phase (AgentSchedules); the
 // election is ticked every simulation step, as the deployment's election
 // thread runs beside the control loop; a merge takes team.merge_compute_s
-// (ModelledMerges). Deterministic for a seed.
+// (ModelledMerges). Deterministic for a seed, whatever the threads: with a
+// worker pool, the robots integrate their scans and run their control steps
+// at once, each on its own robot, and what they send is put on the bus
+// afterwards in robot order, as one thread would have sent it.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +23,7 @@
 
 #include "agent/agent_node.h"
 #include "common/timing_stats.h"
+#include "common/worker_pool.h"
 #include "simulator/experiment/message_bus.h"
 #include "simulator/experiment/run_config.h"
 
@@ -39,7 +43,9 @@ class Team {
   // own scans in its map.
   using MapChanges =
       std::function<void(int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes)>;
-  explicit Team(const RunConfig& config, TimingStats* timing = nullptr, MapChanges on_map_changes = nullptr);
+  // `pool` (optional): the threads the robots' work runs on.
+  explicit Team(const RunConfig& config, TimingStats* timing = nullptr, MapChanges on_map_changes = nullptr,
+                WorkerPool* pool = nullptr);
 
   int size() const { return static_cast<int>(nodes_.size()); }
   const AgentNode& node(int robot) const { return nodes_[robot]; }
@@ -56,9 +62,10 @@ class Team {
   // The simulator's new link state. Every node hears it at once; a robot
   // that took part in a meeting sends its snapshot to its (new) cluster.
   void OnLinkState(const LinkState& state);
-  // `robot`'s own scan; a follower also sends it to its leader, who
-  // integrates it into its map.
-  void OnScan(const StampedScan& scan);
+  // Each robot's own scan (at most one per robot); a follower also sends it
+  // to its leader, who integrates it into its map. `on_map_changes` hears
+  // the changes afterwards, in the scans' order.
+  void OnScans(const std::vector<StampedScan>& scans);
   // Advances the team to `time_s` with each robot's odometry: delivers what
   // is due, ticks every election, and steps each node whose loop is due.
   // Returns each robot's command, held between its steps.
@@ -67,19 +74,32 @@ class Team {
  private:
   using Message = std::variant<ElectionMessage, TeamMessage>;
   using Bus = InProcessBus<Message>;
-  // A node's radio: the bus, from one robot.
+  // A node's radio: the bus, from one robot. While held, what the node
+  // sends waits in the radio until Release puts it on the bus.
   class BusRadio final : public AgentRadio {
    public:
     BusRadio(Bus& bus, int robot, bool alone) : bus_(bus), robot_(robot), alone_(alone) {}
     void Send(TeamMessage message) override;
+    void Hold() { held_ = true; }
+    void Release();
 
    private:
+    void Put(TeamMessage message);
     Bus& bus_;
     const int robot_;
     const bool alone_;  // A team of one sends nothing.
+    bool held_ = false;
+    std::vector<TeamMessage> waiting_;
   };
   void Deliver(int robot, double time_s);
+  // body(robot) for each of `robots` on the pool, radios held; then the
+  // radios release and the map changes are reported, in robot order.
+  void ForEachHeld(const std::vector<int>& robots, const std::function<void(int robot)>& body);
 
+  WorkerPool* const pool_;
+  const MapChanges on_map_changes_;
+  // Per robot: the changes its own scans made, until ForEachHeld reports them.
+  std::vector<std::vector<CellClassChange>> scan_changes_;
   Bus bus_;
   // Built in place, never moved: nodes hold their radio and merge runner.
   std::deque<BusRadio> radios_;

@@ -19,16 +19,25 @@ bool HasLineOfSight(const GroundTruthMap& map, const Point2& from, const Point2&
   return CastRay(map, from, std::atan2(delta.y(), delta.x()), distance) >= distance;
 }
 
-LaserScan SimulateScan(const GroundTruthMap& map, const Pose2& pose, const LidarOptions& options,
-                       std::mt19937_64& rng) {
+std::vector<double> CastBeams(const GroundTruthMap& map, const Pose2& pose, const LidarOptions& options) {
+  const double increment = 2.0 * M_PI / options.beam_count;
+  std::vector<double> ranges(options.beam_count);
+  for (int beam = 0; beam < options.beam_count; ++beam) {
+    // LaserScan::AngleOf's arithmetic, so a beam goes where the scan says.
+    ranges[beam] = CastRay(map, pose.position(), pose.theta + (-M_PI + beam * increment), options.range_m);
+  }
+  return ranges;
+}
+
+LaserScan AddRangeNoise(const std::vector<double>& ranges, const LidarOptions& options, std::mt19937_64& rng) {
   LaserScan scan;
   scan.angle_min = -M_PI;
   scan.angle_increment = 2.0 * M_PI / options.beam_count;
   scan.range_max = options.range_m;
-  scan.ranges.resize(options.beam_count);
+  scan.ranges.resize(ranges.size());
   std::normal_distribution<double> noise(0.0, options.range_noise_stddev_m);
-  for (int beam = 0; beam < options.beam_count; ++beam) {
-    const double range = CastRay(map, pose.position(), pose.theta + scan.AngleOf(beam), options.range_m);
+  for (size_t beam = 0; beam < ranges.size(); ++beam) {
+    const double range = ranges[beam];
     // A return keeps its noise but never reaches range_max, which means "no return".
     const double noisy = range < options.range_m
                              ? std::clamp(range + noise(rng), 0.0, std::nextafter(options.range_m, 0.0))
@@ -36,6 +45,11 @@ LaserScan SimulateScan(const GroundTruthMap& map, const Pose2& pose, const Lidar
     scan.ranges[beam] = static_cast<float>(noisy);
   }
   return scan;
+}
+
+LaserScan SimulateScan(const GroundTruthMap& map, const Pose2& pose, const LidarOptions& options,
+                       std::mt19937_64& rng) {
+  return AddRangeNoise(CastBeams(map, pose, options), options, rng);
 }
 
 }  // namespace rendezvous

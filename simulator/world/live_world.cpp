@@ -37,14 +37,27 @@ StampedPose LiveWorld::Odometry(int robot) const {
   return {robot, time_s(), robots_[robot].track.start.inverse() * robots_[robot].world_pose};
 }
 
-StampedScan LiveWorld::Scan(int robot) {
-  StampedScan scan;
-  scan.robot_id = robot;
-  scan.time_s = time_s();
-  scan.pose = Odometry(robot).pose;
+StampedScan LiveWorld::Scan(int robot) { return Scans({robot}).front(); }
+
+std::vector<StampedScan> LiveWorld::Scans(const std::vector<int>& robots, WorkerPool* pool) {
   ScopedTimer timer(timing_, "scan");
-  scan.scan = SimulateScan(map_, robots_[robot].world_pose, options_.lidar, noise_rng_);
-  return scan;
+  std::vector<std::vector<double>> ranges(robots.size());
+  const auto cast = [&](int index) { ranges[index] = CastBeams(map_, robots_[robots[index]].world_pose, options_.lidar); };
+  if (pool) {
+    pool->ForEach(static_cast<int>(robots.size()), cast);
+  } else {
+    for (int index = 0; index < static_cast<int>(robots.size()); ++index) cast(index);
+  }
+  std::vector<StampedScan> scans;
+  for (size_t index = 0; index < robots.size(); ++index) {
+    StampedScan scan;
+    scan.robot_id = robots[index];
+    scan.time_s = time_s();
+    scan.pose = Odometry(robots[index]).pose;
+    scan.scan = AddRangeNoise(ranges[index], options_.lidar, noise_rng_);
+    scans.push_back(std::move(scan));
+  }
+  return scans;
 }
 
 LinkState LiveWorld::UpdateLinks(const std::vector<bool>& present) {

@@ -16,6 +16,7 @@
 
 #include "agent/team_messages.h"
 #include "common/timing_stats.h"
+#include "common/worker_pool.h"
 #include "simulator/world/cluster_tracker.h"
 #include "simulator/world/ground_truth_map.h"
 #include "simulator/world/lidar.h"
@@ -67,6 +68,9 @@ class LiveWorld {
   StampedPose Odometry(int robot) const;
   // A lidar scan from robot `robot`'s true pose, with its odometry pose.
   StampedScan Scan(int robot);
+  // The scans of `robots`, in that order, as Scan one after another gives
+  // them; the rays are cast on `pool`'s threads (optional).
+  std::vector<StampedScan> Scans(const std::vector<int>& robots, WorkerPool* pool = nullptr);
   // Robot `robot`'s start: the origin of its map frame, in the world.
   const Pose2& start(int robot) const { return robots_[robot].track.start; }
   // Where robot `robot` truly is (world frame): for the referee's metrics, never for agents.
