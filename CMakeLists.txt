@@ -136,8 +136,9 @@ target_link_libraries(rendezvous_deployment PUBLIC rendezvous_visualizer rendezv
 
 add_executable(rendezvous apps/rendezvous_main.cpp apps/bench_command.cpp apps/campaign_command.cpp apps/deployment_commands.cpp
                           apps/map_commands.cpp
-                          apps/run_command.cpp apps/trace_map_command.cpp)
+                          apps/run_command.cpp apps/subcommand_hint.cpp apps/trace_map_command.cpp)
 target_link_libraries(rendezvous PRIVATE rendezvous_deployment CLI11::CLI11)
+target_compile_definitions(rendezvous PRIVATE RENDEZVOUS_VERSION="${PROJECT_VERSION}")
 
 include(CTest)
 if(BUILD_TESTING)

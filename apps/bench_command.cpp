@@ -13,9 +13,7 @@ namespace rendezvous {
 
 int BenchCommand(const BenchOptions& options) {
   std::vector<std::string> overrides = options.overrides;
-  const RunConfig config = options.config_path.empty()
-                               ? ParseRunConfig({{"map", "ring"}, {"robots", 1}}, "built-in bench", overrides)
-                               : LoadRunConfig(options.config_path, overrides);
+  const RunConfig config = LoadRunConfig(options.config_path, overrides);  // Empty path: the defaults.
   if (options.repeats < 1) throw InputError("--repeats: value " + std::to_string(options.repeats) + " must be >= 1");
   const GroundTruthMap map = LoadRosMap(ResolveMapPath(config));
   TimingStats timing;

@@ -89,9 +89,17 @@ class DeploymentCommands {
 
  private:
   friend DeploymentCommands AddDeploymentCommands(CLI::App& app);
+
+// When argv names a subcommand `app` does not have: the error, with the
+// closest name ("did you mean"); else "".
+std::string SubcommandHint(const CLI::App& app, int argc, char** argv);
   struct Parsed;
   std::shared_ptr<Parsed> parsed_;
 };
 DeploymentCommands AddDeploymentCommands(CLI::App& app);
+
+// When argv names a subcommand `app` does not have: the error, with the
+// closest name ("did you mean"); else "".
+std::string SubcommandHint(const CLI::App& app, int argc, char** argv);
 
 }  // namespace rendezvous

@@ -60,6 +60,11 @@ int DescribeMapCommand(const std::string& map, bool as_json) {
               description.width_m, description.height_m, description.free_area_m2, description.occupied_area_m2,
               description.unknown_area_m2, description.free_components, description.largest_component_area_m2,
               description.regions);
+  if (description.free_border_cells > 0) {
+    std::printf("  warning: %d free cells on the image border: if the outside of the building is marked free, "
+                "robots may start and explore outside it (mark it unknown or occupied)\n",
+                description.free_border_cells);
+  }
   return 0;
 }
 

@@ -13,11 +13,12 @@ int main(int argc, char** argv) {
   using namespace rendezvous;
   CLI::App app{"rendezvous: multi-robot frontier-based exploration and rendezvous (FBE, FBR)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "rendezvous " RENDEZVOUS_VERSION);
   const CLI::Range kCounts(1, 1000000);
 
   RunCommandOptions run;
   CLI::App* run_command = app.add_subcommand("run", "Run one experiment in simulated time (batch mode)");
-  run_command->add_option("--config", run.config_path, "JSON config (see config/)")->required();
+  run_command->add_option("--config", run.config_path, "JSON config (see config/); default: the built-in defaults");
   run_command->add_option("--set", run.overrides, "Override a config key: key=value, e.g. lidar.range_m=8");
   run_command->add_option("--out", run.output_directory, "Directory for result.json and trajectories.png")
       ->required();
@@ -99,8 +100,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    if (error.get_exit_code() == 0) return app.exit(error);  // --help.
-    std::fprintf(stderr, "rendezvous: error: %s\n", error.what());
+    if (error.get_exit_code() == 0) return app.exit(error);  // --help, --version.
+    const std::string hint = SubcommandHint(app, argc, argv);
+    std::fprintf(stderr, "rendezvous: error: %s\n", hint.empty() ? error.what() : hint.c_str());
     return 2;
   }
   try {

@@ -1,6 +1,8 @@
 // `rendezvous run`: one batch run (simulator/experiment/batch_run.h) and its pictures.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <utility>
 
 #include "apps/commands.h"
 #include "common/atomic_file.h"
@@ -8,6 +10,7 @@
 #include "common/text.h"
 #include "common/worker_pool.h"
 #include "simulator/experiment/batch_run.h"
+#include "simulator/world/map_description.h"
 #include "simulator/world/map_io.h"
 #include "simulator/experiment/run_config.h"
 #include "visualizer/trajectory_report.h"
@@ -33,21 +36,37 @@ int RunCommand(const RunCommandOptions& options) {
   report.seed = config.seed;
   if (options.frames_every_s < 0.0 ||
       (options.frames_every_s > 0.0 && config.time_limit_s / options.frames_every_s > 10000.0)) {
-    throw InputError("--frames-every: value " + std::to_string(options.frames_every_s) +
+    throw InputError("--frames-every: value " + FormatNumber(options.frames_every_s) +
                      " must be > 0 and give at most 10000 frames over time_limit_s");
   }
   if (options.layers_at_s != -1.0 && !(options.layers_at_s >= 0.0 && options.layers_at_s <= config.time_limit_s)) {
-    throw InputError("--layers-at: value " + std::to_string(options.layers_at_s) + " must be in [0, time_limit_s = " +
-                     std::to_string(config.time_limit_s) + "]");
+    throw InputError("--layers-at: value " + FormatNumber(options.layers_at_s) + " must be in [0, time_limit_s = " +
+                     FormatNumber(config.time_limit_s) + "]");
   }
   const std::optional<double> layers_at =
       options.layers_at_s >= 0.0 ? std::optional<double>(options.layers_at_s) : std::nullopt;
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
+  if (const int border = FreeBorderCells(map); border > 0 && !options.quiet) {
+    std::fprintf(stderr, "rendezvous: warning: %s: %d free cells on the image border; if the outside is marked free, "
+                 "robots may start outside the building (`map describe`)\n", map_path.c_str(), border);
+  }
   const bool created = PrepareOutputDirectory(options.output_directory);
   const bool interactive = !options.quiet && ::isatty(STDERR_FILENO);
+  // Start-up analyses (starts, explorable area, oracle) take seconds on big maps: say so.
+  const bool big_map = !options.quiet && map.limits().CellCount() > 1000000;
+  const auto started = std::chrono::steady_clock::now();
+  if (big_map) {
+    std::fprintf(stderr, "  start-up: placing robots, explorable area%s on %d x %d cells...\n",
+                 config.robots > 1 ? ", oracle meeting" : "", map.limits().width, map.limits().height);
+  }
+  bool first_progress = true;
   const ProgressCallback progress = [&](double time_s, double coverage) {
     if (options.quiet) return;
+    if (big_map && std::exchange(first_progress, false)) {
+      std::fprintf(stderr, "  start-up done in %.1f s\n",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    }
     if (interactive) {
       std::fprintf(stderr, "\r  simulated %6.0f / %.0f s, coverage %5.1f%%", time_s, config.time_limit_s,
                    100.0 * coverage);
@@ -80,6 +99,10 @@ int RunCommand(const RunCommandOptions& options) {
     png_note = ", " + png_path;
   }
   if (layers) {
+    if (layers->time_s < options.layers_at_s - 1e-9) {
+      std::fprintf(stderr, "rendezvous: warning: --layers-at %s: the run ended at %s s; layers.png shows its end\n",
+                   FormatNumber(options.layers_at_s).c_str(), FormatNumber(layers->time_s).c_str());
+    }
     RunOutcome at = OutcomeAt(outcome, layers->time_s);
     at.layers = std::move(layers);
     TrajectoryReportOptions layer_report = report;

@@ -73,7 +73,7 @@ int Launch(const LaunchOptions& options) {
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);  // Checked here, before anything starts.
   if (!(options.real_time_factor > 0.0)) {
-    throw InputError("--rtf: value " + std::to_string(options.real_time_factor) + " must be > 0");
+    throw InputError("--rtf: value " + FormatNumber(options.real_time_factor) + " must be > 0");
   }
   std::map<int, double> kills;
   for (const std::string& kill : options.kills) kills.insert(ParseKill(kill, config.robots));
@@ -128,7 +128,7 @@ int Launch(const LaunchOptions& options) {
   int ready[2] = {-1, -1};
   if (pipe2(ready, O_CLOEXEC | O_NONBLOCK) != 0) throw InputError(std::string("launch: pipe: ") + std::strerror(errno));
   std::vector<std::string> sim = {executable, "sim", "--out", options.output_directory, "--rtf",
-                                  std::to_string(options.real_time_factor), "--ready-fd", "3"};
+                                  FormatNumber(options.real_time_factor), "--ready-fd", "3"};
   sim.insert(sim.end(), common.begin(), common.end());
   if (options.quiet) sim.push_back("--quiet");
   if (options.lockstep) sim.push_back("--lockstep");

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "common/input_error.h"
 #include "simulator/experiment/campaign.h"
@@ -186,6 +187,11 @@ TEST_CASE("campaign: bad campaign files are one-line errors naming the file and 
                                             {"environment": "ring", "config": "base.json", "robots": 3}])"),
                      {"'cells'", "ring-m3"});
   CheckCampaignError(WriteCampaign(dir, "[]"), {"'cells'"});
+  // Names become file names: caught when the campaign loads, not after simulating.
+  CheckCampaignError(WriteCampaign(dir, R"([{"environment": "Ring/A", "config": "base.json", "robots": 3}])"),
+                     {"'cells[0].environment'", "Ring/A", "names the runs' files"});
+  CheckCampaignError(WriteCampaign(dir, R"([{"environment": "..", "config": "base.json", "robots": 3}])"),
+                     {"'cells[0].environment'"});
   CheckCampaignError(dir.Write("broken.json", "{"), {"broken.json: not valid JSON"});
   CheckCampaignError(dir.Write("list.json", "[1]"), {"list.json: not a JSON object"});
 }
@@ -293,6 +299,32 @@ TEST_CASE("campaign: the table's t, R, Delta_t and area difference on hand-made 
   CHECK(runs.find("Ring,2,fbe,2,false,time_limit,false,,50") != std::string::npos);
   CHECK(runs.find("Ring,2,fbr,2,true,rendezvous,true,200") != std::string::npos);
   CHECK(markdown.find("| Ring | 2 | 0 | 1 | 100.0 | 1.00 | 1 | 0 | 300.0 | 0.50 |") != std::string::npos);
+}
+
+TEST_CASE("campaign: CSV fields with a comma or a quote are quoted as RFC 4180 says") {
+  TempDir dir;
+  const CampaignPlan plan = LoadCampaign(WriteCampaign(
+      dir, R"([{"environment": "Ring, \"A\"", "config": "base.json", "robots": 2}])", R"("seeds": 1,)"));
+  std::vector<RunRecord> records;
+  for (const CampaignRun& run : plan.runs) records.push_back(*RecordFromResult(run, ResultFor(run, 100.0), "r.json"));
+  const std::string runs = RunsCsv(plan, records);
+  CHECK(runs.find("\n\"Ring, \"\"A\"\"\",2,fbr,1,true,") != std::string::npos);
+  const std::string table = CampaignCsv(plan, SummarizeCampaign(plan, records));
+  CHECK(table.find("\n\"Ring, \"\"A\"\"\",2,fbr,") != std::string::npos);
+  // Every row has as many fields as the header once quoted commas are not counted.
+  const auto fields = [](const std::string& line) {
+    int count = 1;
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      count += c == ',' && !quoted;
+    }
+    return count;
+  };
+  std::istringstream lines(runs);
+  std::string header, line;
+  std::getline(lines, header);
+  while (std::getline(lines, line)) CHECK(fields(line) == fields(header));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include <vector>
 
 
+#include "common/text.h"
 #include "tests/cli_runner.h"
 #include "tests/temp_dir.h"
 
@@ -272,6 +273,91 @@ TEST_CASE("cli: an unknown subcommand exits 2") {
   CHECK_FALSE(result.err.empty());
 }
 
+TEST_CASE("cli: a mistyped subcommand or key gets a did-you-mean, at any level") {
+  CheckInputError(RunCli({"runn", "--out", "x"}), {"unknown subcommand 'runn'", "did you mean 'run'?"});
+  CheckInputError(RunCli({"map", "descibe", "ring"}), {"'descibe'", "rendezvous map", "did you mean 'describe'?"});
+  TempDir dir;
+  const CliResult key = RunCli({"run", "--out", dir.File("out"), "--quiet", "--set", "lidar.rang_m=8"});
+  CheckInputError(key, {"--set lidar.rang_m=8", "unknown key 'lidar.rang_m'", "did you mean 'lidar.range_m'?"});
+  const std::string config = dir.Write("config.json", R"({"exploraton": {}})");
+  CheckInputError(RunCli({"run", "--config", config, "--out", dir.File("out")}),
+                  {"config.json", "'exploraton'", "did you mean 'exploration'?"});
+  CHECK_FALSE(fs::exists(dir.File("out")));
+}
+
+TEST_CASE("cli: --version prints the version and exits 0") {
+  const CliResult result = RunCli({"--version"});
+  CHECK(result.exit_code == 0);
+  CHECK(result.out.rfind("rendezvous 0.", 0) == 0);
+}
+
+TEST_CASE("cli: run without --config runs the built-in defaults (one FBE robot on Ring)") {
+  TempDir dir;
+  const CliResult run = RunCli({"run", "--out", dir.File("out"), "--quiet", "--set", "time_limit_s=3", "--set",
+                                "write_png=false"});
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  const json result = json::parse(ReadFile(dir.File("out/result.json")));
+  CHECK(result["config"]["map"] == "ring");
+  CHECK(result["config"]["method"] == "fbe");
+  CHECK(result["robots"] == 1);
+  CHECK(result["sim_time_s"].get<double>() == doctest::Approx(3.0));
+}
+
+TEST_CASE("cli: --set map=PATH is relative to the working directory, and its errors name --set") {
+  TempDir dir;
+  fs::create_directories(dir.File("configs"));
+  WriteMap(dir, "two_rooms", kTwoRooms);  // Beside configs/, not in it.
+  dir.Write("configs/config.json", R"({"robots": 1, "time_limit_s": 5, "write_png": false})");
+  const std::string command = "cd " + ShellQuote(dir.File("")) + " && " + ShellQuote(RENDEZVOUS_BINARY) +
+                              " run --config configs/config.json --quiet --out out --set map=";
+  const CliResult run = testing::RunShell(command + "two_rooms.yaml");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(fs::exists(dir.File("out/result.json")));
+  const CliResult missing = testing::RunShell(command + "no_such.yaml");
+  CheckInputError(missing, {"--set map=no_such.yaml", "neither a shipped map"});
+  CHECK_FALSE(Contains(missing.err, "config.json"));
+}
+
+TEST_CASE("cli: a map image given instead of its YAML says to give the YAML") {
+  TempDir dir;
+  WriteMap(dir, "two_rooms", kTwoRooms);
+  CheckInputError(RunCli({"run", "--out", dir.File("out"), "--set", "map=" + dir.File("two_rooms.pgm")}),
+                  {"two_rooms.pgm", "is an image", "give the map's YAML"});
+  CHECK_FALSE(fs::exists(dir.File("out")));
+  dir.Write("picture.png", std::string("\x89PNG\r\n\x1a\n", 8) + "rest");
+  CheckInputError(RunCli({"map", "describe", dir.File("picture.png")}), {"picture.png", "is an image"});
+}
+
+TEST_CASE("cli: numbers in messages are written plainly") {
+  TempDir dir;
+  WriteMap(dir, "room", kRoom);
+  const std::string config = dir.Write("config.json", R"({"map": "room.yaml", "robots": 3})");
+  const CliResult result = RunCli({"run", "--config", config, "--out", dir.File("out")});
+  CheckInputError(result, {"8 m apart", "0.35 m clearance"});
+  CHECK_FALSE(Contains(result.err, "000000"));
+}
+
+TEST_CASE("cli: map describe and run warn when free space touches the image border") {
+  TempDir dir;
+  // The building's outside drawn free, as many floor-plan datasets do.
+  const std::string yaml = WriteMap(dir, "open",
+                                    {"............", "............", "..########..", "..#......#..",
+                                     "..#......#..", "..########..", "............", "............"});
+  const CliResult describe = RunCli({"map", "describe", yaml});
+  CHECK(describe.exit_code == 0);
+  CHECK(Contains(describe.out, "warning: 396 free cells on the image border"));
+  const CliResult json_describe = RunCli({"map", "describe", "--json", yaml});
+  CHECK(json::parse(json_describe.out)["free_border_cells"] == 396);
+  const CliResult run = RunCli({"run", "--out", dir.File("out"), "--set", "map=" + yaml, "--set", "time_limit_s=1",
+                                "--set", "write_png=false"});
+  INFO("stderr: " << run.err);
+  CHECK(run.exit_code == 0);
+  CHECK(Contains(run.err, "free cells on the image border"));
+  CHECK_FALSE(Contains(RunCli({"map", "describe", "ring"}).out, "warning"));
+}
+
 TEST_CASE("cli: no subcommand exits 2") {
   const CliResult result = RunCli({});
   CHECK(result.exit_code == 2);
@@ -284,10 +370,6 @@ TEST_CASE("cli: a missing required option exits 2 naming the option and creates 
   CliResult result = RunCli({"run", "--config", config});
   CHECK(result.exit_code == 2);
   CHECK(Contains(result.err, "--out"));
-  result = RunCli({"run", "--out", dir.File("out")});
-  CHECK(result.exit_code == 2);
-  CHECK(Contains(result.err, "--config"));
-  CHECK_FALSE(fs::exists(dir.File("out")));
   result = RunCli({"map", "generate", "--kind", "ring"});
   CHECK(result.exit_code == 2);
   CHECK(Contains(result.err, "--out"));
@@ -476,8 +558,16 @@ TEST_CASE("cli: --layers-at also writes layers.png, and out of range it is a one
   CHECK(dir.Entries(dir.File("out")) == std::vector<std::string>{"layers.png", "result.json", "trajectories.png"});
   CHECK(ReadFile(dir.File("out/layers.png")).substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
   CheckInputError(RunCli({"run", "--config", config, "--out", dir.File("bad"), "--layers-at", "601"}),
-                  {"--layers-at", "601"});
+                  {"--layers-at", "601", "time_limit_s = 600"});
   CHECK_FALSE(fs::exists(dir.File("bad")));
+  // Past the run's end (FBE explores the rooms well before 590 s): a warning with the real end.
+  const CliResult late = RunCli({"run", "--config", config, "--out", dir.File("late"), "--quiet", "--set",
+                                 "method=fbe", "--layers-at", "590"});
+  REQUIRE(late.exit_code == 0);
+  const double end_s = json::parse(ReadFile(dir.File("late/result.json")))["sim_time_s"].get<double>();
+  REQUIRE(end_s < 590.0);
+  CHECK(Contains(late.err, "warning: --layers-at 590: the run ended at " + FormatNumber(end_s) + " s"));
+  CHECK(fs::exists(dir.File("late/layers.png")));
 }
 
 TEST_CASE("cli: the same seed gives the same result.json, another seed another start pose") {

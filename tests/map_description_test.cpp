@@ -100,7 +100,8 @@ TEST_CASE("map description: an empty grid has no area and no components") {
 
 TEST_CASE("map description: JSON keys are the field names") {
   const nlohmann::json json = ToJson(DescribeMap(TwoRooms(true)));
-  CHECK(json.size() == 11);
+  CHECK(json.size() == 12);
+  CHECK(json.at("free_border_cells") == 0);
   CHECK(json.at("width_cells") == 135);
   CHECK(json.at("height_cells") == 80);
   CHECK(json.at("resolution_m").get<double>() == doctest::Approx(0.05));

@@ -63,8 +63,9 @@ TEST_CASE("run config: nested keys and --set overrides are applied, derived fiel
 }
 
 TEST_CASE("run config: unknown keys, wrong types and out-of-range values name the key and value") {
-  CHECK(ErrorOf({{"robts", 3}}) == "test.json: unknown key 'robts'");
-  CHECK(ErrorOf({{"lidar", {{"range", 3}}}}) == "test.json: unknown key 'lidar.range'");
+  CHECK(ErrorOf({{"robts", 3}}) == "test.json: unknown key 'robts' (did you mean 'robots'?)");
+  CHECK(ErrorOf({{"lidar", {{"range", 3}}}}) == "test.json: unknown key 'lidar.range' (did you mean 'lidar.range_m'?)");
+  CHECK(ErrorOf({{"colour", 3}}) == "test.json: unknown key 'colour'");  // Nothing close.
   CHECK(ErrorOf({{"robots", 0}}) == "test.json: key 'robots': value 0 must be an integer in [1, 64]");
   CHECK(ErrorOf({{"robots", 2.5}}) == "test.json: key 'robots': value 2.5 must be an integer in [1, 64]");
   CHECK(ErrorOf({{"lidar", {{"range_m", -3}}}}) ==

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/input_error.h"
+#include "common/text.h"
 
 namespace rendezvous {
 namespace {
@@ -412,7 +413,7 @@ RunOutcome OutcomeAt(const RunOutcome& outcome, double time_s) {
 int WriteTrajectoryFrames(const GroundTruthMap& map, const RunOutcome& outcome, const TrajectoryReportOptions& options,
                           double period_s, const std::string& directory) {
   if (!(period_s > 0.0) || outcome.sim_time_s / period_s > 10000.0) {
-    throw InputError("--frames-every: value " + std::to_string(period_s) +
+    throw InputError("--frames-every: value " + FormatNumber(period_s) +
                      " must be > 0 and give at most 10000 frames for " + Seconds(outcome.sim_time_s));
   }
   int frame = 0;

@@ -173,6 +173,14 @@ CampaignPlan LoadCampaign(const std::string& path, std::optional<int> seeds,
     }
     CampaignCell cell;
     cell.environment = entry["environment"].get<std::string>();
+    // It names the runs' files: no directories, nothing invisible.
+    const bool bad_character = std::any_of(cell.environment.begin(), cell.environment.end(), [](char c) {
+      return c == '/' || c == '\\' || std::iscntrl(static_cast<unsigned char>(c));
+    });
+    if (bad_character || cell.environment == "." || cell.environment == "..") {
+      Fail(path, prefix + "environment", entry["environment"],
+           "must not contain '/', '\\' or control characters, nor be '.' or '..' (it names the runs' files)");
+    }
     cell.robots = ReadInt(entry, "robots", 2, 64, path, prefix);
     cell.paper = entry.value("paper", json());
     if (!cell.paper.is_null() && !cell.paper.is_object()) Fail(path, prefix + "paper", cell.paper, "must be an object");
@@ -418,7 +426,7 @@ std::string CampaignCsv(const CampaignPlan& plan, const std::vector<CellSummary>
   for (const CellSummary& cell : cells) {
     for (size_t m = 0; m < cell.methods.size(); ++m) {
       const MethodSummary& method = cell.methods[m];
-      out << cell.cell->environment << "," << cell.cell->robots << "," << plan.methods[m] << "," << method.runs << ","
+      out << CsvField(cell.cell->environment) << "," << cell.cell->robots << "," << CsvField(plan.methods[m]) << "," << method.runs << ","
           << method.rendezvous << "," << Format("%.6g", method.success_rate) << ","
           << Format("%.6g", method.success_rate_ci95.low) << "," << Format("%.6g", method.success_rate_ci95.high)
           << "," << cell_text(method.time_s.mean) << "," << cell_text(method.time_s.stddev) << ","
@@ -491,7 +499,7 @@ std::string RunsCsv(const CampaignPlan& plan, const std::vector<RunRecord>& reco
   out << "\n";
   for (const RunRecord& record : records) {
     const CampaignCell& cell = plan.cells[record.cell];
-    out << cell.environment << "," << cell.robots << "," << record.method << "," << record.seed << ","
+    out << CsvField(cell.environment) << "," << cell.robots << "," << CsvField(record.method) << "," << record.seed << ","
         << (record.rendezvous ? "true" : "false") << "," << record.end_reason << ","
         << (record.navigation_failure ? "true" : "false") << ","
         << (record.time_s ? Format("%.6g", *record.time_s) : "") << ","

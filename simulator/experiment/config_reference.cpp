@@ -12,7 +12,7 @@ namespace {
 const std::map<std::string, std::string>& Meanings() {
   static const std::map<std::string, std::string> meanings = {
       {"description", "free text copied into `result.json`"},
-      {"map", "a shipped map (`ring`, `office`, `intel`, `campus-1`, `campus-2`, `authors-ring`, `authors-office`, `authors-intel`, `authors-campus-1`, `authors-campus-2`) or the path of a ROS map YAML, relative to the config"},
+      {"map", "a shipped map (`ring`, `office`, `intel`, `campus-1`, `campus-2`, `authors-ring`, `authors-office`, `authors-intel`, `authors-campus-1`, `authors-campus-2`) or the path of a ROS map YAML, relative to the config file (given with `--set`, to the working directory)"},
       {"robots", "team size; with more than one, robots meet, merge, elect a leader and follow it (docs/teams-and-deployment.md)"},
       {"method", "`fbe`: real frontiers only; `fbr`: real and virtual frontiers of the exploration trace"},
       {"seed", "everything random (starts, noise, loop phases) derives from it: same seed, same result"},

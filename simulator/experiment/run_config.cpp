@@ -11,6 +11,7 @@
 
 #include "common/input_error.h"
 #include "common/json_input.h"
+#include "common/text.h"
 
 namespace rendezvous {
 namespace {
@@ -29,9 +30,7 @@ std::string Show(const json& value) {
 }
 
 std::string RangeText(double min, double max, bool min_open) {
-  std::ostringstream text;
-  text << "must be a number in " << (min_open ? "(" : "[") << min << ", " << max << "]";
-  return text.str();
+  return "must be a number in " + std::string(min_open ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) + "]";
 }
 
 // One settable key: how to read it from JSON, how to write it back, and
@@ -42,12 +41,6 @@ struct Option {
   std::function<json()> write;
   std::string accepts;
 };
-
-std::string NumberText(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 
 std::string OrList(const std::vector<std::string>& names) {
   std::string list;
@@ -88,7 +81,7 @@ class OptionTable {
            field = number;
          },
          [&field] { return json(field); },
-         std::string("number in ") + (min_open ? "(" : "[") + NumberText(min) + ", " + NumberText(max) + "]"});
+         std::string("number in ") + (min_open ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) + "]"});
   }
   void Integer(const std::string& key, int& field, int min, int max) {
     options_.push_back({key,
@@ -297,7 +290,15 @@ void ApplyValue(const OptionTable& table, const std::string& key, const json& va
     }
     return;
   }
-  throw InputError(source + ": unknown key '" + key + "'");
+  // A typo is most likely of a key (or section) at the same depth.
+  std::vector<std::string> names;
+  for (const Option& option : table.options()) {
+    for (size_t dot = option.key.find('.'); dot != std::string::npos; dot = option.key.find('.', dot + 1)) {
+      names.push_back(option.key.substr(0, dot));
+    }
+    names.push_back(option.key);
+  }
+  throw InputError(source + ": unknown key '" + key + "'" + DidYouMean(key, names));
 }
 
 // Fields derived from others, filled after every value is read.
@@ -327,6 +328,7 @@ RunConfig ParseRunConfig(const json& json_config, const std::string& source,
     json value = ParseJsonChecked(text, where);
     if (value.is_discarded()) value = text;  // Bare words are strings: --set map=office.
     ApplyValue(table, key, value, where);
+    if (key == "map") config.map_source = where;
   }
   if (!config.starts.poses.empty() && static_cast<int>(config.starts.poses.size()) != config.robots) {
     throw InputError(source + ": key 'starts.poses': " + std::to_string(config.starts.poses.size()) +
@@ -337,6 +339,11 @@ RunConfig ParseRunConfig(const json& json_config, const std::string& source,
 }
 
 RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) {
+    RunConfig config = ParseRunConfig(json::object(), "built-in defaults", overrides);
+    config.source = "built-in defaults";
+    return config;
+  }
   const json json_config = ReadJsonFile(path, "config file");
   RunConfig config = ParseRunConfig(json_config, path, overrides);
   config.source = path;
@@ -390,14 +397,18 @@ std::string ResolveMapPath(const RunConfig& config) {
     }
     return config.map == "intel" ? directory + "/intel/intel.yaml" : directory + "/" + config.map + ".yaml";
   }
+  // A map given with --set is the user's path, relative to where they are;
+  // one in the config file is relative to the file.
+  const bool set_on_command_line = !config.map_source.empty();
   std::filesystem::path path(config.map);
-  if (path.is_relative()) path = std::filesystem::path(config.base_directory) / path;
+  if (path.is_relative() && !set_on_command_line) path = std::filesystem::path(config.base_directory) / path;
+  const std::string where = set_on_command_line ? config.map_source : config.source + ": key 'map'";
   std::error_code error;
   if (!std::filesystem::exists(path, error)) {
     std::string list;
     for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
-    throw InputError(config.source + ": key 'map': value \"" + config.map + "\" is neither a shipped map (" + list +
-                     ") nor an existing file ('" + path.string() + "')");
+    throw InputError(where + ": value \"" + config.map + "\" is neither a shipped map (" + list +
+                     ") nor an existing file ('" + path.string() + "')" + DidYouMean(config.map, names));
   }
   return path.string();
 }

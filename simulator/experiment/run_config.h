@@ -45,6 +45,9 @@ struct RunConfig {
   // placing robots) and the directory `map` is resolved against.
   std::string source = "config";
   std::string base_directory = ".";
+  // Set when `map` came from the command line ("--set map=..."): the path is
+  // then relative to the working directory, and errors name the option.
+  std::string map_source;
 };
 
 // Parses and validates a config file, then applies `overrides` ("key=value",
@@ -68,7 +71,8 @@ struct ConfigKey {
 std::vector<ConfigKey> ConfigKeys();
 
 // Resolves `config.map` to a YAML path: a shipped map name ("ring", "intel",
-// ...) or a path relative to the config's directory. Throws InputError.
+// ...) or a path, relative to the config's directory (or, given with --set,
+// to the working directory). Throws InputError.
 std::string ResolveMapPath(const RunConfig& config);
 
 // Directory holding the shipped maps (RENDEZVOUS_MAPS_DIR overrides it).

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/input_error.h"
+#include "common/text.h"
 
 namespace rendezvous {
 namespace {
@@ -94,7 +95,7 @@ void FitFrame(const std::vector<FloorPlanMarker>& given, FloorPlanTrace* trace) 
   const Eigen::Vector3d solution = design.colPivHouseholderQr().solve(target);
   if (!(solution(0) > 0.0) || !std::isfinite(solution(0))) {
     throw InputError("--marker: the markers' pixel and world positions give no valid scale (a = " +
-                     std::to_string(solution(0)) + " m/px)");
+                     FormatNumber(solution(0)) + " m/px)");
   }
   trace->metres_per_pixel = solution(0);
   trace->offset = Point2(solution(1), solution(2));
@@ -145,7 +146,7 @@ std::string HexOf(const Rgb& colour) {
 FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& options) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw InputError("the picture is empty or not an 8-bit colour image");
   if (!(options.pixels_per_metre >= 0.0) || !std::isfinite(options.pixels_per_metre)) {
-    throw InputError("--pixels-per-metre: value " + std::to_string(options.pixels_per_metre) + " must be > 0");
+    throw InputError("--pixels-per-metre: value " + FormatNumber(options.pixels_per_metre) + " must be > 0");
   }
   if (!(options.resolution_m >= 0.001 && options.resolution_m <= 10.0)) {
     char value[32];
@@ -215,7 +216,7 @@ FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& o
   const double pixel_area = trace.metres_per_pixel * trace.metres_per_pixel;
   CountFreeComponents(&free_pixels, static_cast<int>(std::ceil(options.min_free_component_m2 / pixel_area)), true);
   const cv::Rect free_box = cv::boundingRect(free_pixels);
-  if (free_box.area() == 0) throw InputError("no free area of at least " + std::to_string(options.min_free_component_m2) + " m^2");
+  if (free_box.area() == 0) throw InputError("no free area of at least " + FormatNumber(options.min_free_component_m2) + " m^2");
   if (placed < 2) {
     trace.offset = Point2(-trace.metres_per_pixel * free_box.x, trace.metres_per_pixel * (free_box.y + free_box.height));
     for (TracedMarker& marker : trace.markers) marker.world = trace.WorldOfPixel(marker.pixel);
@@ -233,7 +234,7 @@ FloorPlanTrace TraceFloorPlan(const cv::Mat& bgr, const FloorPlanTraceOptions& o
   limits.height = static_cast<int>(std::ceil((top_left.y() + options.margin_m - limits.origin.y()) / resolution));
   constexpr long kMaxCells = 200L * 1000 * 1000;
   if (limits.width <= 0 || limits.height <= 0 || static_cast<long>(limits.width) * limits.height > kMaxCells) {
-    throw InputError("--resolution: value " + std::to_string(resolution) + " m gives a map of " +
+    throw InputError("--resolution: value " + FormatNumber(resolution) + " m gives a map of " +
                      std::to_string(limits.width) + " x " + std::to_string(limits.height) + " cells");
   }
   // Row r of these masks is cell row height - 1 - r (image order, top first).

@@ -25,6 +25,17 @@ cv::Mat FreeMask(const GroundTruthMap& map) {
 
 }  // namespace
 
+int FreeBorderCells(const GroundTruthMap& map) {
+  const GridLimits& limits = map.limits();
+  int count = 0;
+  for (int x = 0; x < limits.width; ++x) {
+    // Every row of the first and last column, the first and last row of the others.
+    const int step = (x == 0 || x == limits.width - 1) ? 1 : std::max(1, limits.height - 1);
+    for (int y = 0; y < limits.height; y += step) count += map.cells.at(x, y) == TerrainCell::kFree;
+  }
+  return count;
+}
+
 MapDescription DescribeMap(const GroundTruthMap& map) {
   const GridLimits& limits = map.limits();
   MapDescription description;
@@ -41,6 +52,7 @@ MapDescription DescribeMap(const GroundTruthMap& map) {
   description.unknown_area_m2 =
       cell_area * std::count(cells.begin(), cells.end(), TerrainCell::kUnknown);
   if (limits.CellCount() == 0) return description;
+  description.free_border_cells = FreeBorderCells(map);
 
   const cv::Mat free_mask = FreeMask(map);
   cv::Mat labels, stats, centroids;
@@ -78,6 +90,7 @@ nlohmann::json ToJson(const MapDescription& description) {
       {"unknown_area_m2", description.unknown_area_m2},
       {"free_components", description.free_components},
       {"largest_component_area_m2", description.largest_component_area_m2},
+      {"free_border_cells", description.free_border_cells},
       {"regions", description.regions},
   };
 }

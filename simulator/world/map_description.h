@@ -26,9 +26,16 @@ struct MapDescription {
   // after eroding the free space by a 0.6 m disc, which closes doors up to
   // 1.2 m wide while 2-3 m corridors survive.
   int regions = 0;
+  // Free cells on the image's outermost rows and columns. A building drawn
+  // with its outside marked free has many: robots may then start, and
+  // frontiers lead, outside the building.
+  int free_border_cells = 0;
 };
 
 MapDescription DescribeMap(const GroundTruthMap& map);
+
+// Free cells on the map's outermost rows and columns (MapDescription::free_border_cells).
+int FreeBorderCells(const GroundTruthMap& map);
 
 // Keys are the field names.
 nlohmann::json ToJson(const MapDescription& description);

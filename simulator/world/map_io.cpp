@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "common/text.h"
 
 namespace rendezvous {
 namespace {
@@ -237,6 +238,15 @@ MapMetadata ReadMetadata(const std::string& yaml_path) {
   if (error == ENOENT) Fail(yaml_path, "file not found");
   if (error == EINVAL || error == EFBIG) Fail(yaml_path, "file " + ReadError(error));
   if (error != 0) Fail(yaml_path, std::string("cannot read file: ") + std::strerror(error));
+  // The map's picture given instead of its YAML: say so, not "bad escape".
+  const bool pnm = text.size() >= 3 && text[0] == 'P' && text[1] >= '1' && text[1] <= '6' &&
+                   std::isspace(static_cast<unsigned char>(text[2]));
+  const bool png = text.compare(0, 4, "\x89PNG") == 0;
+  const bool jpeg = text.compare(0, 3, "\xff\xd8\xff") == 0;
+  if (pnm || png || jpeg) {
+    Fail(yaml_path, "this is an image, not a map description: give the map's YAML (ROS map_server: image, "
+                    "resolution, origin, thresholds), which names this image");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -579,7 +589,7 @@ TerrainCell Classify(const MapMetadata& metadata, const DecodedImage& image, std
 
 // Shortest text that reads back as exactly `value`; fixed notation because
 // some YAML readers take exponent forms like 1e-05 for strings.
-std::string FormatNumber(double value) {
+std::string YamlNumber(double value) {
   char buffer[400];
   const auto result =
       std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
@@ -659,12 +669,12 @@ void CheckSavable(const GroundTruthMap& map, const std::string& yaml_path) {
                         std::to_string(limits.height) + ")");
   }
   if (!std::isfinite(limits.resolution) || limits.resolution <= 0.0) {
-    Fail(yaml_path, prefix + "resolution " + std::to_string(limits.resolution) +
+    Fail(yaml_path, prefix + "resolution " + FormatNumber(limits.resolution) +
                         " must be a finite number > 0");
   }
   if (!std::isfinite(limits.origin.x()) || !std::isfinite(limits.origin.y())) {
-    Fail(yaml_path, prefix + "origin (" + std::to_string(limits.origin.x()) + ", " +
-                        std::to_string(limits.origin.y()) + ") must be finite");
+    Fail(yaml_path, prefix + "origin (" + FormatNumber(limits.origin.x()) + ", " +
+                        FormatNumber(limits.origin.y()) + ") must be finite");
   }
   const std::vector<TerrainCell>& cells = map.cells.cells();
   if (std::find(cells.begin(), cells.end(), TerrainCell::kFree) == cells.end()) {
@@ -733,10 +743,10 @@ void SaveRosMap(const GroundTruthMap& map, const std::string& yaml_path) {
   image_scalar << image_name;
   const std::string yaml =
       std::string("image: ") + image_scalar.c_str() + "\n" +
-      "resolution: " + FormatNumber(limits.resolution) + "\n" + "origin: [" +
-      FormatNumber(limits.origin.x()) + ", " + FormatNumber(limits.origin.y()) + ", 0.0]\n" +
-      "negate: 0\n" + "occupied_thresh: " + FormatNumber(kSavedOccupiedThreshold) + "\n" +
-      "free_thresh: " + FormatNumber(kSavedFreeThreshold) + "\n" + "mode: trinary\n";
+      "resolution: " + YamlNumber(limits.resolution) + "\n" + "origin: [" +
+      YamlNumber(limits.origin.x()) + ", " + YamlNumber(limits.origin.y()) + ", 0.0]\n" +
+      "negate: 0\n" + "occupied_thresh: " + YamlNumber(kSavedOccupiedThreshold) + "\n" +
+      "free_thresh: " + YamlNumber(kSavedFreeThreshold) + "\n" + "mode: trinary\n";
 
   PendingFile pending_image(image_file, pgm);
   PendingFile pending_yaml(yaml_file, yaml);

@@ -7,6 +7,7 @@
 #include "simulator/world/lidar.h"
 #include "simulator/world/map_description.h"
 #include "simulator/world/robot_motion.h"
+#include "common/text.h"
 
 namespace rendezvous {
 namespace {
@@ -79,9 +80,9 @@ std::vector<Pose2> ChooseStartPoses(const GroundTruthMap& map, int robot_count,
     if (static_cast<int>(placed.size()) == robot_count) return placed;
   }
   throw InputError(source + ": key 'robots': value " + std::to_string(robot_count) +
-                   ": cannot place that many robots " + std::to_string(options.min_separation_m) +
+                   ": cannot place that many robots " + FormatNumber(options.min_separation_m) +
                    " m apart" + (options.out_of_sight ? ", out of sight," : "") + " with " +
-                   std::to_string(options.min_clearance_m) + " m clearance in map '" + map.name + "'");
+                   FormatNumber(options.min_clearance_m) + " m clearance in map '" + map.name + "'");
 }
 
 }  // namespace rendezvous
