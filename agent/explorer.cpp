@@ -24,6 +24,7 @@ Explorer::Explorer(const ExplorerOptions& options, std::unique_ptr<ExplorationSt
       frontier_detector_(map_),
       planner_(costmap_, options.planner),
       follower_({options.max_speed_mps, options.max_turn_rate_rps, options.lookahead_m}) {
+  frontier_min_length_m_ = options.min_frontier_length_m;
   if (strategy_->uses_virtual_frontiers() || options.fbe_skips_traced_frontiers) {
     ExplorationTraceOptions trace = options.trace;
     trace.make_virtual_frontiers = strategy_->uses_virtual_frontiers();
@@ -56,14 +57,18 @@ bool Explorer::IsBlacklisted(const Point2& point, double time_s, bool retry_all)
 }
 
 bool Explorer::Blacklist(const Point2& point, double time_s, bool for_good) {
+  // Once on short frontiers, a failure weighs double: they are many, mostly
+  // views through gaps, and full retries would keep the robot touring them
+  // long after the last one that shows anything new.
+  const int strike = stats_.short_frontiers_since_s ? 2 : 1;
   for (BlacklistEntry& entry : blacklist_) {
     if ((entry.point - point).norm() >= options_.blacklist_radius_m) continue;
     if (!for_good && time_s < entry.retry_time_s) return false;
-    entry.strikes = for_good ? options_.blacklist_strikes : entry.strikes + 1;
+    entry.strikes = for_good ? options_.blacklist_strikes : entry.strikes + strike;
     entry.retry_time_s = time_s + options_.blacklist_retry_s;
     return true;
   }
-  blacklist_.push_back({point, for_good ? options_.blacklist_strikes : 1, time_s + options_.blacklist_retry_s});
+  blacklist_.push_back({point, for_good ? options_.blacklist_strikes : strike, time_s + options_.blacklist_retry_s});
   return true;
 }
 
@@ -151,6 +156,7 @@ std::vector<Explorer::Scored> Explorer::ScoreCandidates(const Pose2& pose, doubl
   if (options_.distance == FrontierDistance::kPath) planner_.ComputeCostsFrom(pose.position());
   std::vector<Scored> scored;
   real_frontiers_ = RealFrontiers();
+  if (real_frontiers_.empty() && TakeShortFrontiers(time_s)) real_frontiers_ = RealFrontiers();
   for (const Frontier& frontier : real_frontiers_) {
     // FBR: a real frontier whose centroid the trace covers was seen recently enough.
     if (skip_traced && trace_ && trace_->Covers(frontier.centroid)) continue;
@@ -214,6 +220,10 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
   if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, false, false);
   // Nothing new to try: retry what failed before, until it fails for good.
   if (scored.empty() && !keep_current_if_close && !authors()) scored = ScoreCandidates(pose, time_s, true, false);
+  // Every long frontier failed: the short ones, before giving up.
+  if (scored.empty() && !keep_current_if_close && TakeShortFrontiers(time_s)) {
+    scored = ScoreCandidates(pose, time_s, false, false);
+  }
   if (scored.empty()) {
     if (keep_current_if_close) return false;
     if (authors()) {
@@ -299,6 +309,15 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
     stats_.goals_blacklisted_unreachable += Blacklist(scored[rank].candidate.goal, time_s, authors());
   }
   return false;
+}
+
+bool Explorer::TakeShortFrontiers(double time_s) {
+  if (!options_.short_frontiers_before_finishing || frontier_min_length_m_ <= options_.short_frontier_min_length_m) {
+    return false;
+  }
+  frontier_min_length_m_ = options_.short_frontier_min_length_m;
+  stats_.short_frontiers_since_s = time_s;
+  return true;
 }
 
 void Explorer::Finish() {

@@ -65,6 +65,14 @@ struct ExplorerOptions {
   // a traced real one when it has one.
   bool fbe_skips_traced_frontiers = false;
   double min_frontier_length_m = 1.5;
+  // When no real frontier of min_frontier_length_m is left, take the real
+  // frontiers down to short_frontier_min_length_m (from then on) before FBE
+  // finishes or FBR is left with virtual frontiers only: doors narrower than
+  // min_frontier_length_m otherwise leave whole rooms unseen (explore_lite's
+  // "exploration stops early"). Not in the authors' explore_lite
+  // (config/authors.json turns it off).
+  bool short_frontiers_before_finishing = true;
+  double short_frontier_min_length_m = 0.75;
   // kCells: explore_lite's and the authors' measure; for real and virtual frontiers.
   FrontierLength frontier_length = FrontierLength::kCells;
   // kStraightLine: to the frontier's nearest cell, as in the authors' code.
@@ -111,6 +119,8 @@ struct ExplorerStats {
   // permanent navigation failure), or with no frontier left after its retry.
   bool stopped_stuck = false;
   bool stopped_without_frontiers = false;
+  // When it ran out of frontiers of min_frontier_length_m and took shorter ones.
+  std::optional<double> short_frontiers_since_s;
 };
 
 class Explorer {
@@ -160,9 +170,10 @@ class Explorer {
   const ExplorerStats& stats() const { return stats_; }
   const OccupancyMap& map() const { return map_; }
   const FrontierDetector& frontiers() const { return frontier_detector_; }
-  // The real frontiers at least min_frontier_length_m long, as ranking sees them.
+  // The real frontiers at least min_frontier_length_m long (or, once it ran
+  // out of those, short_frontier_min_length_m), as ranking sees them.
   std::vector<Frontier> RealFrontiers() {
-    return frontier_detector_.ExtractFrontiers(options_.min_frontier_length_m, options_.frontier_length);
+    return frontier_detector_.ExtractFrontiers(frontier_min_length_m_, options_.frontier_length);
   }
   // The exploration trace: FBR's, or FBE's with fbe_skips_traced_frontiers.
   const std::optional<ExplorationTrace>& trace() const { return trace_; }
@@ -225,6 +236,9 @@ class Explorer {
   std::optional<ExplorationTrace> trace_;
 
   bool authors() const { return options_.goal_handling == GoalHandling::kAuthors; }
+  // With short_frontiers_before_finishing, the first time: from now on
+  // frontiers down to short_frontier_min_length_m count. Whether it changed.
+  bool TakeShortFrontiers(double time_s);
   // Stops the robot for good (kFinished).
   void Finish();
 
@@ -268,6 +282,7 @@ class Explorer {
   std::optional<Point2> recovery_place_;
   std::vector<Point2> recovery_directions_tried_;
   ExplorerStats stats_;
+  double frontier_min_length_m_;  // min_frontier_length_m, or short_frontier_min_length_m once out of those.
 };
 
 }  // namespace rendezvous

@@ -70,6 +70,43 @@ TEST_CASE("explorer: one robot explores a small building to >= 95% coverage and 
   }
 }
 
+TEST_CASE("explorer: a room behind a door narrower than the minimum frontier is explored before finishing") {
+  // 0.25 m per character. The main room (left) opens through a 0.75 m gap
+  // into a 0.75 m corridor that leads, round a corner, to a second room:
+  // every frontier toward it is shorter than min_frontier_length_m (1.5 m).
+  const GroundTruthMap world = testing::WorldFromText({"##########################",
+                                                       "#..........#...#.........#",
+                                                       "#..........#.............#",
+                                                       "#..........#.............#",
+                                                       "#..........#...#.........#",
+                                                       "#..........#...#.........#",
+                                                       "#..........#...#.........#",
+                                                       "#..............#.........#",
+                                                       "#..............#.........#",
+                                                       "#..............#.........#",
+                                                       "#..........#...#.........#",
+                                                       "#..........#####.........#",
+                                                       "#..........#   #.........#",
+                                                       "##########################"},
+                                                      0.25);
+  const auto run = [&](bool short_frontiers) {
+    RunConfig config = testing::OneRobot(1);
+    config.starts.poses = {{1.0, 1.5, 0.0}};
+    config.exploration.short_frontiers_before_finishing = short_frontiers;
+    return RunBatch(config, world);
+  };
+  const RunOutcome stops_early = run(false);
+  CHECK(stops_early.end_reason == EndReason::kExplorationComplete);
+  CHECK(stops_early.explorable_coverage < 0.7);  // The second room stays unseen.
+  CHECK_FALSE(stops_early.robots[0].stats.short_frontiers_since_s);
+  const RunOutcome explores = run(true);
+  CHECK(explores.end_reason == EndReason::kExplorationComplete);
+  CHECK(explores.explorable_coverage >= 0.95);
+  REQUIRE(explores.robots[0].stats.short_frontiers_since_s);
+  // It took the short ones when it would otherwise have stopped, not before.
+  CHECK(*explores.robots[0].stats.short_frontiers_since_s == doctest::Approx(stops_early.robots[0].finish_time_s).epsilon(0.2));
+}
+
 TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up and the run still ends") {
   // The right room is visible through a 0.1 m slit only.
   const GroundTruthMap world = testing::WorldFromText({"####################################",
@@ -295,6 +332,7 @@ TEST_CASE("explorer: the authors' goal handling judges progress only when it re-
     RunConfig config = testing::OneRobot(1);
     config.time_limit_s = 120.0;
     config.exploration.goal_handling = GoalHandling::kAuthors;
+    config.exploration.short_frontiers_before_finishing = false;  // As in their code.
     config.exploration.max_speed_mps = speed;
     const RunOutcome outcome = RunBatch(config, testing::SmallBuilding());
     const ExplorerStats& stats = outcome.robots[0].stats;

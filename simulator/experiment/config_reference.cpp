@@ -38,7 +38,11 @@ const std::map<std::string, std::string>& Meanings() {
       {"exploration.alpha", "utility theta = alpha * length - (1 - alpha) * distance, both in metres: the paper's 1/4, and the authors' code's (`move_controller.py` `getCost`: 1.0 * length - 3.0 * distance)"},
       {"exploration.virtual_extra_distance_m", "FBR only, not in the paper: rank virtual frontiers as if this much farther (0: the paper's FBR; 10000: explore first, patrol once no real frontier is left)"},
       {"exploration.fbe_skips_traced_frontiers", "FBE only, an ablation (not Yamauchi's FBE): FBE keeps a trace too and skips the real frontiers whose centroid it covers, as FBR does, until only those are left"},
-      {"exploration.min_frontier_length_m", "shorter frontiers are ignored"},
+      {"exploration.min_frontier_length_m", "shorter frontiers are ignored (but see the next key)"},
+      {"exploration.short_frontiers_before_finishing",
+       "when no real frontier of `min_frontier_length_m` is left, take those down to `short_frontier_min_length_m` "
+       "before FBE finishes (FBR: before only virtual ones are left); not in the authors' code"},
+      {"exploration.short_frontier_min_length_m", "the shortest frontier taken then"},
       {"exploration.frontier_length", "a frontier's length (real and virtual): `cells`, its cell count times resolution (explore_lite, the authors' code); `extent`, that capped by its cells' bounding-box diagonal"},
       {"exploration.distance", "distance to a frontier: `straight_line` to its nearest cell (the authors' code) or `path` (Dijkstra)"},
       {"exploration.plan_through_unknown", "`true`: unknown cells outside the robot radius of a seen obstacle are traversable at free cost and may be goals, as the authors' move_base costmap has it (inferred from ROS defaults); `false`: only the unseen gaps between beams, at twice the cost"},

@@ -224,6 +224,8 @@ class OptionTable {
     Number("exploration.virtual_extra_distance_m", e.virtual_extra_distance_m, 0.0, 1e6, false);
     Boolean("exploration.fbe_skips_traced_frontiers", e.fbe_skips_traced_frontiers);
     Number("exploration.min_frontier_length_m", e.min_frontier_length_m, 0.0, 100.0, false);
+    Boolean("exploration.short_frontiers_before_finishing", e.short_frontiers_before_finishing);
+    Number("exploration.short_frontier_min_length_m", e.short_frontier_min_length_m, 0.0, 100.0, false);
     Choice("exploration.frontier_length", e.frontier_length,
            {{"cells", FrontierLength::kCells}, {"extent", FrontierLength::kExtent}});
     Choice("exploration.distance", e.distance,

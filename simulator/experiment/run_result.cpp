@@ -58,6 +58,8 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
          robot.stats.first_virtual_goal_time_s ? json(*robot.stats.first_virtual_goal_time_s) : json(nullptr)},
         {"stopped_stuck", robot.stats.stopped_stuck},
         {"stopped_without_frontiers", robot.stats.stopped_without_frontiers},
+        {"short_frontiers_since_s",
+         robot.stats.short_frontiers_since_s ? json(*robot.stats.short_frontiers_since_s) : json(nullptr)},
         {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},
         {"trajectory", trajectory},
     });
