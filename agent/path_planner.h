@@ -51,7 +51,6 @@ struct PathPlannerOptions {
   bool thread_scratch = false;
 };
 
-
 struct PlannedPath {
   std::vector<Point2> points;  // Cell centres from start to goal.
   double cost = 0.0;           // Metres weighted by the costmap's factors.

@@ -61,9 +61,7 @@ int DescribeMapCommand(const std::string& map, bool as_json) {
               description.unknown_area_m2, description.free_components, description.largest_component_area_m2,
               description.regions);
   if (description.free_border_cells > 0) {
-    std::printf("  warning: %d free cells on the image border: if the outside of the building is marked free, "
-                "robots may start and explore outside it (mark it unknown or occupied)\n",
-                description.free_border_cells);
+    std::printf("  warning: %s\n", FreeBorderWarning(description.free_border_cells).c_str());
   }
   return 0;
 }

@@ -47,9 +47,8 @@ int RunCommand(const RunCommandOptions& options) {
       options.layers_at_s >= 0.0 ? std::optional<double>(options.layers_at_s) : std::nullopt;
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
-  if (const int border = FreeBorderCells(map); border > 0 && !options.quiet) {
-    std::fprintf(stderr, "rendezvous: warning: %s: %d free cells on the image border; if the outside is marked free, "
-                 "robots may start outside the building (`map describe`)\n", map_path.c_str(), border);
+  if (const int border = FreeBorderCells(map); border > 0) {
+    std::fprintf(stderr, "rendezvous: warning: %s: %s\n", map_path.c_str(), FreeBorderWarning(border).c_str());
   }
   const bool created = PrepareOutputDirectory(options.output_directory);
   const bool interactive = !options.quiet && ::isatty(STDERR_FILENO);

@@ -1,5 +1,6 @@
 // Wall-clock samples per named component, summarised as medians for the
-// benchmark. Components timed on a worker pool's threads overlap in time. Collecting is optional: code takes a nullable pointer.
+// benchmark. Components timed on a worker pool's threads overlap in time.
+// Collecting is optional: code takes a nullable pointer.
 #pragma once
 
 #include <algorithm>

@@ -37,6 +37,14 @@ void WorkerPool::ForEach(int count, const std::function<void(int)>& body) {
   });
 }
 
+void ForEachOn(WorkerPool* pool, int count, const std::function<void(int)>& body) {
+  if (pool) {
+    pool->ForEach(count, body);
+  } else {
+    for (int index = 0; index < count; ++index) body(index);
+  }
+}
+
 int DefaultThreadCount() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 }  // namespace rendezvous

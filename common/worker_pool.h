@@ -28,6 +28,10 @@ class WorkerPool {
   std::unique_ptr<Arena> arena_;
 };
 
+// pool->ForEach(count, body), or the pieces in order on this thread when
+// `pool` is null.
+void ForEachOn(WorkerPool* pool, int count, const std::function<void(int)>& body);
+
 // The threads a run may use by default: the machine's cores.
 int DefaultThreadCount();
 

@@ -5,6 +5,20 @@
 #include <utility>
 
 namespace rendezvous {
+namespace {
+
+// visit(value) for a streamed message (pose, scan, status); snapshots travel
+// by the map lane instead.
+template <typename Message, typename Visit>
+void VisitStreamed(Message& message, const Visit& visit) {
+  std::visit(
+      [&](auto& value) {
+        if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::shared_ptr<const MapSnapshot>>) visit(value);
+      },
+      message);
+}
+
+}  // namespace
 
 double TeamDecoding::Snap(double time_s) const {
   return step_s > 0.0 ? static_cast<double>(std::llround(time_s / step_s)) * step_s : time_s;
@@ -30,13 +44,7 @@ void DdsTeamRadio::Send(TeamMessage message) {
     lane_.outgoing.push_back(std::move(*snapshot));
     return;
   }
-  std::visit(
-      [this](const auto& value) {
-        if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::shared_ptr<const MapSnapshot>>) {
-          streamed_.Write(value);
-        }
-      },
-      message);
+  VisitStreamed(message, [this](const auto& value) { streamed_.Write(value); });
 }
 
 void DdsTeamRadio::Publish(const MapSnapshot& snapshot) {
@@ -87,13 +95,7 @@ std::vector<std::pair<int, std::shared_ptr<ClusterReaders::Mate>>> ClusterReader
 void ClusterReaders::TakeMessages(const std::function<void(TeamMessage)>& handle) {
   const auto warn = [this](const std::string& topic, const char* what) { Warn(topic, what); };
   const auto snapped = [&](TeamMessage message) {
-    std::visit(
-        [&](auto& value) {
-          if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::shared_ptr<const MapSnapshot>>) {
-            value = decoding_.Snapped(std::move(value));
-          }
-        },
-        message);
+    VisitStreamed(message, [this](auto& value) { value = decoding_.Snapped(std::move(value)); });
     handle(std::move(message));
   };
   for (auto& [peer, mate] : Current()) mate->streamed.TakeAll(decoding_.bounds, snapped, warn);

@@ -36,7 +36,7 @@ Episode::Episode(const RunConfig& config, const GroundTruthMap& map, CoverageSou
       timing_(timing),
       world_(WorldOptionsOf(config), map, StartPosesOf(config, map), timing),
       sensed_(config.exploration.mapping),
-      coverage_every_(std::max(1L, std::lround(config.simulation.coverage_period_s / config.simulation.step_s))),
+      coverage_every_(StepsPer(config.simulation.coverage_period_s, config.simulation.step_s)),
       robots_(world_.robot_count()),
       present_(world_.robot_count(), true),
       moving_(world_.robot_count(), true) {

@@ -29,8 +29,9 @@ std::string Show(const json& value) {
   throw InputError(source + ": key '" + key + "': value " + Show(value) + " " + problem);
 }
 
-std::string RangeText(double min, double max, bool min_open) {
-  return "must be a number in " + std::string(min_open ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) + "]";
+// "(0, 100]" or "[0, 100]".
+std::string Interval(double min, double max, bool min_open) {
+  return std::string(min_open ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) + "]";
 }
 
 // One settable key: how to read it from JSON, how to write it back, and
@@ -76,12 +77,12 @@ class OptionTable {
            if (!value.is_number()) Fail(source, key, value, "must be a number");
            const double number = value.get<double>();
            if (!std::isfinite(number) || number > max || number < min || (min_open && number == min)) {
-             Fail(source, key, value, RangeText(min, max, min_open));
+             Fail(source, key, value, "must be a number in " + Interval(min, max, min_open));
            }
            field = number;
          },
          [&field] { return json(field); },
-         std::string("number in ") + (min_open ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) + "]"});
+         "number in " + Interval(min, max, min_open)});
   }
   void Integer(const std::string& key, int& field, int min, int max) {
     options_.push_back({key,

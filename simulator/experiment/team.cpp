@@ -81,14 +81,9 @@ Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_chang
   }
 }
 
-void Team::ForEachHeld(const std::vector<int>& robots, const std::function<void(int robot)>& body) {
+void Team::ForEachHeld(const std::vector<int>& robots, const std::function<void(int index)>& body) {
   for (const int robot : robots) radios_[robot].Hold();
-  const auto run = [&](int index) { body(robots[index]); };
-  if (pool_) {
-    pool_->ForEach(static_cast<int>(robots.size()), run);
-  } else {
-    for (int index = 0; index < static_cast<int>(robots.size()); ++index) run(index);
-  }
+  ForEachOn(pool_, static_cast<int>(robots.size()), body);
   for (const int robot : robots) radios_[robot].Release();
   if (!on_map_changes_) return;
   for (const int robot : robots) {  // Own scans handled (now or queued behind a merge).
@@ -106,11 +101,7 @@ void Team::OnLinkState(const LinkState& state) {
 void Team::OnScans(const std::vector<StampedScan>& scans) {
   std::vector<int> robots;
   for (const StampedScan& scan : scans) robots.push_back(scan.robot_id);
-  ForEachHeld(robots, [&](int robot) {
-    for (const StampedScan& scan : scans) {
-      if (scan.robot_id == robot) nodes_[robot].OnScan(scan);
-    }
-  });
+  ForEachHeld(robots, [&](int index) { nodes_[robots[index]].OnScan(scans[index]); });
 }
 
 void Team::Deliver(int robot, double time_s) {
@@ -131,6 +122,7 @@ const std::vector<VelocityCommand>& Team::Step(double time_s, const std::vector<
   }
   std::vector<int> robots(size());
   for (int robot = 0; robot < size(); ++robot) robots[robot] = robot;
+  // robots[i] == i: the index is the robot.
   ForEachHeld(robots, [&](int robot) { commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose); });
   return commands_;
 }

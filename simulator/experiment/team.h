@@ -92,9 +92,9 @@ class Team {
     std::vector<TeamMessage> waiting_;
   };
   void Deliver(int robot, double time_s);
-  // body(robot) for each of `robots` on the pool, radios held; then the
-  // radios release and the map changes are reported, in robot order.
-  void ForEachHeld(const std::vector<int>& robots, const std::function<void(int robot)>& body);
+  // body(i) for robots[i], each i, on the pool, their radios held; then the
+  // radios release and the map changes are reported, in the list's order.
+  void ForEachHeld(const std::vector<int>& robots, const std::function<void(int index)>& body);
 
   WorkerPool* const pool_;
   const MapChanges on_map_changes_;

@@ -19,21 +19,30 @@ bool HasLineOfSight(const GroundTruthMap& map, const Point2& from, const Point2&
   return CastRay(map, from, std::atan2(delta.y(), delta.x()), distance) >= distance;
 }
 
+namespace {
+
+// A full turn of beams from -pi, without ranges.
+LaserScan ScanGeometry(const LidarOptions& options) {
+  LaserScan scan;
+  scan.angle_min = -M_PI;
+  scan.angle_increment = 2.0 * M_PI / options.beam_count;
+  scan.range_max = options.range_m;
+  return scan;
+}
+
+}  // namespace
+
 std::vector<double> CastBeams(const GroundTruthMap& map, const Pose2& pose, const LidarOptions& options) {
-  const double increment = 2.0 * M_PI / options.beam_count;
+  const LaserScan geometry = ScanGeometry(options);
   std::vector<double> ranges(options.beam_count);
   for (int beam = 0; beam < options.beam_count; ++beam) {
-    // LaserScan::AngleOf's arithmetic, so a beam goes where the scan says.
-    ranges[beam] = CastRay(map, pose.position(), pose.theta + (-M_PI + beam * increment), options.range_m);
+    ranges[beam] = CastRay(map, pose.position(), pose.theta + geometry.AngleOf(beam), options.range_m);
   }
   return ranges;
 }
 
 LaserScan AddRangeNoise(const std::vector<double>& ranges, const LidarOptions& options, std::mt19937_64& rng) {
-  LaserScan scan;
-  scan.angle_min = -M_PI;
-  scan.angle_increment = 2.0 * M_PI / options.beam_count;
-  scan.range_max = options.range_m;
+  LaserScan scan = ScanGeometry(options);
   scan.ranges.resize(ranges.size());
   std::normal_distribution<double> noise(0.0, options.range_noise_stddev_m);
   for (size_t beam = 0; beam < ranges.size(); ++beam) {

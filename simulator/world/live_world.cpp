@@ -6,11 +6,8 @@
 #include "simulator/world/lidar.h"
 
 namespace rendezvous {
-namespace {
 
 long StepsPer(double period_s, double step_s) { return std::max(1L, std::lround(period_s / step_s)); }
-
-}  // namespace
 
 LiveWorld::LiveWorld(const WorldOptions& options, const GroundTruthMap& map, const std::vector<Pose2>& starts,
                      TimingStats* timing)
@@ -42,12 +39,9 @@ StampedScan LiveWorld::Scan(int robot) { return Scans({robot}).front(); }
 std::vector<StampedScan> LiveWorld::Scans(const std::vector<int>& robots, WorkerPool* pool) {
   ScopedTimer timer(timing_, "scan");
   std::vector<std::vector<double>> ranges(robots.size());
-  const auto cast = [&](int index) { ranges[index] = CastBeams(map_, robots_[robots[index]].world_pose, options_.lidar); };
-  if (pool) {
-    pool->ForEach(static_cast<int>(robots.size()), cast);
-  } else {
-    for (int index = 0; index < static_cast<int>(robots.size()); ++index) cast(index);
-  }
+  ForEachOn(pool, static_cast<int>(robots.size()), [&](int index) {
+    ranges[index] = CastBeams(map_, robots_[robots[index]].world_pose, options_.lidar);
+  });
   std::vector<StampedScan> scans;
   for (size_t index = 0; index < robots.size(); ++index) {
     StampedScan scan;

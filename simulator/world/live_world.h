@@ -50,6 +50,10 @@ struct RobotTrack {
   std::vector<TrajectorySample> trajectory;  // Every trajectory_period_s, and the present.
 };
 
+// Simulation steps per `period_s` (at least one): something done every
+// period_s happens at steps 0, n, 2n, ...
+long StepsPer(double period_s, double step_s);
+
 class LiveWorld {
  public:
   // Robot i starts at starts[i] (world frame). `timing` (optional) gets the lidar.

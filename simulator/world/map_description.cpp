@@ -36,6 +36,12 @@ int FreeBorderCells(const GroundTruthMap& map) {
   return count;
 }
 
+std::string FreeBorderWarning(int free_border_cells) {
+  return std::to_string(free_border_cells) +
+         " free cells on the image border: if the outside of the building is marked free, robots may start and "
+         "explore outside it (mark it unknown or occupied)";
+}
+
 MapDescription DescribeMap(const GroundTruthMap& map) {
   const GridLimits& limits = map.limits();
   MapDescription description;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "simulator/world/ground_truth_map.h"
@@ -36,6 +37,8 @@ MapDescription DescribeMap(const GroundTruthMap& map);
 
 // Free cells on the map's outermost rows and columns (MapDescription::free_border_cells).
 int FreeBorderCells(const GroundTruthMap& map);
+// What `free_border_cells` (> 0) means for a user, one line without "warning: ".
+std::string FreeBorderWarning(int free_border_cells);
 
 // Keys are the field names.
 nlohmann::json ToJson(const MapDescription& description);
