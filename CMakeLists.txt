@@ -55,6 +55,14 @@ add_library(rendezvous_agent STATIC
   agent/team_agent.cpp)
 target_link_libraries(rendezvous_agent PUBLIC rendezvous_common)
 
+# ROS 2 messages (CDR) and MCAP recordings, written without ROS: what
+# Foxglove, rviz2 and rosbag2 read.
+find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+add_library(rendezvous_ros2 STATIC ros2/conversions.cpp ros2/mcap_writer.cpp ros2/messages.cpp)
+target_link_libraries(rendezvous_ros2 PUBLIC rendezvous_agent PRIVATE PkgConfig::ZSTD ZLIB::ZLIB)
+
 # The simulated world: maps and buildings, physics, lidar, the radio model.
 # It depends on the agents' types only, never on the experiment harness.
 add_library(rendezvous_world STATIC
@@ -82,16 +90,17 @@ add_library(rendezvous_simulator STATIC
   simulator/experiment/explorable_area.cpp
   simulator/experiment/oracle_meeting.cpp
   simulator/experiment/run_config.cpp
+  simulator/experiment/run_recording.cpp
   simulator/experiment/run_result.cpp
   simulator/experiment/statistics.cpp
   simulator/experiment/team.cpp
   simulator/experiment/world_analyses.cpp)
-target_link_libraries(rendezvous_simulator PUBLIC rendezvous_world nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(rendezvous_simulator PUBLIC rendezvous_world rendezvous_ros2 nlohmann_json::nlohmann_json
+                                                   Threads::Threads)
 target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Pictures of runs and campaigns, rendered offscreen with OpenGL: OSMesa always,
 # EGL when found. GL stays private to this library (its headers name no GL type).
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL IMPORTED_TARGET egl)
 add_library(rendezvous_visualizer STATIC
@@ -109,7 +118,6 @@ endif()
 # The deployment's transport: IDL types compiled by idlc (C), RAII wrappers
 # over the Cyclone DDS C API, and the adapter between IDL and core types.
 find_package(CycloneDDS REQUIRED)
-find_package(ZLIB REQUIRED)
 idlc_generate(TARGET rendezvous_idl FILES idl/rendezvous.idl)
 add_library(rendezvous_transport STATIC transport/dds.cpp transport/dds_security.cpp transport/topics.cpp
                                         transport/wire.cpp)

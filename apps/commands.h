@@ -29,6 +29,8 @@ struct RunCommandOptions {
   double layers_at_s = -1.0;
   int threads = 0;  // 0: the machine's cores.
   bool quiet = false;
+  std::string record_path;           // Non-empty: an MCAP recording of the run (ROS 2 messages).
+  double record_map_period_s = 5.0;  // Each robot's map in it at most this often.
 };
 int RunCommand(const RunCommandOptions& options);
 

@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
                           "Threads a team's robots run on (default: every core); the result is the same for any count")
       ->check(CLI::Range(1, 1024));
   run_command->add_flag("--quiet", run.quiet, "No progress output");
+  run_command->add_option("--record", run.record_path,
+                          "Also record the run as ROS 2 messages in this MCAP file (Foxglove, rosbag2)");
+  run_command->add_option("--record-map-period", run.record_map_period_s,
+                          "Record each robot's map and frontiers at most this often, simulated seconds");
 
   CLI::App* map_command = app.add_subcommand("map", "Generate or describe building maps");
   map_command->require_subcommand(1);

@@ -43,12 +43,20 @@ int RunCommand(const RunCommandOptions& options) {
     throw InputError("--layers-at: value " + FormatNumber(options.layers_at_s) + " must be in [0, time_limit_s = " +
                      FormatNumber(config.time_limit_s) + "]");
   }
+  if (!(options.record_map_period_s > 0.0)) {
+    throw InputError("--record-map-period: value " + FormatNumber(options.record_map_period_s) + " must be > 0");
+  }
   const std::optional<double> layers_at =
       options.layers_at_s >= 0.0 ? std::optional<double>(options.layers_at_s) : std::nullopt;
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   if (const int border = FreeBorderCells(map); border > 0) {
     std::fprintf(stderr, "rendezvous: warning: %s: %s\n", map_path.c_str(), FreeBorderWarning(border).c_str());
+  }
+  // Opened first: a recording that cannot be written fails before any work.
+  std::optional<RunRecording> recording;
+  if (!options.record_path.empty()) {
+    recording.emplace(RecordingOptions{options.record_path, options.record_map_period_s}, config, map);
   }
   const bool created = PrepareOutputDirectory(options.output_directory);
   const bool interactive = !options.quiet && ::isatty(STDERR_FILENO);
@@ -81,6 +89,7 @@ int RunCommand(const RunCommandOptions& options) {
     batch.progress_period_s = 10.0;
     batch.layers_at_s = layers_at;
     batch.threads = options.threads > 0 ? options.threads : DefaultThreadCount();
+    batch.recording = recording ? &*recording : nullptr;
     outcome = RunBatch(config, map, batch);
   } catch (...) {
     if (created) fs::remove(options.output_directory);
@@ -118,6 +127,7 @@ int RunCommand(const RunCommandOptions& options) {
     const int count = WriteTrajectoryFrames(map, outcome, report, options.frames_every_s, frames);
     png_note += ", " + std::to_string(count) + " frames in " + frames;
   }
+  if (!options.record_path.empty()) png_note += ", " + options.record_path;
   std::printf("%s on %s, %d robot(s), seed %llu: %s at %.0f s simulated, coverage %.1f%% "
               "(%.1f%% of explorable), %.2f s wall (%.0fx real time) -> %s%s\n",
               config.method.c_str(), config.map.c_str(), config.robots,

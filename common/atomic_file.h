@@ -16,16 +16,21 @@
 
 namespace rendezvous {
 
+// Where `path` is written before it is renamed into place: the same
+// directory (rename stays atomic) and the same extension (encoders that pick
+// the format by extension still work), named for this process
+// (RemoveStaleTemporaries finds those of processes that died).
+inline std::string TemporaryPathFor(const std::string& path) {
+  const std::filesystem::path target(path);
+  return (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                                  target.extension().string()))
+      .string();
+}
+
 // `write` receives the temporary path and must create it; throws InputError.
 inline void WriteAtomically(const std::string& path,
                             const std::function<bool(const std::string& temporary)>& write) {
-  // Same directory (rename stays atomic) and same extension (encoders that
-  // pick the format by extension still work).
-  const std::filesystem::path target(path);
-  const std::string temporary =
-      (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                               target.extension().string()))
-          .string();
+  const std::string temporary = TemporaryPathFor(path);
   bool written = false;
   try {
     written = write(temporary);

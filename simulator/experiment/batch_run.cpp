@@ -53,8 +53,11 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const Ba
   // The world and the agents, as in a deployment, with the bus for DDS.
   Episode episode(config, map, CoverageSource::kAgentMaps, timing, options.analyses);
   LiveWorld& world = episode.world();
-  Team team(config, timing, [&episode](int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {
+  RunRecording* const recording = options.recording;
+  if (recording) recording->Begin(world);
+  Team team(config, timing, [&](int robot, const OccupancyMap& map, const std::vector<CellClassChange>& changes) {
     episode.RecordAgentMap(robot, map, changes);
+    if (recording && !changes.empty()) recording->OnMapChanged(robot);
   }, &pool);
   const int robots = config.robots;
   double next_progress_s = 0.0;
@@ -73,13 +76,16 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const Ba
       end_reason = *reason;
       break;
     }
+    if (recording) recording->OnStep(time_s, world, team);
 
     if (world.scan_due()) {
       std::vector<int> scanning;
       for (int id = 0; id < robots; ++id) {
         if (!world.Vanished(id)) scanning.push_back(id);
       }
-      team.OnScans(episode.Scans(scanning, &pool));
+      const std::vector<StampedScan> scans = episode.Scans(scanning, &pool);
+      if (recording) recording->OnScans(scans);
+      team.OnScans(scans);
     }
     std::vector<StampedPose> odometry;
     for (int id = 0; id < robots; ++id) odometry.push_back(world.Odometry(id));
@@ -92,6 +98,10 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const Ba
   }
   // A run that ended before the asked time shows its end.
   if (layers_at_s && !layers) layers = TakeLayers(world.time_s(), config, world, team);
+  if (recording) {
+    recording->OnStep(world.time_s(), world, team);
+    recording->Close();
+  }
 
   RunOutcome outcome = episode.Outcome(end_reason);
   outcome.layers = std::move(layers);

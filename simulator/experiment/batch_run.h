@@ -11,6 +11,7 @@
 #include "simulator/world/ground_truth_map.h"
 #include "simulator/experiment/run_config.h"
 #include "simulator/experiment/run_result.h"
+#include "simulator/experiment/run_recording.h"
 #include "simulator/experiment/world_analyses.h"
 
 namespace rendezvous {
@@ -31,6 +32,8 @@ struct BatchOptions {
   // Threads the robots' scans, mapping and control steps run on (a team of
   // several robots); the outcome is the same for any count.
   int threads = 1;
+  // Receives the run as ROS 2 messages (run_recording.h), and is closed at its end.
+  RunRecording* recording = nullptr;
 };
 
 // Runs `config` on `map`. Throws InputError when the robots cannot be placed.
