@@ -2,7 +2,10 @@
 // and `agent` processes it starts.
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
+
 #include "apps/commands.h"
+#include "common/input_error.h"
 #include "deployment/deployment.h"
 
 namespace rendezvous {
@@ -64,7 +67,7 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.launch_command->add_option("--out", p.launch.output_directory, "Directory for result.json and trajectories.png")
       ->required();
   p.launch_command->add_option("--rtf", p.launch.real_time_factor, "Real-time factor (default 10)");
-  p.launch_command->add_option("--domain", p.launch.domain, "DDS domain id (default 0)")->check(kDomainIds);
+  p.launch_command->add_option("--domain", p.launch.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")->check(kDomainIds);
   p.launch_command->add_option("--prefix", p.launch.prefix, "Partition prefix (default: unique per launch)")
       ->check(kPrefixes);
   p.launch_command->add_option("--kill", p.launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
@@ -86,6 +89,16 @@ std::optional<int> DeploymentCommands::RunParsed() const {
   if (*p.agent_command) return RunAgentProcess(p.agent);
   if (*p.launch_command) {
     LaunchOptions launch = p.launch;
+    // ROS 2's domain variable picks the domain unless --domain does.
+    const char* ros_domain = std::getenv("ROS_DOMAIN_ID");
+    if (p.launch_command->count("--domain") == 0 && ros_domain && *ros_domain) {
+      char* end = nullptr;
+      const long domain = std::strtol(ros_domain, &end, 10);
+      if (*end != '\0' || domain < 0 || domain > 232) {
+        throw InputError(std::string("ROS_DOMAIN_ID: value '") + ros_domain + "' must be an integer in [0, 232]");
+      }
+      launch.domain = static_cast<int>(domain);
+    }
     launch.render_backend = BackendOption(p.launch_backend);
     return Launch(launch);
   }

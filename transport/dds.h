@@ -57,12 +57,21 @@ struct QosSettings {
   int depth = 1;                 // Keep-last history per instance.
 };
 
-// The CYCLONEDDS_URI every process of this project runs with: the shipped
-// loopback-only config (config/cyclonedds-loopback.xml). Sets it in this
-// process's environment unless it already names that file; a URI naming any
-// other config is refused with an error (the project never runs DDS off
-// loopback).
+// The CYCLONEDDS_URI every process of this project runs with. Unset or
+// empty: the shipped loopback-only config (config/cyclonedds-loopback.xml),
+// set in this process's environment for it and its children. A user's own
+// (files, file:// URIs or inline XML, comma-separated, as Cyclone reads
+// them) is kept when every part binds loopback only (LoopbackProblem);
+// otherwise it is refused with DdsError naming the reason: the project never
+// runs DDS off loopback. Returns the URI in force.
 std::string RequireLoopbackConfig();
+
+// Why the Cyclone DDS configuration `xml` might send off this host, or ""
+// when it binds loopback only: every <Domain> lists network interfaces and
+// each is "lo" or a 127.0.0.0/8 address, and every <Peer> is loopback
+// (127.0.0.0/8, localhost, ::1). A config without interfaces is refused:
+// Cyclone would pick the first non-loopback one.
+std::string LoopbackProblem(const std::string& xml);
 
 struct SecurityFiles;  // transport/dds_security.h
 
