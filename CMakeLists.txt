@@ -119,6 +119,7 @@ endif()
 # over the Cyclone DDS C API, and the adapter between IDL and core types.
 find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET rendezvous_idl FILES idl/rendezvous.idl)
+idlc_generate(TARGET rendezvous_ros2_idl FILES idl/ros2.idl)
 add_library(rendezvous_transport STATIC transport/dds.cpp transport/dds_security.cpp transport/topics.cpp
                                         transport/wire.cpp)
 # Debian's libddsc keeps the DDS Security plugins off the library path.
@@ -137,10 +138,12 @@ add_library(rendezvous_deployment STATIC
   deployment/agent_process.cpp
   deployment/launcher.cpp
   deployment/process_group.cpp
+  deployment/ros2_publisher.cpp
   deployment/sim_process.cpp
-  deployment/team_radio.cpp)
+  deployment/team_radio.cpp
+  deployment/view_process.cpp)
 target_link_libraries(rendezvous_deployment PUBLIC rendezvous_visualizer rendezvous_simulator rendezvous_transport
-                                            Threads::Threads)
+                                            Threads::Threads PRIVATE rendezvous_ros2_idl)
 
 add_executable(rendezvous apps/rendezvous_main.cpp apps/bench_command.cpp apps/campaign_command.cpp apps/deployment_commands.cpp
                           apps/map_commands.cpp

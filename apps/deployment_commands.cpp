@@ -13,10 +13,12 @@ namespace rendezvous {
 struct DeploymentCommands::Parsed {
   SimOptions sim;
   AgentOptions agent;
+  ViewOptions view;
   LaunchOptions launch;
   std::string launch_backend = "auto";
   CLI::App* sim_command = nullptr;
   CLI::App* agent_command = nullptr;
+  CLI::App* view_command = nullptr;
   CLI::App* launch_command = nullptr;
 };
 
@@ -59,6 +61,17 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.agent_command->add_option("--set", p.agent.overrides, "Override a config key: key=value");
   p.agent_command->add_option("--id", p.agent.id, "Robot id, 0 .. robots-1")->required();
   add_address(p.agent_command, p.agent.address);
+  p.agent_command->add_flag("--views", p.agent.views, "Also send its map for tools (the view process)");
+
+  p.view_command = app.add_subcommand(
+      "view", "Deployment: the view process, records or publishes the run to ROS 2 (started by `launch`)");
+  p.view_command->add_option("--config", p.view.config_path, "JSON config (see config/)")->required();
+  p.view_command->add_option("--set", p.view.overrides, "Override a config key: key=value");
+  add_address(p.view_command, p.view.address);
+  p.view_command->add_option("--record", p.view.record_path, "Record the run in this MCAP file");
+  p.view_command->add_flag("--ros2", p.view.ros2, "Publish the run to ROS 2 (rt/ topics)");
+  p.view_command->add_option("--ros-domain", p.view.ros_domain, "ROS 2 domain id of the view")->check(kDomainIds);
+  p.view_command->add_flag("--quiet", p.view.quiet, "No progress output");
 
   p.launch_command = app.add_subcommand(
       "launch", "Run a deployment: the simulator and one agent process per robot over Cyclone DDS (loopback)");
@@ -79,6 +92,10 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.launch_command->add_flag("--insecure", p.launch.insecure,
                            "Plain DDS without DDS Security, for debugging: any program on the host can then read and "
                            "write the deployment");
+  p.launch_command->add_option("--record", p.launch.record_path,
+                               "Also record the run as ROS 2 messages in this MCAP file (Foxglove, rosbag2)");
+  p.launch_command->add_flag("--ros2", p.launch.ros2,
+                             "Also publish the run to ROS 2 (rviz2, Foxglove) on ROS_DOMAIN_ID (default 0)");
 
   return commands;
 }
@@ -87,17 +104,31 @@ std::optional<int> DeploymentCommands::RunParsed() const {
   const Parsed& p = *parsed_;
   if (*p.sim_command) return RunSimulatorProcess(p.sim);
   if (*p.agent_command) return RunAgentProcess(p.agent);
+  if (*p.view_command) return RunViewProcess(p.view);
   if (*p.launch_command) {
     LaunchOptions launch = p.launch;
-    // ROS 2's domain variable picks the domain unless --domain does.
+    // ROS 2's domain variable is the ROS 2 view's domain, and the
+    // deployment's unless --domain says otherwise.
     const char* ros_domain = std::getenv("ROS_DOMAIN_ID");
-    if (p.launch_command->count("--domain") == 0 && ros_domain && *ros_domain) {
+    if (ros_domain && *ros_domain) {
       char* end = nullptr;
       const long domain = std::strtol(ros_domain, &end, 10);
       if (*end != '\0' || domain < 0 || domain > 232) {
         throw InputError(std::string("ROS_DOMAIN_ID: value '") + ros_domain + "' must be an integer in [0, 232]");
       }
-      launch.domain = static_cast<int>(domain);
+      launch.ros_domain = static_cast<int>(domain);
+    }
+    const bool domain_given = p.launch_command->count("--domain") > 0;
+    if (!domain_given) launch.domain = launch.ros_domain;
+    // A secured deployment cannot share a domain with the view's plain
+    // participant in one process (Cyclone configures security per domain).
+    if (launch.ros2 && !launch.insecure && launch.domain == launch.ros_domain) {
+      if (domain_given) {
+        throw InputError("--domain: value " + std::to_string(launch.domain) +
+                         " is the ROS 2 domain (ROS_DOMAIN_ID); with --ros2 a secured deployment needs another "
+                         "(or --insecure)");
+      }
+      launch.domain = (launch.ros_domain + 1) % 233;
     }
     launch.render_backend = BackendOption(p.launch_backend);
     return Launch(launch);

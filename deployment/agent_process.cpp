@@ -55,20 +55,6 @@ struct Worker {
   }
 };
 
-// Takes each sample of `reader`, decodes it and hands the value to `handle`;
-// one that does not decode or check goes to `rejections`. Stamps are snapped
-// to the step grid (TeamDecoding::Snapped).
-template <typename Sample, typename Handle>
-void TakeChecked(dds::Reader<Sample>& reader, const TeamDecoding& decoding, dds::RejectionLog& rejections,
-                 const Handle& handle) {
-  reader.TakeEach([&](const Sample& sample) {
-    try {
-      handle(decoding.Snapped(wire::FromWire(sample)));
-    } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-      rejections.Drop(reader.topic(), error.what());
-    }
-  });
-}
 
 // What the robot chose from, for tools: its plan and the frontiers it ranked.
 void PublishPlan(TeamAgent& agent, int self, double time_s, dds::Writer<rendezvous_msg_Path>& plans,
@@ -99,11 +85,7 @@ int RunAgentProcess(const AgentOptions& options) {
 
   // What no sample of this run can contradict; only the building's size is
   // read, to bound what teammates may send.
-  const GridLimits building = LoadRosMap(ResolveMapPath(config)).limits();
-  TeamDecoding decoding{{config.robots, config.time_limit_s}, config.exploration.mapping, config.exploration.trace,
-                        config.simulation.step_s};
-  decoding.bounds.max_map_cells = wire::MaxMapCells(std::hypot(building.width, building.height) * building.resolution,
-                                                    config.lidar.range_m, config.exploration.mapping.resolution_m);
+  const TeamDecoding decoding = DecodingFor(config, LoadRosMap(ResolveMapPath(config)).limits());
   const wire::TeamBounds& bounds = decoding.bounds;
 
   const dds::SecurityFiles security = dds::SecurityFilesIn(options.address.credentials, dds::AgentRole(self));
@@ -118,10 +100,13 @@ int RunAgentProcess(const AgentOptions& options) {
   auto election_writer = dds::OpenWriter(participant, topics::kElection, prefix, self);
   auto plan_writer = dds::OpenWriter(participant, topics::kPlan, prefix, self);
   auto frontier_writer = dds::OpenWriter(participant, topics::kFrontiers, prefix, self);
+  std::unique_ptr<dds::Writer<rendezvous_msg_OccupancyGrid>> view_writer;
+  if (options.views) view_writer = dds::OpenWriter(participant, topics::kMapView, prefix, self);
   MapLane lane;
   DdsTeamRadio radio(participant, prefix, self, lane);
   radio.other_bytes = [&]() {
-    return command_writer->bytes() + election_writer->bytes() + plan_writer->bytes() + frontier_writer->bytes();
+    return command_writer->bytes() + election_writer->bytes() + plan_writer->bytes() + frontier_writer->bytes() +
+           (view_writer ? view_writer->bytes() : 0);
   };
   ThreadedMerges merges(lane);
   AgentNode node(self, TeamAgentOptionsFor(config), radio, merges, nullptr, nullptr, AgentSchedules(config)[self]);
@@ -168,6 +153,29 @@ int RunAgentProcess(const AgentOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   });
 
+  // The view thread (--views): compresses and sends the copies of the map
+  // the control thread leaves, below the control thread.
+  std::mutex view_mutex;
+  std::shared_ptr<const MapSnapshot> view_pending;
+  Worker view_thread;
+  if (view_writer) {
+    view_thread.Start(name + ": view thread", 10, [&]() {
+      std::shared_ptr<const MapSnapshot> view;
+      {
+        std::lock_guard<std::mutex> lock(view_mutex);
+        view.swap(view_pending);
+      }
+      if (view) {
+        wire::MapToWire(*view, [&](const rendezvous_msg_OccupancyGrid& grid) {
+          view_writer->Write(grid, wire::PayloadBytes(grid));
+        });
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    });
+  }
+  std::optional<double> view_sent_s;
+  int view_known_cells = -1;
+
   double time_s = 0.0;
   bool running = false;
   std::optional<Clock::time_point> last_odometry;
@@ -182,7 +190,7 @@ int RunAgentProcess(const AgentOptions& options) {
       ended |= sample.state == rendezvous_msg_ENDED;
     });
     if (ended) return 0;
-    if (election_thread.failed || map_thread.failed) return 1;
+    if (election_thread.failed || map_thread.failed || view_thread.failed) return 1;
     if (getppid() != parent) {
       std::fprintf(stderr, "%s: the launcher is gone; stopping\n", name.c_str());
       return 1;
@@ -245,6 +253,15 @@ int RunAgentProcess(const AgentOptions& options) {
     if (goal != published_goal && agent.state() == AgentState::kExploring) {
       published_goal = goal;
       PublishPlan(agent, self, time_s, *plan_writer, *frontier_writer);
+    }
+    const OccupancyMap& own_map = agent.explorer().map();
+    if (view_writer && own_map.known_cell_count() != view_known_cells &&
+        (!view_sent_s || time_s >= *view_sent_s + topics::kMapViewPeriod_s)) {
+      auto view = std::make_shared<MapSnapshot>(MapSnapshot{self, time_s, 0, own_map, std::nullopt});
+      std::lock_guard<std::mutex> lock(view_mutex);
+      view_pending = std::move(view);
+      view_sent_s = time_s;
+      view_known_cells = own_map.known_cell_count();
     }
   }
 }

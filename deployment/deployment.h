@@ -45,9 +45,23 @@ struct AgentOptions {
   std::vector<std::string> overrides;
   int id = 0;
   DeploymentAddress address;
+  bool views = false;  // Also send its map for tools (topics::kMapView).
 };
 // One robot's process: the agent loop (agent/agent_node.h) over DDS.
 int RunAgentProcess(const AgentOptions& options);
+
+struct ViewOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  DeploymentAddress address;
+  std::string record_path;  // Non-empty: an MCAP recording of the run.
+  bool ros2 = false;        // Publish the ROS 2 view on ros_domain.
+  int ros_domain = 0;
+  bool quiet = false;
+};
+// The view process: reads the whole deployment (the observer role) and
+// records it, publishes it to ROS 2, or both (deployment/view_process.cpp).
+int RunViewProcess(const ViewOptions& options);
 
 struct LaunchOptions {
   std::string config_path;
@@ -65,6 +79,11 @@ struct LaunchOptions {
   // Plain DDS, for debugging with DDS tools: any program on the host can
   // then read and write the deployment's topics.
   bool insecure = false;
+  // A view process beside them (RunViewProcess): an MCAP recording, the ROS
+  // 2 view on ros_domain, or both.
+  std::string record_path;
+  bool ros2 = false;
+  int ros_domain = 0;
 };
 // Starts the simulator and one agent per robot, watches them, forwards
 // Ctrl-C, renders the trajectory PNG from result.json.

@@ -77,6 +77,14 @@ int Launch(const LaunchOptions& options) {
   }
   std::map<int, double> kills;
   for (const std::string& kill : options.kills) kills.insert(ParseKill(kill, config.robots));
+  if (!options.record_path.empty()) {  // The view process writes it; checked before anything starts.
+    const fs::path directory = fs::path(options.record_path).parent_path();
+    std::error_code error;
+    if (!fs::is_directory(directory.empty() ? "." : directory, error) ||
+        access((directory.empty() ? "." : directory.string()).c_str(), W_OK) != 0) {
+      throw InputError("--record: " + options.record_path + ": cannot write file (no writable directory)");
+    }
+  }
   const bool created = PrepareOutputDirectory(options.output_directory);
   const fs::path result_path = fs::path(options.output_directory) / "result.json";
   std::error_code ignored;
@@ -134,15 +142,26 @@ int Launch(const LaunchOptions& options) {
   if (options.lockstep) sim.push_back("--lockstep");
   children.Start("sim", sim, ready[1]);
   close(ready[1]);
+  const bool view = options.ros2 || !options.record_path.empty();
   for (int id = 0; id < config.robots; ++id) {
     std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id)};
     agent.insert(agent.end(), common.begin(), common.end());
+    if (view) agent.push_back("--views");
     children.Start("agent " + std::to_string(id), agent).kill_after_s =
         kills.count(id) ? std::optional<double>(kills[id]) : std::nullopt;
   }
+  if (view) {
+    std::vector<std::string> viewer = {executable, "view"};
+    viewer.insert(viewer.end(), common.begin(), common.end());
+    if (!options.record_path.empty()) viewer.insert(viewer.end(), {"--record", options.record_path});
+    if (options.ros2) viewer.insert(viewer.end(), {"--ros2", "--ros-domain", std::to_string(options.ros_domain)});
+    if (options.quiet) viewer.push_back("--quiet");
+    children.Start("view", viewer);
+  }
   if (!options.quiet) {
-    std::fprintf(stderr, "launch: simulator and %d agents started (domain %d, partitions %s/*, %s)\n", config.robots,
-                 options.domain, prefix.c_str(), credentials ? "DDS Security" : "plain DDS: --insecure");
+    std::fprintf(stderr, "launch: simulator and %d agents started (domain %d, partitions %s/*, %s)%s\n", config.robots,
+                 options.domain, prefix.c_str(), credentials ? "DDS Security" : "plain DDS: --insecure",
+                 options.ros2 ? (", ROS 2 view on domain " + std::to_string(options.ros_domain)).c_str() : "");
   }
 
   std::optional<Clock::time_point> run_start;

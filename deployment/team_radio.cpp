@@ -20,6 +20,14 @@ void VisitStreamed(Message& message, const Visit& visit) {
 
 }  // namespace
 
+TeamDecoding DecodingFor(const RunConfig& config, const GridLimits& building) {
+  TeamDecoding decoding{{config.robots, config.time_limit_s}, config.exploration.mapping, config.exploration.trace,
+                        config.simulation.step_s};
+  decoding.bounds.max_map_cells = wire::MaxMapCells(std::hypot(building.width, building.height) * building.resolution,
+                                                    config.lidar.range_m, config.exploration.mapping.resolution_m);
+  return decoding;
+}
+
 double TeamDecoding::Snap(double time_s) const {
   return step_s > 0.0 ? static_cast<double>(std::llround(time_s / step_s)) * step_s : time_s;
 }

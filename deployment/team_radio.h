@@ -21,7 +21,9 @@
 #include <vector>
 
 #include "agent/agent_node.h"
+#include "common/grid.h"
 #include "rendezvous.h"
+#include "simulator/experiment/run_config.h"
 #include "transport/dds.h"
 #include "transport/rejection_log.h"
 #include "transport/team_topics.h"
@@ -86,6 +88,25 @@ struct TeamDecoding {
     return value;
   }
 };
+
+// What a process of `config`'s deployment accepts from the wire; a map may
+// be as large as a robot could map of `building`.
+TeamDecoding DecodingFor(const RunConfig& config, const GridLimits& building);
+
+// Takes each sample of `reader`, decodes it and hands the value to `handle`;
+// one that does not decode or check goes to `rejections`. Stamps are snapped
+// to the step grid (TeamDecoding::Snapped).
+template <typename Sample, typename Handle>
+void TakeChecked(dds::Reader<Sample>& reader, const TeamDecoding& decoding, dds::RejectionLog& rejections,
+                 const Handle& handle) {
+  reader.TakeEach([&](const Sample& sample) {
+    try {
+      handle(decoding.Snapped(wire::FromWire(sample)));
+    } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
+      rejections.Drop(reader.topic(), error.what());
+    }
+  });
+}
 
 // Readers of the robot's cluster mates.
 class ClusterReaders {

@@ -16,6 +16,14 @@
 //     unknown encoding, election from an impossible sender, NaN scan pose,
 //     status naming an impossible leader)
 //     and a link state naming robots that do not exist, every 0.1 s.
+//
+//   dds_probe ros2 --domain D --robots N --seconds S --out DIR
+//     Subscribes, as a ROS 2 node would, to the ROS 2 view's topics in the
+//     default partition of domain D (rt/map, rt/tf_static, rt/tf, rt/clock,
+//     rt/robot_<i>/{scan,map,plan,frontiers}) and keeps each topic's first
+//     and last sample as the raw CDR bytes that arrived: DIR/<n>.first.cdr,
+//     DIR/<n>.last.cdr, and DIR/index.json {topic: {type, count, file}}.
+//     Ends S seconds on, or 2 s after rt/clock fell silent.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +35,12 @@
 
 #include <zlib.h>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <fstream>
+#include <memory>
+
+#include "ros2.h"
 #include "rendezvous.h"
 #include "transport/topics.h"
 #include "transport/wire.h"
@@ -37,7 +51,7 @@ using namespace rendezvous;
 using Clock = std::chrono::steady_clock;
 
 struct Arguments {
-  std::string mode, prefix;
+  std::string mode, prefix, out;
   int domain = 0, robots = 0, robot = 0;
   double seconds = 10.0;
   bool wait_for_clock = true;  // Rogue: start writing once the run's clock ticks (0: at once).
@@ -55,9 +69,10 @@ Arguments Parse(int argc, char** argv) {
     else if (key == "--robot") arguments.robot = std::stoi(value);
     else if (key == "--seconds") arguments.seconds = std::stod(value);
     else if (key == "--wait-for-clock") arguments.wait_for_clock = value != "0";
+    else if (key == "--out") arguments.out = value;
     else throw std::runtime_error("unknown option " + key);
   }
-  if (arguments.prefix.empty()) throw std::runtime_error("--prefix is required");
+  if (arguments.prefix.empty() && arguments.mode != "ros2") throw std::runtime_error("--prefix is required");
   return arguments;
 }
 
@@ -247,6 +262,77 @@ int Rogue(const Arguments& arguments) {
   return 0;
 }
 
+int Ros2(const Arguments& arguments) {
+  if (arguments.out.empty()) throw std::runtime_error("--out is required");
+  dds::Participant participant(arguments.domain);
+  struct Raw {
+    std::string topic, type;
+    dds::Entity reader;
+    long count = 0;
+    std::vector<unsigned char> first, last;
+  };
+  std::vector<std::unique_ptr<Raw>> raws;
+  const auto subscribe = [&](const std::string& topic, const dds_topic_descriptor_t* descriptor, bool latched) {
+    dds_qos_t* qos = dds::MakeEndpointQos({true, latched, latched ? 1 : 100});
+    auto raw = std::make_unique<Raw>();
+    raw->topic = topic;
+    raw->type = descriptor->m_typename;
+    raw->reader = dds::Entity(dds::Check(
+        dds_create_reader(participant.get(), participant.Topic(topic, descriptor), qos, nullptr), "reader " + topic));
+    dds_delete_qos(qos);
+    raws.push_back(std::move(raw));
+  };
+  subscribe("rt/map", &nav_msgs_msg_dds__OccupancyGrid__desc, true);
+  subscribe("rt/tf_static", &tf2_msgs_msg_dds__TFMessage__desc, true);
+  subscribe("rt/tf", &tf2_msgs_msg_dds__TFMessage__desc, false);
+  subscribe("rt/clock", &rosgraph_msgs_msg_dds__Clock__desc, false);
+  for (int robot = 0; robot < arguments.robots; ++robot) {
+    const std::string prefix = "rt/robot_" + std::to_string(robot) + "/";
+    subscribe(prefix + "scan", &sensor_msgs_msg_dds__LaserScan__desc, false);
+    subscribe(prefix + "map", &nav_msgs_msg_dds__OccupancyGrid__desc, true);
+    subscribe(prefix + "plan", &nav_msgs_msg_dds__Path__desc, true);
+    subscribe(prefix + "frontiers", &visualization_msgs_msg_dds__MarkerArray__desc, true);
+  }
+  const auto deadline = Clock::now() + std::chrono::duration<double>(arguments.seconds);
+  Clock::time_point last_clock = Clock::now();
+  long clocks = 0;
+  while (Clock::now() < deadline && !(clocks > 0 && Clock::now() - last_clock > std::chrono::seconds(2))) {
+    if (raws[3]->count != clocks) {  // rt/clock
+      clocks = raws[3]->count;
+      last_clock = Clock::now();
+    }
+    for (auto& raw : raws) {
+      for (;;) {
+        ddsi_serdata* samples[8] = {};
+        dds_sample_info_t infos[8];
+        const dds_return_t taken = dds_takecdr(raw->reader.get(), samples, 8, infos, DDS_ANY_STATE);
+        if (taken <= 0) break;
+        for (dds_return_t i = 0; i < taken; ++i) {
+          if (infos[i].valid_data) {
+            std::vector<unsigned char> bytes(ddsi_serdata_size(samples[i]));
+            ddsi_serdata_to_ser(samples[i], 0, bytes.size(), bytes.data());
+            if (raw->count++ == 0) raw->first = bytes;
+            raw->last = std::move(bytes);
+          }
+          ddsi_serdata_unref(samples[i]);
+        }
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::string index = "{";
+  for (std::size_t n = 0; n < raws.size(); ++n) {
+    const Raw& raw = *raws[n];
+    const std::string file = arguments.out + "/" + std::to_string(n);
+    std::ofstream(file + ".first.cdr", std::ios::binary).write(reinterpret_cast<const char*>(raw.first.data()), raw.first.size());
+    std::ofstream(file + ".last.cdr", std::ios::binary).write(reinterpret_cast<const char*>(raw.last.data()), raw.last.size());
+    index += std::string(n ? ", " : "") + "\"" + raw.topic + "\": {\"type\": \"" + raw.type +
+             "\", \"count\": " + std::to_string(raw.count) + ", \"file\": \"" + std::to_string(n) + "\"}";
+  }
+  std::ofstream(arguments.out + "/index.json") << index << "}\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -254,6 +340,7 @@ int main(int argc, char** argv) {
     const Arguments arguments = Parse(argc, argv);
     if (arguments.mode == "listen") return Listen(arguments);
     if (arguments.mode == "rogue") return Rogue(arguments);
+    if (arguments.mode == "ros2") return Ros2(arguments);
     throw std::runtime_error("unknown mode " + arguments.mode);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "dds_probe: %s\n", error.what());

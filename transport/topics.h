@@ -97,9 +97,16 @@ inline constexpr Topic<rendezvous_msg_FrontierArray> kFrontiers{{"frontiers", tr
                                                                  Partition::kRobot, Side::kRobot, false, false,
                                                                  false, kLatchedQos}};
 
-inline constexpr std::array<const TopicRow*, 14> kAll = {&kClock,  &kLinkState,    &kRunStatus, &kOdometry, &kSensorScan,
+// A robot's own map as it is now, for tools only: sent by an agent started
+// with --views (a deployment with a view process) at most every
+// kMapViewPeriod_s simulated seconds while it grows.
+inline constexpr Topic<rendezvous_msg_OccupancyGrid> kMapView{{"map_view", true, &rendezvous_msg_OccupancyGrid_desc,
+                                                               Partition::kRobot, Side::kRobot, false, false, false,
+                                                               kLatchedQos}};
+inline constexpr double kMapViewPeriod_s = 2.0;
+inline constexpr std::array<const TopicRow*, 15> kAll = {&kClock,  &kLinkState,    &kRunStatus, &kOdometry, &kSensorScan,
                                                           &kCommand, &kPose,       &kFollowerScan, &kStatus, &kElection,
-                                                          &kMap,   &kTrace,        &kPlan,      &kFrontiers};
+                                                          &kMap,   &kTrace,        &kPlan,      &kFrontiers, &kMapView};
 }  // namespace topics
 
 // Names. `robot` is the robot a per-robot topic is named for (ignored otherwise).

@@ -663,6 +663,14 @@ void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
   send(sample);
 }
 
+StampedPath PathFromWire(const rendezvous_msg_Path& sample) {
+  StampedPath path{RobotId(sample.robot_id, "robot_id"), StampOf(sample.header), {}};
+  for (std::uint32_t i = 0; i < sample.poses._length; ++i) {
+    path.points.push_back(FromPose(sample.poses._buffer[i].pose, "poses").position());
+  }
+  return path;
+}
+
 std::size_t PayloadBytes(const rendezvous_msg_Clock& sample) { return sizeof(sample); }
 std::size_t PayloadBytes(const rendezvous_msg_RunStatus& sample) {
   return sizeof(sample) + (sample.end_reason ? std::strlen(sample.end_reason) : 0);

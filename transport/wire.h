@@ -131,6 +131,12 @@ FrontierSet FromWire(const rendezvous_msg_FrontierArray& sample);
 // nav_msgs/Path of `points` (map frame of `robot`).
 void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
                 const std::function<void(const rendezvous_msg_Path&)>& send);
+struct StampedPath {
+  int robot_id = -1;
+  double time_s = 0.0;
+  std::vector<Point2> points;
+};
+StampedPath PathFromWire(const rendezvous_msg_Path& sample);
 
 // What a sample carries, as a writer counts it (dds::Writer::bytes): the
 // struct and its sequences' elements.

@@ -53,3 +53,47 @@ export function schemaDifferences(type, schemaText) {
   }
   return differences;
 }
+
+const yawOf = (q) => Math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z));
+export const stampOf = (stamp) => stamp.sec + stamp.nanosec * 1e-9;
+
+// What the tests check of a decoded message of `type`.
+export function summarize(type, message) {
+  switch (type) {
+    case "nav_msgs/msg/OccupancyGrid": {
+      const counts = { free: 0, occupied: 0, unknown: 0, other: 0 };
+      for (const value of message.data) {
+        if (value === 0) counts.free++;
+        else if (value === 100) counts.occupied++;
+        else if (value === -1) counts.unknown++;
+        else counts.other++;
+      }
+      const { info } = message;
+      return { frame: message.header.frame_id, width: info.width, height: info.height, resolution: info.resolution,
+               origin: [info.origin.position.x, info.origin.position.y], cells: message.data.length, ...counts };
+    }
+    case "sensor_msgs/msg/LaserScan": {
+      const finite = Array.from(message.ranges).filter(Number.isFinite);
+      return { frame: message.header.frame_id, beams: message.ranges.length, angle_min: message.angle_min,
+               angle_increment: message.angle_increment, range_max: message.range_max, returns: finite.length,
+               max_return: finite.length ? Math.max(...finite) : null };
+    }
+    case "tf2_msgs/msg/TFMessage":
+      return { transforms: message.transforms.map((t) => ({ parent: t.header.frame_id, child: t.child_frame_id,
+               x: t.transform.translation.x, y: t.transform.translation.y, yaw: yawOf(t.transform.rotation) })) };
+    case "rosgraph_msgs/msg/Clock":
+      return { clock_s: stampOf(message.clock) };
+    case "geometry_msgs/msg/PoseStamped":
+      return { frame: message.header.frame_id, x: message.pose.position.x, y: message.pose.position.y,
+               yaw: yawOf(message.pose.orientation) };
+    case "nav_msgs/msg/Path":
+      return { frame: message.header.frame_id, poses: message.poses.length,
+               end: message.poses.length ? [message.poses.at(-1).pose.position.x, message.poses.at(-1).pose.position.y] : null };
+    case "visualization_msgs/msg/MarkerArray":
+      return { markers: message.markers.map((m) => ({ ns: m.ns, type: m.type, frame: m.header.frame_id,
+               points: m.points.length, color: [m.color.r, m.color.g, m.color.b] })) };
+    default:
+      throw new Error(`unexpected type ${type}`);
+  }
+}
+
