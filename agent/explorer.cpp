@@ -59,8 +59,11 @@ bool Explorer::IsBlacklisted(const Point2& point, double time_s, bool retry_all)
 bool Explorer::Blacklist(const Point2& point, double time_s, bool for_good) {
   // Once on short frontiers, a failure weighs double: they are many, mostly
   // views through gaps, and full retries would keep the robot touring them
-  // long after the last one that shows anything new.
-  const int strike = stats_.short_frontiers_since_s ? 2 : 1;
+  // long after the last one that shows anything new. Through unknown space
+  // (the last phase) each gets one try.
+  const int strike = stats_.unknown_space_since_s    ? options_.blacklist_strikes
+                     : stats_.short_frontiers_since_s ? 2
+                                                      : 1;
   for (BlacklistEntry& entry : blacklist_) {
     if ((entry.point - point).norm() >= options_.blacklist_radius_m) continue;
     if (!for_good && time_s < entry.retry_time_s) return false;
@@ -220,8 +223,12 @@ bool Explorer::SelectGoal(double time_s, const Pose2& pose, bool keep_current_if
   if (scored.empty() && !keep_current_if_close) scored = ScoreCandidates(pose, time_s, false, false);
   // Nothing new to try: retry what failed before, until it fails for good.
   if (scored.empty() && !keep_current_if_close && !authors()) scored = ScoreCandidates(pose, time_s, true, false);
-  // Every long frontier failed: the short ones, before giving up.
+  // Every long frontier failed: the short ones, before giving up; and when
+  // those fail too, every frontier again with unknown space to plan through.
   if (scored.empty() && !keep_current_if_close && TakeShortFrontiers(time_s)) {
+    scored = ScoreCandidates(pose, time_s, false, false);
+  }
+  if (scored.empty() && !keep_current_if_close && TakeUnknownSpace(time_s)) {
     scored = ScoreCandidates(pose, time_s, false, false);
   }
   if (scored.empty()) {
@@ -317,6 +324,17 @@ bool Explorer::TakeShortFrontiers(double time_s) {
   }
   frontier_min_length_m_ = options_.short_frontier_min_length_m;
   stats_.short_frontiers_since_s = time_s;
+  return true;
+}
+
+bool Explorer::TakeUnknownSpace(double time_s) {
+  if (!options_.short_frontiers_before_finishing || planner_.unknown_is_free() ||
+      frontier_min_length_m_ > options_.short_frontier_min_length_m) {
+    return false;
+  }
+  planner_.PlanThroughUnknown();
+  stats_.unknown_space_since_s = time_s;
+  blacklist_.clear();  // They failed without the unknown space.
   return true;
 }
 

@@ -69,8 +69,11 @@ struct ExplorerOptions {
   // frontiers down to short_frontier_min_length_m (from then on) before FBE
   // finishes or FBR is left with virtual frontiers only: doors narrower than
   // min_frontier_length_m otherwise leave whole rooms unseen (explore_lite's
-  // "exploration stops early"). Not in the authors' explore_lite
-  // (config/authors.json turns it off).
+  // "exploration stops early"). And when those fail too, plan through
+  // unknown space (as ROS navfn's allow_unknown, its default) and try every
+  // frontier again: a robot whose only way out is seen through a gap at a
+  // grazing angle otherwise never leaves its first room. Not in the
+  // authors' explore_lite (config/authors.json turns it off).
   bool short_frontiers_before_finishing = true;
   double short_frontier_min_length_m = 0.75;
   // kCells: explore_lite's and the authors' measure; for real and virtual frontiers.
@@ -121,6 +124,8 @@ struct ExplorerStats {
   bool stopped_without_frontiers = false;
   // When it ran out of frontiers of min_frontier_length_m and took shorter ones.
   std::optional<double> short_frontiers_since_s;
+  // When, those failing too, it planned through unknown space (ExplorerOptions).
+  std::optional<double> unknown_space_since_s;
 };
 
 class Explorer {
@@ -239,6 +244,9 @@ class Explorer {
   // With short_frontiers_before_finishing, the first time: from now on
   // frontiers down to short_frontier_min_length_m count. Whether it changed.
   bool TakeShortFrontiers(double time_s);
+  // Then, the first time: the planner plans through unknown space and
+  // every frontier is off the blacklist. Whether it changed.
+  bool TakeUnknownSpace(double time_s);
   // Stops the robot for good (kFinished).
   void Finish();
 

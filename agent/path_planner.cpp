@@ -38,6 +38,7 @@ struct PlannerScratch {
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
     : costmap_(costmap),
       options_(options),
+      unknown_is_free_(options.unknown_is_free),
       own_scratch_(options.thread_scratch ? nullptr : std::make_unique<PlannerScratch>()) {}
 
 PathPlanner::~PathPlanner() = default;
@@ -56,7 +57,7 @@ bool PathPlanner::CanEnter(const CellIndex& cell, int flat) const {
     if (costmap_.IsTraversableAt(flat)) return true;
     if (costmap_.map().ClassAt(flat) != CellClass::kUnknown) return false;  // Seen, so not a gap.
   }
-  if (options_.unknown_is_free) return costmap_.IsClearUnknown(cell);
+  if (unknown_is_free_) return costmap_.IsClearUnknown(cell);
   return options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell);
 }
 
@@ -66,19 +67,19 @@ bool PathPlanner::CanPass(const CellIndex& cell) const {
 }
 
 bool PathPlanner::CanGoTo(const CellIndex& cell) const {
-  return costmap_.IsTraversable(cell) || (options_.unknown_is_free && costmap_.IsClearUnknown(cell));
+  return costmap_.IsTraversable(cell) || (unknown_is_free_ && costmap_.IsClearUnknown(cell));
 }
 
 double PathPlanner::CostFactor(int flat) const {
   if (flat >= 0 && costmap_.map().ClassAt(flat) != CellClass::kUnknown) return costmap_.CostFactorAt(flat);
-  return options_.unknown_is_free ? 1.0 : options_.unknown_cost_factor;
+  return unknown_is_free_ ? 1.0 : options_.unknown_cost_factor;
 }
 
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
   const CellBox& map_box = costmap_.map().box();
   // The map's cells; with unknown space free, also up to a goal beyond them.
   CellBox box = map_box;
-  if (options_.unknown_is_free && goal && !map_box.Contains(*goal)) {
+  if (unknown_is_free_ && goal && !map_box.Contains(*goal)) {
     const int x0 = std::min(map_box.min.x, goal->x - 1), y0 = std::min(map_box.min.y, goal->y - 1);
     const int x1 = std::max(map_box.min.x + map_box.width, goal->x + 2);
     const int y1 = std::max(map_box.min.y + map_box.height, goal->y + 2);

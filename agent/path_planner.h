@@ -70,6 +70,10 @@ class PathPlanner {
   // Whether a path may pass through `cell`, as the search decides.
   bool CanPass(const CellIndex& cell) const;
   const PathPlannerOptions& options() const { return options_; }
+  // Whether unknown space counts as free now (options().unknown_is_free, or
+  // switched on by the explorer's last phase before finishing).
+  bool unknown_is_free() const { return unknown_is_free_; }
+  void PlanThroughUnknown() { unknown_is_free_ = true; }
 
   // Runs Dijkstra from `start` over everything reachable; afterwards CostTo
   // and PathFromLastSearch answer for any cell until the next search.
@@ -112,6 +116,7 @@ class PathPlanner {
 
   const Costmap& costmap_;
   const PathPlannerOptions options_;
+  bool unknown_is_free_;
   const std::unique_ptr<PlannerScratch> own_scratch_;  // Null with thread_scratch.
   int last_expansion_count_ = 0;
   bool last_search_exhausted_ = false;

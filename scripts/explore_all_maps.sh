@@ -21,8 +21,8 @@ python3 - "$out" "${#seeds[@]}" "${maps[@]}" "${seeds[@]}" <<'PY'
 import json, sys
 out, count = sys.argv[1], int(sys.argv[2])
 maps, seeds = sys.argv[3:-count], sys.argv[-count:]
-print("| map | seed | without short frontiers: explorable seen | ends at (s) | with them: explorable seen | ends at (s) | short ones from (s) |")
-print("|---|---|---|---|---|---|---|")
+print("| map | seed | without short frontiers: explorable seen | ends at (s) | with them: explorable seen | ends at (s) | short ones from (s) | unknown space from (s) |")
+print("|---|---|---|---|---|---|---|---|")
 for name in maps:
     for seed in seeds:
         row = [name, seed]
@@ -30,7 +30,8 @@ for name in maps:
             r = json.load(open(f"{out}/{name}-{seed}-{short}/result.json"))
             end = "" if r["end_reason"] == "exploration_complete" else f" ({r['end_reason']})"
             row += [f"{r['explorable_coverage']:.3f}", f"{r['sim_time_s']:.0f}{end}"]
-        since = r["robot_results"][0].get("short_frontiers_since_s")
-        row.append("-" if since is None else f"{since:.0f}")
+        for key in ("short_frontiers_since_s", "unknown_space_since_s"):
+            since = r["robot_results"][0].get(key)
+            row.append("-" if since is None else f"{since:.0f}")
         print("| " + " | ".join(row) + " |")
 PY

@@ -9,6 +9,7 @@
 #include "common/input_error.h"
 #include "simulator/experiment/batch_run.h"
 #include "simulator/world/lidar.h"
+#include "simulator/world/map_io.h"
 #include "tests/test_worlds.h"
 
 namespace rendezvous {
@@ -128,8 +129,10 @@ TEST_CASE("explorer: a room seen through a slit too narrow to enter is given up 
   CHECK(stats.goals_blacklisted_unreachable + stats.goals_blacklisted_no_progress > 0);
   // One place behind the slit, struck once per blacklist_retry_s until given
   // up for good; the retries in between (nothing else was left) are no
-  // strikes and not counted (counting them gave 61).
-  CHECK(stats.goals_blacklisted_unreachable == config.exploration.blacklist_strikes);
+  // strikes and not counted (counting them gave 61); then once more through
+  // unknown space, the last phase before finishing.
+  CHECK(stats.goals_blacklisted_unreachable == config.exploration.blacklist_strikes + 1);
+  CHECK(stats.unknown_space_since_s);
   for (const TrajectorySample& sample : outcome.robots[0].trajectory) CHECK(sample.pose.x < 1.75);
 }
 
@@ -399,6 +402,36 @@ TEST_CASE("explorer: a robot that its recoveries do not move tries a new directi
   }
   CHECK(explorer.stats().recoveries >= 6);
   CHECK(directions.size() >= 4);
+}
+
+}  // namespace
+}  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+
+TEST_CASE("explorer: a robot that cannot plan its way out through known space plans through unknown space before finishing") {
+  // The authors' Campus-2, seed 3: the start room's way out is seen only at
+  // grazing angles, its frontier a thin ray of free cells; without unknown
+  // space to plan through every goal fails and the robot never moves.
+  const GroundTruthMap map = LoadRosMap(RENDEZVOUS_SOURCE_DIR "/maps/authors/campus-2.yaml");
+  const auto run = [&](bool before_finishing) {
+    RunConfig config = ParseRunConfig({{"map", "authors-campus-2"}, {"robots", 1}, {"seed", 3}}, "test");
+    config.exploration.short_frontiers_before_finishing = before_finishing;
+    return RunBatch(config, map);
+  };
+  const RunOutcome stays = run(false);
+  CHECK(stays.end_reason == EndReason::kExplorationComplete);
+  CHECK(stays.explorable_coverage < 0.05);
+  CHECK(stays.robots[0].stats.goals_reached == 0);
+  const RunOutcome leaves = run(true);
+  CHECK(leaves.end_reason == EndReason::kExplorationComplete);
+  CHECK(leaves.explorable_coverage >= 0.97);
+  REQUIRE(leaves.robots[0].stats.unknown_space_since_s);
+  REQUIRE(leaves.robots[0].stats.short_frontiers_since_s);
+  // The phases in order: short frontiers, then unknown space, where it would have stopped.
+  CHECK(*leaves.robots[0].stats.unknown_space_since_s >= *leaves.robots[0].stats.short_frontiers_since_s);
+  CHECK(*leaves.robots[0].stats.unknown_space_since_s == doctest::Approx(stays.robots[0].finish_time_s).epsilon(0.05));
 }
 
 }  // namespace

@@ -564,6 +564,7 @@ void ToWire(const AgentStatus& status, const std::function<void(const rendezvous
   sample.stopped_stuck = status.stats.stopped_stuck;
   sample.stopped_without_frontiers = status.stats.stopped_without_frontiers;
   sample.short_frontiers_since_s = status.stats.short_frontiers_since_s.value_or(-1.0);
+  sample.unknown_space_since_s = status.stats.unknown_space_since_s.value_or(-1.0);
   sample.control_gap_max_s = status.control_gap_max_s;
   sample.control_gap_p99_s = status.control_gap_p99_s;
   sample.control_stall_max_s = status.control_stall_max_s;
@@ -601,6 +602,9 @@ AgentStatus FromWire(const rendezvous_msg_AgentStatus& sample) {
   }
   status.stats.stopped_stuck = sample.stopped_stuck;
   status.stats.stopped_without_frontiers = sample.stopped_without_frontiers;
+  if (Finite(sample.unknown_space_since_s, "unknown_space_since_s") >= 0.0) {
+    status.stats.unknown_space_since_s = sample.unknown_space_since_s;
+  }
   if (Finite(sample.short_frontiers_since_s, "short_frontiers_since_s") >= 0.0) {
     status.stats.short_frontiers_since_s = sample.short_frontiers_since_s;
   }

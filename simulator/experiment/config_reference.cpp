@@ -40,8 +40,9 @@ const std::map<std::string, std::string>& Meanings() {
       {"exploration.fbe_skips_traced_frontiers", "FBE only, an ablation (not Yamauchi's FBE): FBE keeps a trace too and skips the real frontiers whose centroid it covers, as FBR does, until only those are left"},
       {"exploration.min_frontier_length_m", "shorter frontiers are ignored (but see the next key)"},
       {"exploration.short_frontiers_before_finishing",
-       "when no real frontier of `min_frontier_length_m` is left, take those down to `short_frontier_min_length_m` "
-       "before FBE finishes (FBR: before only virtual ones are left); not in the authors' code"},
+       "when no real frontier of `min_frontier_length_m` is left, take those down to `short_frontier_min_length_m`, "
+       "and when those fail too plan through unknown space and try each frontier once more, before FBE finishes "
+       "(FBR: before only virtual ones are left); not in the authors' code"},
       {"exploration.short_frontier_min_length_m", "the shortest frontier taken then"},
       {"exploration.frontier_length", "a frontier's length (real and virtual): `cells`, its cell count times resolution (explore_lite, the authors' code); `extent`, that capped by its cells' bounding-box diagonal"},
       {"exploration.distance", "distance to a frontier: `straight_line` to its nearest cell (the authors' code) or `path` (Dijkstra)"},

@@ -60,6 +60,8 @@ nlohmann::json ResultJson(const RunConfig& config, const std::string& map_path,
         {"stopped_without_frontiers", robot.stats.stopped_without_frontiers},
         {"short_frontiers_since_s",
          robot.stats.short_frontiers_since_s ? json(*robot.stats.short_frontiers_since_s) : json(nullptr)},
+        {"unknown_space_since_s",
+         robot.stats.unknown_space_since_s ? json(*robot.stats.unknown_space_since_s) : json(nullptr)},
         {"trajectory_columns", {"time_s", "x_m", "y_m", "theta_rad"}},
         {"trajectory", trajectory},
     });
