@@ -134,16 +134,20 @@ target_include_directories(rendezvous_transport PUBLIC ${CMAKE_CURRENT_BINARY_DI
 target_compile_definitions(rendezvous_transport PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                          RENDEZVOUS_DDS_SECURITY_DIR="${DDS_SECURITY_DIR}")
 
+# The ROS 2 view's DDS side: idl/ros2.idl compiled in (its header and
+# descriptors are this library's, for the view and the tests' probe).
+add_library(rendezvous_ros2_dds STATIC deployment/ros2_publisher.cpp)
+target_link_libraries(rendezvous_ros2_dds PUBLIC rendezvous_ros2 rendezvous_transport PRIVATE rendezvous_ros2_idl)
+
 add_library(rendezvous_deployment STATIC
   deployment/agent_process.cpp
   deployment/launcher.cpp
   deployment/process_group.cpp
-  deployment/ros2_publisher.cpp
   deployment/sim_process.cpp
   deployment/team_radio.cpp
   deployment/view_process.cpp)
 target_link_libraries(rendezvous_deployment PUBLIC rendezvous_visualizer rendezvous_simulator rendezvous_transport
-                                            Threads::Threads PRIVATE rendezvous_ros2_idl)
+                                            rendezvous_ros2_dds Threads::Threads)
 
 add_executable(rendezvous apps/rendezvous_main.cpp apps/bench_command.cpp apps/campaign_command.cpp apps/deployment_commands.cpp
                           apps/map_commands.cpp

@@ -10,7 +10,7 @@ add_dependencies(rendezvous_tests rendezvous dds_probe)
 
 # An independent DDS participant for the deployment tests.
 add_executable(dds_probe dds_probe.cpp)
-target_link_libraries(dds_probe PRIVATE rendezvous_transport rendezvous_ros2_idl ZLIB::ZLIB)
+target_link_libraries(dds_probe PRIVATE rendezvous_ros2_dds ZLIB::ZLIB)
 
 include(doctest)
 # A case that cannot run here exits with 77 under ctest: shown as skipped (tests/skip.h).
