@@ -15,6 +15,7 @@
 
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/worker_pool.h"
 #include "deployment/deployment.h"
 #include "simulator/experiment/episode.h"
 #include "simulator/world/map_io.h"
@@ -62,7 +63,10 @@ int RunSimulatorProcess(const SimOptions& options) {
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   PrepareOutputDirectory(options.output_directory);
-  Episode episode(config, map);
+  Episode episode = [&]() {
+    WorkerPool pool(DefaultThreadCount());  // For the start-up analyses, before any agent runs.
+    return Episode(config, map, CoverageSource::kScans, nullptr, nullptr, &pool);
+  }();
   LiveWorld& world = episode.world();
   const int robots = world.robot_count();
   const pid_t parent = getppid();

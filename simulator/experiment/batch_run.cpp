@@ -51,7 +51,7 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const Ba
   const std::optional<double>& layers_at_s = options.layers_at_s;
   WorkerPool pool(config.robots > 1 ? options.threads : 1);
   // The world and the agents, as in a deployment, with the bus for DDS.
-  Episode episode(config, map, CoverageSource::kAgentMaps, timing, options.analyses);
+  Episode episode(config, map, CoverageSource::kAgentMaps, timing, options.analyses, &pool);
   LiveWorld& world = episode.world();
   RunRecording* const recording = options.recording;
   if (recording) recording->Begin(world);

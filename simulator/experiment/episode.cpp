@@ -30,7 +30,7 @@ std::vector<Pose2> StartPosesOf(const RunConfig& config, const GroundTruthMap& m
 }
 
 Episode::Episode(const RunConfig& config, const GroundTruthMap& map, CoverageSource coverage, TimingStats* timing,
-                 WorldAnalyses* analyses)
+                 WorldAnalyses* analyses, WorkerPool* pool)
     : config_(config),
       coverage_source_(coverage),
       timing_(timing),
@@ -54,8 +54,8 @@ Episode::Episode(const RunConfig& config, const GroundTruthMap& map, CoverageSou
     std::vector<Point2> positions;
     for (int robot = 0; robot < robot_count(); ++robot) positions.push_back(world_.start(robot).position());
     const double radius_m = config.robot.radius_m, speed_mps = config.robot.max_speed_mps;
-    oracle_ = analyses ? analyses->Oracle(map, positions, radius_m, speed_mps)
-                       : ComputeOracleMeeting(map, positions, radius_m, speed_mps);
+    oracle_ = analyses ? analyses->Oracle(map, positions, radius_m, speed_mps, pool)
+                       : ComputeOracleMeeting(map, positions, radius_m, speed_mps, pool);
   }
 }
 

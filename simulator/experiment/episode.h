@@ -52,9 +52,10 @@ class Episode {
   // Places the robots (StartPosesOf) and computes the explorable area and,
   // for teams, the oracle meeting. `timing` (optional) gets the lidar,
   // coverage and those one-off analyses; `analyses` (optional) shares the
-  // analyses with other runs on `map`.
+  // analyses with other runs on `map`; `pool` (optional) runs the oracle's
+  // searches on its threads.
   Episode(const RunConfig& config, const GroundTruthMap& map, CoverageSource coverage = CoverageSource::kScans,
-          TimingStats* timing = nullptr, WorldAnalyses* analyses = nullptr);
+          TimingStats* timing = nullptr, WorldAnalyses* analyses = nullptr, WorkerPool* pool = nullptr);
 
   const RunConfig& config() const { return config_; }
   LiveWorld& world() { return world_; }

@@ -43,7 +43,7 @@ std::vector<std::uint8_t> WorldAnalyses::ExplorableCells(const GroundTruthMap& m
 }
 
 std::optional<OracleMeeting> WorldAnalyses::Oracle(const GroundTruthMap& map, const std::vector<Point2>& starts,
-                                                          double robot_radius_m, double speed_mps) {
+                                                   double robot_radius_m, double speed_mps, WorkerPool* pool) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const OracleEntry& entry : oracles_) {
@@ -53,7 +53,7 @@ std::optional<OracleMeeting> WorldAnalyses::Oracle(const GroundTruthMap& map, co
       }
     }
   }
-  const std::optional<OracleMeeting> meeting = ComputeOracleMeeting(map, starts, robot_radius_m, speed_mps);
+  const std::optional<OracleMeeting> meeting = ComputeOracleMeeting(map, starts, robot_radius_m, speed_mps, pool);
   std::lock_guard<std::mutex> lock(mutex_);
   oracles_.push_back({&map, starts, robot_radius_m, speed_mps, meeting});
   return meeting;

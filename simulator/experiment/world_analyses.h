@@ -26,9 +26,9 @@ class WorldAnalyses {
   // ExplorableCells(map, start, options).
   std::vector<std::uint8_t> ExplorableCells(const GroundTruthMap& map, const Point2& start,
                                             const ExplorableAreaOptions& options);
-  // ComputeOracleMeeting(map, starts, robot_radius_m, speed_mps).
+  // ComputeOracleMeeting(map, starts, robot_radius_m, speed_mps, pool).
   std::optional<OracleMeeting> Oracle(const GroundTruthMap& map, const std::vector<Point2>& starts,
-                                             double robot_radius_m, double speed_mps);
+                                      double robot_radius_m, double speed_mps, WorkerPool* pool = nullptr);
 
   // How many of each were computed rather than found, for tests.
   int regions_computed() const;
