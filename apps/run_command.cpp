@@ -53,12 +53,18 @@ int RunCommand(const RunCommandOptions& options) {
   if (const int border = FreeBorderCells(map); border > 0) {
     std::fprintf(stderr, "rendezvous: warning: %s: %s\n", map_path.c_str(), FreeBorderWarning(border).c_str());
   }
-  // Opened first: a recording that cannot be written fails before any work.
+  const bool created = PrepareOutputDirectory(options.output_directory);
+  // Opened before the run (which may be inside --out): one that cannot be
+  // written fails before any work, and leaves no --out it made.
   std::optional<RunRecording> recording;
   if (!options.record_path.empty()) {
-    recording.emplace(RecordingOptions{options.record_path, options.record_map_period_s}, config, map);
+    try {
+      recording.emplace(RecordingOptions{options.record_path, options.record_map_period_s}, config, map);
+    } catch (...) {
+      if (created) fs::remove(options.output_directory);
+      throw;
+    }
   }
-  const bool created = PrepareOutputDirectory(options.output_directory);
   const bool interactive = !options.quiet && ::isatty(STDERR_FILENO);
   // Start-up analyses (starts, explorable area, oracle) take seconds on big maps: say so.
   const bool big_map = !options.quiet && map.limits().CellCount() > 1000000;

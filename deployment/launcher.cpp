@@ -77,15 +77,16 @@ int Launch(const LaunchOptions& options) {
   }
   std::map<int, double> kills;
   for (const std::string& kill : options.kills) kills.insert(ParseKill(kill, config.robots));
-  if (!options.record_path.empty()) {  // The view process writes it; checked before anything starts.
+  const bool created = PrepareOutputDirectory(options.output_directory);
+  if (!options.record_path.empty()) {  // The view process writes it (maybe inside --out): checked before anything starts.
     const fs::path directory = fs::path(options.record_path).parent_path();
+    const std::string where = directory.empty() ? "." : directory.string();
     std::error_code error;
-    if (!fs::is_directory(directory.empty() ? "." : directory, error) ||
-        access((directory.empty() ? "." : directory.string()).c_str(), W_OK) != 0) {
+    if (!fs::is_directory(where, error) || access(where.c_str(), W_OK) != 0) {
+      if (created) fs::remove_all(options.output_directory, error);
       throw InputError("--record: " + options.record_path + ": cannot write file (no writable directory)");
     }
   }
-  const bool created = PrepareOutputDirectory(options.output_directory);
   const fs::path result_path = fs::path(options.output_directory) / "result.json";
   std::error_code ignored;
   // A stale result must not pass for this run's, nor be lost if this run
