@@ -161,7 +161,16 @@ void TeamAgent::RunMerges() {
       if (explorer_->uses_virtual_frontiers()) explorer_->InheritFrontiers(InTheFrameOf(received, peer_frame));
     }
     ++merges_;
+    const int peer = pending->peer;
+    const std::uint32_t merged_epoch = pending->epoch;
     pending = pending_.erase(pending);
+    // Let go of the snapshot once nothing awaits it: no merge with this peer
+    // is pending, and no later meeting can use it (its epoch is the one just
+    // merged; a later meeting brings a later snapshot).
+    if (snapshot->second->epoch == merged_epoch &&
+        std::none_of(pending_.begin(), pending_.end(), [peer](const PendingMerge& other) { return other.peer == peer; })) {
+      snapshots_.erase(snapshot);
+    }
   }
 }
 

@@ -125,6 +125,8 @@ class TeamAgent {
   const LeaderElection& election() const { return election_; }
   // Meetings whose snapshot has not arrived yet.
   int pending_merges() const { return static_cast<int>(pending_.size()); }
+  // Teammates' snapshots held: until merged, or kept for a later meeting.
+  int held_snapshots() const { return static_cast<int>(snapshots_.size()); }
   int merges() const { return merges_; }
   // Teammate frames corrected by matching (see TeamAgentOptions).
   int frame_corrections() const { return frame_corrections_; }
@@ -159,7 +161,8 @@ class TeamAgent {
   };
   std::vector<PendingMerge> pending_;
   bool Mergeable(const PendingMerge& pending) const;
-  std::map<int, std::shared_ptr<const MapSnapshot>> snapshots_;  // Latest received per peer, until merged.
+  // Latest received per peer; let go once merged unless a later meeting's.
+  std::map<int, std::shared_ptr<const MapSnapshot>> snapshots_;
   std::map<int, StampedPose> peer_poses_;
   std::map<int, AgentState> peer_states_;
   int merges_ = 0;

@@ -231,18 +231,24 @@ TEST_CASE("team agent: robots that meet send their snapshots and merge each othe
   CHECK(agents[0].pending_merges() == 1);
 
   agents[0].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot1));
+  CHECK(agents[0].held_snapshots() == 1);
   agents[0].RunMerges();
   CHECK(agents[0].merges() == 1);
   CHECK(agents[0].pending_merges() == 0);
+  CHECK(agents[0].held_snapshots() == 0);  // Merged: nothing awaits it any more.
   CHECK(map0.IsFree(room_b_in_0));
   CHECK(map0.known_cell_count() > known_before + 5000);
   // Room A stays as robot 0 saw it.
   CHECK(map0.IsFree(map0.CellOf(rooms.RoomAIn(0))));
 
-  agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(*snapshot0));
+  // One sent at a later meeting (epoch 2) serves this one and is kept for that one.
+  MapSnapshot later = *snapshot0;
+  later.epoch = 2;
+  agents[1].OnPeerSnapshot(std::make_shared<const MapSnapshot>(later));
   agents[1].RunMerges();
   CHECK(agents[1].merges() == 1);
   CHECK(agents[1].pending_merges() == 0);
+  CHECK(agents[1].held_snapshots() == 1);
   const OccupancyMap& map1 = agents[1].explorer().map();
   CHECK(map1.IsFree(map1.CellOf(rooms.RoomAIn(1))));
 
