@@ -126,15 +126,10 @@ void ClusterReaders::TakeElections(const std::function<void(const ElectionMessag
 template <typename Sample, typename Received, typename Decode>
 void ClusterReaders::TakeLatest(dds::Reader<Sample>& reader, int peer, std::optional<Received>* latest,
                                 const Decode& decode) {
-  reader.TakeEach([&](const Sample& sample) {
-    try {
-      Received received = decode(sample);
-      wire::CheckSender(received.robot_id, peer, "robot_id");
-      latest->reset();
-      latest->emplace(std::move(received));
-    } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
-      Warn(reader.topic(), error.what());
-    }
+  TakeDecoded(reader, rejections_, decode, [&](Received received) {
+    wire::CheckSender(received.robot_id, peer, "robot_id");
+    latest->reset();
+    latest->emplace(std::move(received));
   });
 }
 

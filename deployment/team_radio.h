@@ -93,19 +93,28 @@ struct TeamDecoding {
 // be as large as a robot could map of `building`.
 TeamDecoding DecodingFor(const RunConfig& config, const GridLimits& building);
 
-// Takes each sample of `reader`, decodes it and hands the value to `handle`;
-// one that does not decode or check goes to `rejections`. Stamps are snapped
-// to the step grid (TeamDecoding::Snapped).
-template <typename Sample, typename Handle>
-void TakeChecked(dds::Reader<Sample>& reader, const TeamDecoding& decoding, dds::RejectionLog& rejections,
+// Takes each sample of `reader`, decodes it with `decode` and hands the
+// value to `handle`; one that does not decode or check (either may throw)
+// goes to `rejections`.
+template <typename Sample, typename Decode, typename Handle>
+void TakeDecoded(dds::Reader<Sample>& reader, dds::RejectionLog& rejections, const Decode& decode,
                  const Handle& handle) {
   reader.TakeEach([&](const Sample& sample) {
     try {
-      handle(decoding.Snapped(wire::FromWire(sample)));
+      handle(decode(sample));
     } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
       rejections.Drop(reader.topic(), error.what());
     }
   });
+}
+
+// TakeDecoded with wire::FromWire, stamps snapped to the step grid
+// (TeamDecoding::Snapped).
+template <typename Sample, typename Handle>
+void TakeChecked(dds::Reader<Sample>& reader, const TeamDecoding& decoding, dds::RejectionLog& rejections,
+                 const Handle& handle) {
+  TakeDecoded(reader, rejections, [&](const Sample& sample) { return decoding.Snapped(wire::FromWire(sample)); },
+              handle);
 }
 
 // Readers of the robot's cluster mates.

@@ -34,20 +34,6 @@ using Clock = std::chrono::steady_clock;
 volatile std::sig_atomic_t stopped = 0;
 void OnSignal(int) { stopped = 1; }
 
-// Takes each sample of `reader`, decoded by `decode`; one that does not
-// decode goes to `rejections`.
-template <typename Sample, typename Decode, typename Handle>
-void TakeDecoded(dds::Reader<Sample>& reader, dds::RejectionLog& rejections, const Decode& decode,
-                 const Handle& handle) {
-  reader.TakeEach([&](const Sample& sample) {
-    try {
-      handle(decode(sample));
-    } catch (const std::exception& error) {
-      rejections.Drop(reader.topic(), error.what());
-    }
-  });
-}
-
 struct RobotReaders {
   std::unique_ptr<dds::Reader<rendezvous_msg_PoseStamped>> odometry;
   std::unique_ptr<dds::Reader<rendezvous_msg_LaserScan>> scan;
@@ -142,22 +128,20 @@ int RunViewProcess(const ViewOptions& options) {
       TakeDecoded(*robot.map, rejections,
                   [&](const rendezvous_msg_OccupancyGrid& grid) {
                     wire::CheckMapSize(grid, decoding.bounds);
-                    return wire::MapFromWire(grid, decoding.mapping);
+                    return decoding.Snapped(wire::MapFromWire(grid, decoding.mapping));
                   },
                   [&](const wire::ReceivedMap& received) {
                     wire::CheckSender(received.robot_id, id, "robot_id");
-                    topics.Map(id, decoding.Snap(received.time_s), received.map);
+                    topics.Map(id, received.time_s, received.map);
                   });
-      TakeDecoded(*robot.plan, rejections, wire::PathFromWire, [&](const wire::StampedPath& path) {
+      TakeChecked(*robot.plan, decoding, rejections, [&](const wire::StampedPath& path) {
         wire::CheckSender(path.robot_id, id, "robot_id");
-        topics.Plan(id, decoding.Snap(path.time_s), path.points);
+        topics.Plan(id, path.time_s, path.points);
       });
-      TakeDecoded(*robot.frontiers, rejections,
-                  [](const rendezvous_msg_FrontierArray& sample) { return wire::FromWire(sample); },
-                  [&](const wire::FrontierSet& set) {
-                    wire::CheckSender(set.robot_id, id, "robot_id");
-                    topics.Frontiers(id, decoding.Snap(set.time_s), set.real, set.virtual_frontiers, frame);
-                  });
+      TakeChecked(*robot.frontiers, decoding, rejections, [&](const wire::FrontierSet& set) {
+        wire::CheckSender(set.robot_id, id, "robot_id");
+        topics.Frontiers(id, set.time_s, set.real, set.virtual_frontiers, frame);
+      });
     }
     // Odometry of one step goes out as one /tf message.
     if (!odometry.empty()) topics.Odometry(odometry_s, odometry);

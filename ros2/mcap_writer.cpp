@@ -64,6 +64,8 @@ std::vector<std::uint8_t> Record(Opcode opcode, const std::vector<std::uint8_t>&
   return record;
 }
 
+// CRC-32 (zlib's) of `bytes`, continuing `crc` (kCrcStart for a new one).
+constexpr std::uint32_t kCrcStart = 0;
 std::uint32_t Crc32(std::uint32_t crc, const std::vector<std::uint8_t>& bytes) {
   return static_cast<std::uint32_t>(::crc32(crc, bytes.data(), static_cast<uInt>(bytes.size())));
 }
@@ -74,7 +76,7 @@ McapWriter::McapWriter(const std::string& path, McapOptions options)
     : path_(path), temporary_(TemporaryPathFor(path)), options_(std::move(options)) {
   file_ = std::fopen(temporary_.c_str(), "wb");
   if (file_ == nullptr) throw InputError(path_ + ": cannot write file");
-  data_crc_ = static_cast<std::uint32_t>(::crc32(0L, Z_NULL, 0));
+  data_crc_ = kCrcStart;
   Emit(std::vector<std::uint8_t>(kMagic, kMagic + 8));
   std::vector<std::uint8_t> header;
   Bytes(header).String(options_.profile).String(options_.library);
@@ -161,7 +163,7 @@ void McapWriter::FlushChunk() {
       .U64(chunk_start_ns_)
       .U64(chunk_end_ns_)
       .U64(chunk_.size())
-      .U32(Crc32(static_cast<std::uint32_t>(::crc32(0L, Z_NULL, 0)), chunk_))
+      .U32(Crc32(kCrcStart, chunk_))
       .String(compression)
       .U64(stored.size())
       .Raw(stored.data(), stored.size());
@@ -191,7 +193,6 @@ void McapWriter::Close() {
 
   // The summary: groups of records, each found through a summary offset.
   const std::uint64_t summary_start = offset_;
-  std::uint32_t summary_crc = static_cast<std::uint32_t>(::crc32(0L, Z_NULL, 0));
   std::vector<std::uint8_t> summary, offsets;
   auto group = [&](Opcode opcode, const std::vector<std::vector<std::uint8_t>>& records) {
     if (records.empty()) return;
@@ -236,8 +237,7 @@ void McapWriter::Close() {
 
   std::vector<std::uint8_t> footer;
   Bytes(footer).U8(kFooter).U64(20).U64(summary_start).U64(summary_offset_start);
-  summary_crc = Crc32(Crc32(summary_crc, summary), footer);
-  Bytes(footer).U32(summary_crc);
+  Bytes(footer).U32(Crc32(Crc32(kCrcStart, summary), footer));
   footer.insert(footer.end(), kMagic, kMagic + 8);
   Emit(summary);
   Emit(footer);

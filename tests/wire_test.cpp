@@ -149,6 +149,13 @@ TEST_CASE("wire: a path is a list of stamped poses in the robot's map frame") {
     }
   }));
   wire::PathToWire(0, 0.0, {}, MustRun()([&](const rendezvous_msg_Path& path) { CHECK(path.poses._length == 0u); }));
+  // And back, as the view process reads it.
+  wire::PathToWire(2, 3.5, points, MustRun()([&](const rendezvous_msg_Path& path) {
+    const wire::StampedPath back = wire::FromWire(path);
+    CHECK(back.robot_id == 2);
+    CHECK(back.time_s == doctest::Approx(3.5));
+    CHECK(back.points == points);
+  }));
 }
 
 TEST_CASE("wire: a stamped command round-trips") {

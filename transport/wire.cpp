@@ -667,7 +667,7 @@ void PathToWire(int robot, double time_s, const std::vector<Point2>& points,
   send(sample);
 }
 
-StampedPath PathFromWire(const rendezvous_msg_Path& sample) {
+StampedPath FromWire(const rendezvous_msg_Path& sample) {
   StampedPath path{RobotId(sample.robot_id, "robot_id"), StampOf(sample.header), {}};
   for (std::uint32_t i = 0; i < sample.poses._length; ++i) {
     path.points.push_back(FromPose(sample.poses._buffer[i].pose, "poses").position());

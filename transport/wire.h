@@ -136,7 +136,7 @@ struct StampedPath {
   double time_s = 0.0;
   std::vector<Point2> points;
 };
-StampedPath PathFromWire(const rendezvous_msg_Path& sample);
+StampedPath FromWire(const rendezvous_msg_Path& sample);
 
 // What a sample carries, as a writer counts it (dds::Writer::bytes): the
 // struct and its sequences' elements.
