@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
+#include <utility>
 
 namespace rendezvous {
 
@@ -19,14 +22,42 @@ std::vector<Costmap::DiscRow> Costmap::DiscRows(double radius_m, double resoluti
   return rows;
 }
 
-Costmap::Costmap(const OccupancyMap& map, const CostmapOptions& options) : map_(map), options_(options) {
-  inscribed_.disc = DiscRows(options.robot_radius_m + options.inscribed_padding_m, map.resolution());
-  margin_.disc = DiscRows(options.robot_radius_m + options.safety_margin_m, map.resolution());
-  caution_.disc = DiscRows(options.caution_radius_m, map.resolution());
+Costmap::Zone::Zone(std::vector<DiscRow> disc) : disc_(std::move(disc)) {
+  int cells = 0;
+  for (const DiscRow& row : disc_) cells += 2 * row.half_width + 1;
+  wide_ = cells > std::numeric_limits<std::uint8_t>::max();
 }
 
+void Costmap::Zone::Reshape(const CellBox& box) {
+  if (wide_) {
+    wide_count_.Reshape(box);
+  } else {
+    narrow_count_.Reshape(box);
+  }
+}
+
+void Costmap::Zone::AddToRow(int y, int x0, int x1, int delta) {
+  const auto add = [&](auto& grid) {
+    auto* cells = &grid.at({x0, y});
+    using Count = std::remove_reference_t<decltype(*cells)>;
+    for (int i = 0; i <= x1 - x0; ++i) cells[i] = static_cast<Count>(cells[i] + delta);
+  };
+  if (wide_) {
+    add(wide_count_);
+  } else {
+    add(narrow_count_);
+  }
+}
+
+Costmap::Costmap(const OccupancyMap& map, const CostmapOptions& options)
+    : map_(map),
+      options_(options),
+      inscribed_(DiscRows(options.robot_radius_m + options.inscribed_padding_m, map.resolution())),
+      margin_(DiscRows(options.robot_radius_m + options.safety_margin_m, map.resolution())),
+      caution_(DiscRows(options.caution_radius_m, map.resolution())) {}
+
 bool Costmap::IsUnseenGap(const CellIndex& cell) const {
-  if (map_.IsKnown(cell) || inscribed_count_.Get(cell) != 0) return false;
+  if (map_.IsKnown(cell) || inscribed_.Covers(cell)) return false;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       if (map_.IsFree({cell.x + dx, cell.y + dy})) return true;
@@ -37,26 +68,24 @@ bool Costmap::IsUnseenGap(const CellIndex& cell) const {
 
 void Costmap::Stamp(const CellIndex& center, int delta) {
   for (Zone* zone : {&inscribed_, &margin_, &caution_}) {
-    const CellBox& box = zone->count.box();
-    for (const DiscRow& row : zone->disc) {
+    const CellBox& box = zone->box();
+    for (const DiscRow& row : zone->disc()) {
       const int y = center.y + row.dy;
       if (y < box.min.y || y >= box.min.y + box.height) continue;
       const int x0 = std::max(center.x - row.half_width, box.min.x);
       const int x1 = std::min(center.x + row.half_width, box.min.x + box.width - 1);
-      if (x0 > x1) continue;
-      std::uint16_t* cells = &zone->count.at({x0, y});
-      for (int i = 0; i <= x1 - x0; ++i) cells[i] = static_cast<std::uint16_t>(cells[i] + delta);
+      if (x0 <= x1) zone->AddToRow(y, x0, x1, delta);
     }
   }
 }
 
 void Costmap::Update(const std::vector<CellClassChange>& changes) {
-  const CellBox old_box = inscribed_.count.box();
+  const CellBox old_box = inscribed_.box();
   if (old_box != map_.box()) {
     // The map grew; the counts inside the old box carry over. Cells occupied
     // before this update near the old border stamped only the part of their
     // disc inside the old box: add the rest.
-    for (Zone* zone : {&inscribed_, &margin_, &caution_}) zone->count.Reshape(map_.box());
+    for (Zone* zone : {&inscribed_, &margin_, &caution_}) zone->Reshape(map_.box());
     // What each cell was before this update: its change's `before`, else its class.
     std::vector<CellClassChange> sorted = changes;
     std::sort(sorted.begin(), sorted.end(), [](const CellClassChange& a, const CellClassChange& b) {
@@ -76,10 +105,10 @@ void Costmap::Update(const std::vector<CellClassChange>& changes) {
         const CellIndex cell{x, y};
         if (before(cell) != CellClass::kOccupied) continue;
         for (Zone* zone : {&inscribed_, &margin_, &caution_}) {
-          for (const DiscRow& row : zone->disc) {
+          for (const DiscRow& row : zone->disc()) {
             for (int dx = -row.half_width; dx <= row.half_width; ++dx) {
               const CellIndex target{cell.x + dx, cell.y + row.dy};
-              if (!old_box.Contains(target) && zone->count.Contains(target)) ++zone->count.at(target);
+              if (!old_box.Contains(target) && zone->box().Contains(target)) zone->AddToRow(target.y, target.x, target.x, +1);
             }
           }
         }

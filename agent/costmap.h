@@ -39,7 +39,7 @@ class Costmap {
   }
   // Traversable and outside the safety margin too: a good place for a goal.
   bool IsComfortable(const CellIndex& cell) const {
-    return IsTraversable(cell) && margin_count_.Get(cell) == 0;
+    return IsTraversable(cell) && !margin_.CoversAt(box().Flat(cell));
   }
   // Not yet seen, outside the inscribed zone of what has been seen, and next
   // to a seen free cell: the gaps that beams leave between them, not the
@@ -47,7 +47,7 @@ class Costmap {
   bool IsUnseenGap(const CellIndex& cell) const;
   // Not yet seen and outside the inscribed zone of what has been seen.
   bool IsClearUnknown(const CellIndex& cell) const {
-    return !map_.IsKnown(cell) && inscribed_count_.Get(cell) == 0;
+    return !map_.IsKnown(cell) && !inscribed_.Covers(cell);
   }
   // Cost multiplier (>= 1) for moving through a traversable cell.
   double CostFactor(const CellIndex& cell) const {
@@ -56,14 +56,14 @@ class Costmap {
 
   // The cells the costmap holds: after each Update, the map's box(). The
   // same queries by flat index into it, for loops that already hold the index.
-  const CellBox& box() const { return inscribed_count_.box(); }
+  const CellBox& box() const { return inscribed_.box(); }
   bool IsTraversableAt(int flat) const {
     assert(box() == map_.box());
-    return map_.ClassAt(flat) == CellClass::kFree && inscribed_count_[flat] == 0;
+    return map_.ClassAt(flat) == CellClass::kFree && !inscribed_.CoversAt(flat);
   }
   double CostFactorAt(int flat) const {
-    if (margin_count_[flat] > 0) return options_.margin_cost_factor;
-    return caution_count_[flat] > 0 ? options_.caution_cost_factor : 1.0;
+    if (margin_.CoversAt(flat)) return options_.margin_cost_factor;
+    return caution_.CoversAt(flat) ? options_.caution_cost_factor : 1.0;
   }
 
   const OccupancyMap& map() const { return map_; }
@@ -76,18 +76,32 @@ class Costmap {
     int half_width;
   };
   static std::vector<DiscRow> DiscRows(double radius_m, double resolution_m);
-  struct Zone {
-    std::vector<DiscRow> disc;             // The cells within the zone's radius, by row.
-    GrowableGrid<std::uint16_t> count{0};  // Occupied cells within that radius.
+  // The occupied cells within a zone's radius of each cell, counted so that
+  // a cell turning free takes its disc back. A count never exceeds the
+  // disc's cell count, so it takes one byte a cell when the disc has at most
+  // 255 cells (the defaults at 0.05 m: 21, 49 and 145) and two otherwise.
+  class Zone {
+   public:
+    explicit Zone(std::vector<DiscRow> disc);
+    const std::vector<DiscRow>& disc() const { return disc_; }
+    const CellBox& box() const { return wide_ ? wide_count_.box() : narrow_count_.box(); }
+    bool CoversAt(int flat) const { return wide_ ? wide_count_[flat] != 0 : narrow_count_[flat] != 0; }
+    bool Covers(const CellIndex& cell) const { return box().Contains(cell) && CoversAt(box().Flat(cell)); }
+    void Reshape(const CellBox& box);
+    // Adds `delta` to the counts of cells [x0, x1] of row y, all inside box().
+    void AddToRow(int y, int x0, int x1, int delta);
+
+   private:
+    std::vector<DiscRow> disc_;
+    bool wide_;
+    GrowableGrid<std::uint8_t> narrow_count_{0};
+    GrowableGrid<std::uint16_t> wide_count_{0};
   };
   void Stamp(const CellIndex& center, int delta);
 
   const OccupancyMap& map_;
   const CostmapOptions options_;
   Zone inscribed_, margin_, caution_;
-  const GrowableGrid<std::uint16_t>& inscribed_count_ = inscribed_.count;
-  const GrowableGrid<std::uint16_t>& margin_count_ = margin_.count;
-  const GrowableGrid<std::uint16_t>& caution_count_ = caution_.count;
 };
 
 }  // namespace rendezvous

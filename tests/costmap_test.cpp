@@ -47,6 +47,23 @@ TEST_CASE("costmap: zones around a wall: forbidden within the radius, costly in 
   CHECK(costmap.IsComfortable(map.CellOf({0.8, 3.0})));         // 0.3 m: past the margin, in caution.
   CHECK(costmap.CostFactor(map.CellOf({0.8, 3.0})) == CostmapOptions{}.caution_cost_factor);
   CHECK(costmap.CostFactor(map.CellOf({3.0, 3.0})) == 1.0);     // The middle of the room.
+  CHECK(costmap.CostFactor(map.CellOf({1.05, 3.0})) == 1.0);    // 0.55 m: past caution.
+
+  // A caution disc of more than 255 cells (1.0 m at 0.05 m: 1257 cells)
+  // counts in two bytes a cell; the same questions, the same answers.
+  CostmapOptions wide_caution;
+  wide_caution.caution_radius_m = 1.0;
+  Costmap wide(map, wide_caution);
+  std::vector<CellClassChange> all;
+  for (int flat = 0; flat < map.box().CellCount(); ++flat) {
+    if (map.ClassAt(flat) == CellClass::kOccupied) all.push_back({map.box().Unflat(flat), CellClass::kUnknown, CellClass::kOccupied});
+  }
+  wide.Update(all);
+  CHECK_FALSE(wide.IsTraversable(map.CellOf({0.6, 3.0})));
+  CHECK(wide.CostFactor(map.CellOf({0.72, 3.0})) == wide_caution.margin_cost_factor);
+  CHECK(wide.CostFactor(map.CellOf({1.05, 3.0})) == wide_caution.caution_cost_factor);
+  CHECK(wide.CostFactor(map.CellOf({1.45, 3.0})) == wide_caution.caution_cost_factor);  // 0.95 m.
+  CHECK(wide.CostFactor(map.CellOf({3.0, 3.0})) == 1.0);
 }
 
 TEST_CASE("costmap: incremental updates across map growth equal a costmap built from scratch") {
@@ -58,8 +75,11 @@ TEST_CASE("costmap: incremental updates across map growth equal a costmap built 
                                                        "#..............................#",
                                                        "################################"},
                                                       1.0);
+  CostmapOptions options;
+  SUBCASE("the defaults: counts of one byte") {}
+  SUBCASE("a caution disc of 1257 cells: counts of two bytes") { options.caution_radius_m = 1.0; }
   OccupancyMap map{OccupancyMapOptions{}};
-  Costmap costmap(map, CostmapOptions{});
+  Costmap costmap(map, options);
   std::mt19937_64 rng(2);
   LidarOptions lidar;
   lidar.range_m = 6.0;  // Short: each new position grows the map.
