@@ -11,7 +11,7 @@
 namespace rendezvous {
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options)
-    : options_(options), log_odds_(0.0f), classes_(CellClass::kUnknown), saturated_free_(0) {}
+    : options_(options), log_odds_(0.0f), cells_(static_cast<std::uint8_t>(CellClass::kUnknown)) {}
 
 CellIndex OccupancyMap::CellOf(const Point2& point) const {
   return {static_cast<int>(std::floor(point.x() / options_.resolution_m)),
@@ -23,21 +23,20 @@ Point2 OccupancyMap::CenterOf(const CellIndex& cell) const {
 }
 
 void OccupancyMap::EnsureContains(const CellBox& box) {
-  if (classes_.box().Contains(box)) return;
-  const CellBox grown = GrownToContain(classes_.box(), box);
+  if (cells_.box().Contains(box)) return;
+  const CellBox grown = GrownToContain(cells_.box(), box);
   log_odds_.Reshape(grown);
-  classes_.Reshape(grown);
-  saturated_free_.Reshape(grown);
+  cells_.Reshape(grown);
 }
 
 void OccupancyMap::Set(int flat, float log_odds, CellClass cell_class) {
   log_odds_[flat] = log_odds;
-  classes_[flat] = cell_class;
-  saturated_free_[flat] = cell_class == CellClass::kFree && log_odds <= options_.log_odds_min;
+  const bool saturated = cell_class == CellClass::kFree && log_odds <= options_.log_odds_min;
+  cells_[flat] = static_cast<std::uint8_t>(cell_class) | (saturated ? kSaturated : 0);
 }
 
 void OccupancyMap::Apply(const CellIndex& cell, int flat, float delta, std::vector<CellClassChange>* changes) {
-  const CellClass before = classes_[flat];
+  const CellClass before = ClassAt(flat);
   const float log_odds = std::clamp(log_odds_[flat] + delta, options_.log_odds_min, options_.log_odds_max);
   const CellClass after = log_odds > 0.0f ? CellClass::kOccupied : CellClass::kFree;
   Set(flat, log_odds, after);
@@ -57,8 +56,8 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   std::vector<CellClassChange> changes;
   // The beam loop's state, local so that it stays in registers across the
   // (rare) out-of-line Apply: storage does not move during a scan.
-  const CellBox box = classes_.box();
-  const std::uint8_t* const saturated = &saturated_free_[0];
+  const CellBox box = cells_.box();
+  const std::uint8_t* const cells = &cells_[0];
   const float miss = options_.log_odds_miss;
   const bool misses_skip_saturated = miss < 0.0f;
   for (int beam = 0; beam < static_cast<int>(scan.ranges.size()); ++beam) {
@@ -74,7 +73,7 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
       if (cell == end_cell) return false;
       const int flat = box.Flat(cell);
       // Saturated free cells stay free: skip the write (Update's test).
-      if (!(misses_skip_saturated && saturated[flat])) Apply(cell, flat, miss, &changes);
+      if (!(misses_skip_saturated && cells[flat] == kSaturatedFree)) Apply(cell, flat, miss, &changes);
       return true;
     });
     if (scan.IsReturn(beam)) Update(end_cell, options_.log_odds_hit, &changes);
@@ -113,11 +112,11 @@ bool OccupancyMap::ClearLine(const Point2& from, const Point2& to) const {
 }
 
 CellBox OccupancyMap::KnownBox() const {
-  const CellBox& storage = classes_.box();
+  const CellBox& storage = cells_.box();
   int min_x = std::numeric_limits<int>::max(), min_y = min_x;
   int max_x = std::numeric_limits<int>::min(), max_y = max_x;
   for (int flat = 0; flat < storage.CellCount(); ++flat) {
-    if (classes_[flat] == CellClass::kUnknown) continue;
+    if (ClassAt(flat) == CellClass::kUnknown) continue;
     const CellIndex cell = storage.Unflat(flat);
     min_x = std::min(min_x, cell.x);
     max_x = std::max(max_x, cell.x);
@@ -149,7 +148,7 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
 
   // Other's storage box carries growth margins that hold nothing: bound its
   // known cells so this map grows no more than the evidence needs.
-  const CellBox& source = other.classes_.box();
+  const CellBox& source = other.box();
   const CellBox known = other.KnownBox();
   if (known.CellCount() == 0) return {};
   const int min_x = known.min.x, min_y = known.min.y;
@@ -180,7 +179,7 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
     const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
     if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) return -1;
     const int source_flat = source.Flat({source_x, source_y});
-    return other.classes_[source_flat] == CellClass::kUnknown ? -1 : source_flat;
+    return other.ClassAt(source_flat) == CellClass::kUnknown ? -1 : source_flat;
   };
   // The samples of a row inside other's known box form one run of i. Its
   // ends, solved for in source cell units, are widened by a cell and a margin

@@ -80,11 +80,11 @@ class OccupancyMap {
   // The cell's log-odds; 0 (the prior) for a cell never touched.
   float LogOddsOf(const CellIndex& cell) const { return log_odds_.Get(cell); }
 
-  CellClass ClassOf(const CellIndex& cell) const { return classes_.Get(cell); }
+  CellClass ClassOf(const CellIndex& cell) const { return ClassIn(cells_.Get(cell)); }
   bool IsFree(const CellIndex& cell) const { return ClassOf(cell) == CellClass::kFree; }
   bool IsKnown(const CellIndex& cell) const { return ClassOf(cell) != CellClass::kUnknown; }
   // The class by flat index into box(), for loops that already hold the index.
-  CellClass ClassAt(int flat) const { return classes_[flat]; }
+  CellClass ClassAt(int flat) const { return ClassIn(cells_[flat]); }
   // Whether no cell this map holds occupied lies on the segment (unknown
   // cells do not block): what the robot would expect to see from `from`.
   bool ClearLine(const Point2& from, const Point2& to) const;
@@ -94,33 +94,36 @@ class OccupancyMap {
   double resolution() const { return options_.resolution_m; }
   const OccupancyMapOptions& options() const { return options_; }
   // The cells the map has storage for; everything outside is unknown.
-  const CellBox& box() const { return classes_.box(); }
+  const CellBox& box() const { return cells_.box(); }
   // Cells of any class but unknown.
   int known_cell_count() const { return known_cell_count_; }
 
  private:
+  // A cell's byte: its class, plus kSaturated when it is free at the minimum
+  // log-odds, where a miss changes nothing. The beam loop tests that with
+  // one byte a cell instead of a float, which keeps more of the map in cache.
+  static constexpr std::uint8_t kClassBits = 3, kSaturated = 4;
+  static constexpr std::uint8_t kSaturatedFree = static_cast<std::uint8_t>(CellClass::kFree) | kSaturated;
+  static CellClass ClassIn(std::uint8_t cell) { return static_cast<CellClass>(cell & kClassBits); }
+
   void EnsureContains(const CellBox& box);
-  // Writes a cell's log-odds and class, keeping saturated_free_ in step.
+  // Writes a cell's log-odds and class (and so whether it is saturated).
   void Set(int flat, float log_odds, CellClass cell_class);
   // Adds `delta` to the cell's log-odds and records a class change. Most
   // cells a beam crosses are saturated free, so that test is inline and the
   // rest out of line: the beam loop makes no call for them and keeps its
   // registers.
   void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes) {
-    const int flat = classes_.box().Flat(cell);
+    const int flat = cells_.box().Flat(cell);
     // Saturated free cells stay free: skip the write to keep re-traced space cheap.
-    if (delta < 0.0f && saturated_free_[flat]) return;
+    if (delta < 0.0f && cells_[flat] == kSaturatedFree) return;
     Apply(cell, flat, delta, changes);
   }
   [[gnu::noinline]] void Apply(const CellIndex& cell, int flat, float delta, std::vector<CellClassChange>* changes);
 
   const OccupancyMapOptions options_;
   GrowableGrid<float> log_odds_;
-  GrowableGrid<CellClass> classes_;
-  // 1 where the cell is free at the minimum log-odds, where a miss changes
-  // nothing: the beam loop's test then reads one byte a cell instead of a
-  // float and a byte, which keeps more of the map in cache.
-  GrowableGrid<std::uint8_t> saturated_free_;
+  GrowableGrid<std::uint8_t> cells_;  // Class and saturation, see kSaturated.
   int known_cell_count_ = 0;
 };
 

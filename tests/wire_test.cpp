@@ -318,7 +318,7 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
   status.state = AgentState::kFollowing;
   status.leader = 0;
   status.term = 5;
-  status.stats = {1, 2, 3, 4, 5, 6, 7, 321.5};
+  status.stats = {1, 2, 3, 4, 5, 6, 7, 321.5, true, false, 400.25, 512.5};
   status.bytes_sent = 123456789012ull;
   status.mate_frames = {{2, {1.5, -3.25, 0.125}}, {7, {-40.0, 12.0, -3.0}}};
   status.control_gap_max_s = 4.5;
@@ -351,6 +351,10 @@ TEST_CASE("wire: an agent status round-trips state, leader, term, counters and m
     CHECK(back.stats.plans == 6);
     CHECK(back.stats.virtual_goals_selected == 7);
     CHECK(back.stats.first_virtual_goal_time_s == 321.5);
+    CHECK(back.stats.stopped_stuck);
+    CHECK_FALSE(back.stats.stopped_without_frontiers);
+    CHECK(back.stats.short_frontiers_since_s == 400.25);
+    CHECK(back.stats.unknown_space_since_s == 512.5);
     CHECK(back.bytes_sent == 123456789012ull);
     CHECK(back.control_gap_max_s == 4.5);
     CHECK(back.control_gap_p99_s == 0.25);
