@@ -34,15 +34,16 @@ struct CellBox {
   bool operator!=(const CellBox& other) const { return !(*this == other); }
 };
 
-// The smallest box containing both boxes, each side that grows enlarged by a
-// quarter of the current extent so that repeated growth is amortised.
+// The smallest box containing both boxes, each side that grows enlarged by an
+// eighth of the current extent so that repeated growth is amortised (a
+// quarter held 15% more memory for no time saved; see docs/benchmarks.md).
 inline CellBox GrownToContain(const CellBox& current, const CellBox& wanted) {
   if (current.width == 0) return wanted;
   int min_x = std::min(current.min.x, wanted.min.x);
   int min_y = std::min(current.min.y, wanted.min.y);
   int max_x = std::max(current.min.x + current.width, wanted.min.x + wanted.width);
   int max_y = std::max(current.min.y + current.height, wanted.min.y + wanted.height);
-  const int grow_x = current.width / 4, grow_y = current.height / 4;
+  const int grow_x = current.width / 8, grow_y = current.height / 8;
   if (min_x < current.min.x) min_x -= grow_x;
   if (min_y < current.min.y) min_y -= grow_y;
   if (max_x > current.min.x + current.width) max_x += grow_x;

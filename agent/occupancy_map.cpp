@@ -211,7 +211,7 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
   // (first > last when none): a row is searched from both ends, so the scan
   // stops at the known region instead of crossing it. The rotated corners
   // bound a box up to twice the known region's area, and growing storage to
-  // it at every merge (each growth adds a quarter) would compound over
+  // it at every merge (each growth adds an eighth) would compound over
   // repeated merges: grow only to the cells that get evidence, plus a cell for
   // the planner's look at unknown neighbours.
   std::vector<std::pair<int, int>> known_run(bound.height, {0, -1});
