@@ -127,6 +127,19 @@ CellBox OccupancyMap::KnownBox() const {
   return {{min_x, min_y}, max_x - min_x + 1, max_y - min_y + 1};
 }
 
+OccupancyMap OccupancyMap::Cropped() const {
+  OccupancyMap copy(options_);
+  const CellBox known = KnownBox();
+  copy.EnsureContains(known);
+  for (int y = known.min.y; y < known.min.y + known.height; ++y) {
+    const int from = box().Flat({known.min.x, y}), to = known.Flat({known.min.x, y});
+    std::copy_n(&log_odds_[from], known.width, &copy.log_odds_[to]);
+    std::copy_n(&cells_[from], known.width, &copy.cells_[to]);
+  }
+  copy.known_cell_count_ = known_cell_count_;
+  return copy;
+}
+
 OccupancyMap OccupancyMap::FromCells(const OccupancyMapOptions& options, const CellBox& box,
                                      const std::vector<float>& log_odds, const std::vector<CellClass>& classes) {
   OccupancyMap map(options);

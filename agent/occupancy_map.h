@@ -77,6 +77,9 @@ class OccupancyMap {
                                 const std::vector<float>& log_odds, const std::vector<CellClass>& classes);
   // The smallest box holding every known cell (empty when none is known).
   CellBox KnownBox() const;
+  // A copy with storage over KnownBox() only (growth leaves margins that
+  // hold nothing): the same cells, for a snapshot a teammate holds.
+  OccupancyMap Cropped() const;
   // The cell's log-odds; 0 (the prior) for a cell never touched.
   float LogOddsOf(const CellIndex& cell) const { return log_odds_.Get(cell); }
 

@@ -75,5 +75,30 @@ TEST_CASE("occupancy map: grows to negative cell coordinates and keeps what it k
   CHECK(map.box().Contains(map.CellOf({-40.0, -30.0})));
 }
 
+TEST_CASE("occupancy map: a cropped copy holds the same cells over the known box only") {
+  OccupancyMap map(OccupancyMapOptions{});
+  for (int i = 0; i < 12; ++i) map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));  // Saturated free.
+  map.IntegrateScan({-3.0, -2.0, 0.0}, SingleBeam(M_PI / 2, 0.5f));
+  const OccupancyMap cropped = map.Cropped();
+  CHECK(cropped.box() == map.KnownBox());
+  CHECK(cropped.box().CellCount() < map.box().CellCount() / 10);
+  CHECK(cropped.known_cell_count() == map.known_cell_count());
+  int differences = 0;
+  for (int flat = 0; flat < map.box().CellCount(); ++flat) {
+    const CellIndex cell = map.box().Unflat(flat);
+    differences += cropped.ClassOf(cell) != map.ClassOf(cell) || cropped.LogOddsOf(cell) != map.LogOddsOf(cell);
+  }
+  CHECK(differences == 0);
+  // Saturation came along: the same scans change the same cells of both.
+  OccupancyMap original = map, copy = cropped;
+  for (const double angle : {0.0, 0.02, M_PI}) {
+    const auto a = original.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(angle, 0.6f));
+    const auto b = copy.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(angle, 0.6f));
+    REQUIRE(a.size() == b.size());
+    for (size_t i = 0; i < a.size(); ++i) CHECK((a[i].cell == b[i].cell && a[i].after == b[i].after));
+  }
+  CHECK(OccupancyMap(OccupancyMapOptions{}).Cropped().box().CellCount() == 0);
+}
+
 }  // namespace
 }  // namespace rendezvous
