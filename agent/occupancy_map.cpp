@@ -54,28 +54,34 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   GridLimits frame;  // Cell (0, 0) has its corner at this map's origin.
   frame.resolution = options_.resolution_m;
   std::vector<CellClassChange> changes;
-  // The beam loop's state, local so that it stays in registers across the
-  // (rare) out-of-line Apply: storage does not move during a scan.
+  // The beam loop makes no call: it lists the cells a miss changes (those
+  // not saturated free), and they are updated after the beam. A beam crosses
+  // each cell once, so this is the order of updates cell by cell.
   const CellBox box = cells_.box();
   const std::uint8_t* const cells = &cells_[0];
   const float miss = options_.log_odds_miss;
-  const bool misses_skip_saturated = miss < 0.0f;
+  const std::uint8_t skipped = miss < 0.0f ? kSaturatedFree : std::uint8_t{0xff};  // No cell holds 0xff.
+  // A beam of `reach` cells crosses at most 2 * reach + 2 cells.
+  std::vector<int> missed(2 * static_cast<size_t>(reach) + 4);
   for (int beam = 0; beam < static_cast<int>(scan.ranges.size()); ++beam) {
     const double range = std::min<double>(scan.ranges[beam], scan.range_max);
     const double angle = sensor_pose.theta + scan.AngleOf(beam);
     const double direction_x = std::cos(angle), direction_y = std::sin(angle);
     const Point2 end = sensor_pose.position() + range * Point2(direction_x, direction_y);
     const CellIndex end_cell = CellOf(end);
+    const int end_flat = box.Flat(end_cell);
     // Every cell the beam crosses before its end cell gets a miss. Crossed
     // cells share edges, so even far out, where beams are further apart than
     // a cell, each beam leaves a 4-connected free line the planner can follow.
-    TraverseRay(frame, sensor_pose.position(), direction_x, direction_y, range, [&](const CellIndex cell) {
-      if (cell == end_cell) return false;
-      const int flat = box.Flat(cell);
-      // Saturated free cells stay free: skip the write (Update's test).
-      if (!(misses_skip_saturated && cells[flat] == kSaturatedFree)) Apply(cell, flat, miss, &changes);
-      return true;
-    });
+    int* next = missed.data();
+    TraverseRayFlat(frame, box.min, box.width, sensor_pose.position(), direction_x, direction_y, range,
+                    [&](const int flat) {
+                      if (flat == end_flat) return false;
+                      *next = flat;
+                      next += cells[flat] != skipped;
+                      return true;
+                    });
+    for (const int* flat = missed.data(); flat != next; ++flat) Apply(box.Unflat(*flat), *flat, miss, &changes);
     if (scan.IsReturn(beam)) Update(end_cell, options_.log_odds_hit, &changes);
   }
   // A cell flipped twice in one scan appears twice; keep its first `before`

@@ -11,6 +11,30 @@
 
 namespace rendezvous {
 
+// The state of one traversal: the current cell, the step direction on each
+// axis, and the distance (in cells) along the ray to the next x and y cell
+// edge. Both traversals below step it alike, so they visit the same cells.
+struct RayWalk {
+  RayWalk(const GridLimits& limits, const Point2& origin, double direction_x, double direction_y) {
+    const Point2 start = (origin - limits.origin) / limits.resolution;  // In cell units.
+    cell = {static_cast<int>(std::floor(start.x())), static_cast<int>(std::floor(start.y()))};
+    step_x = direction_x > 0 ? 1 : -1;
+    step_y = direction_y > 0 ? 1 : -1;
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    delta_x = direction_x != 0 ? std::abs(1.0 / direction_x) : kInfinity;
+    delta_y = direction_y != 0 ? std::abs(1.0 / direction_y) : kInfinity;
+    next_x = direction_x > 0   ? (cell.x + 1 - start.x()) * delta_x
+             : direction_x < 0 ? (start.x() - cell.x) * delta_x
+                               : kInfinity;
+    next_y = direction_y > 0   ? (cell.y + 1 - start.y()) * delta_y
+             : direction_y < 0 ? (start.y() - cell.y) * delta_y
+                               : kInfinity;
+  }
+  CellIndex cell;
+  int step_x, step_y;
+  double delta_x, delta_y, next_x, next_y;
+};
+
 // Calls `visit(cell)` for each cell from the one holding `origin` along the
 // unit vector (`direction_x`, `direction_y`), until `visit` returns false or
 // the ray has gone `max_range` metres. Returns the distance at which the
@@ -20,33 +44,46 @@ namespace rendezvous {
 template <typename Visit>
 double TraverseRay(const GridLimits& limits, const Point2& origin, double direction_x, double direction_y,
                    double max_range, Visit&& visit) {
-  const Point2 start = (origin - limits.origin) / limits.resolution;  // In cell units.
-  CellIndex cell{static_cast<int>(std::floor(start.x())), static_cast<int>(std::floor(start.y()))};
-  const int step_x = direction_x > 0 ? 1 : -1, step_y = direction_y > 0 ? 1 : -1;
-  constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  const double delta_x = direction_x != 0 ? std::abs(1.0 / direction_x) : kInfinity;
-  const double delta_y = direction_y != 0 ? std::abs(1.0 / direction_y) : kInfinity;
-  double next_x = direction_x > 0   ? (cell.x + 1 - start.x()) * delta_x
-                  : direction_x < 0 ? (start.x() - cell.x) * delta_x
-                                    : kInfinity;
-  double next_y = direction_y > 0   ? (cell.y + 1 - start.y()) * delta_y
-                  : direction_y < 0 ? (start.y() - cell.y) * delta_y
-                                    : kInfinity;
+  RayWalk ray(limits, origin, direction_x, direction_y);
   const double max_cells = max_range / limits.resolution;
   double travelled = 0.0;
   while (travelled < max_cells) {
-    if (!visit(cell)) return std::min(travelled * limits.resolution, max_range);
-    if (next_x < next_y) {
-      travelled = next_x;
-      next_x += delta_x;
-      cell.x += step_x;
+    if (!visit(ray.cell)) return std::min(travelled * limits.resolution, max_range);
+    if (ray.next_x < ray.next_y) {
+      travelled = ray.next_x;
+      ray.next_x += ray.delta_x;
+      ray.cell.x += ray.step_x;
     } else {
-      travelled = next_y;
-      next_y += delta_y;
-      cell.y += step_y;
+      travelled = ray.next_y;
+      ray.next_y += ray.delta_y;
+      ray.cell.y += ray.step_y;
     }
   }
   return max_range;
+}
+
+// TraverseRay's cells, in the same order, as flat indices into a row-major
+// grid `width` cells wide whose first cell is `first` (it must hold every
+// cell within `max_range` of `origin`): `visit(flat)` instead of
+// `visit(cell)`, with no bounds tests, for the map update's beam loop. The
+// step is branch-free: which edge comes next along a beam is a coin toss the
+// branch predictor loses.
+template <typename Visit>
+void TraverseRayFlat(const GridLimits& limits, const CellIndex& first, int width, const Point2& origin,
+                     double direction_x, double direction_y, double max_range, Visit&& visit) {
+  RayWalk ray(limits, origin, direction_x, direction_y);
+  const double max_cells = max_range / limits.resolution;
+  int flat = (ray.cell.y - first.y) * width + (ray.cell.x - first.x);
+  const int row_step = ray.step_y * width;
+  double travelled = 0.0, next_x = ray.next_x, next_y = ray.next_y;
+  while (travelled < max_cells) {
+    if (!visit(flat)) return;
+    const bool along_x = next_x < next_y;
+    travelled = along_x ? next_x : next_y;
+    next_x += along_x ? ray.delta_x : 0.0;
+    next_y += along_x ? 0.0 : ray.delta_y;
+    flat += along_x ? ray.step_x : row_step;
+  }
 }
 
 // The same along `angle` (radians).
