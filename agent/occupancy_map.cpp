@@ -45,11 +45,21 @@ void OccupancyMap::Apply(const CellIndex& cell, int flat, float delta, std::vect
   changes->push_back({cell, before, after});
 }
 
+CellBox OccupancyMap::ScanBox(const CellIndex& origin, double range_max) const {
+  const int reach = static_cast<int>(std::ceil(range_max / options_.resolution_m)) + 1;
+  return {{origin.x - reach, origin.y - reach}, 2 * reach + 1, 2 * reach + 1};
+}
+
+void OccupancyMap::ReserveForScans(const Point2& low, const Point2& high, double range_max) {
+  const CellBox first = ScanBox(CellOf(low), range_max), last = ScanBox(CellOf(high), range_max);
+  EnsureContains({first.min, last.min.x + last.width - first.min.x, last.min.y + last.height - first.min.y});
+}
+
 std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pose,
                                                           const LaserScan& scan) {
-  const CellIndex origin = CellOf(sensor_pose.position());
-  const int reach = static_cast<int>(std::ceil(scan.range_max / options_.resolution_m)) + 1;
-  EnsureContains({{origin.x - reach, origin.y - reach}, 2 * reach + 1, 2 * reach + 1});
+  const CellBox reach_box = ScanBox(CellOf(sensor_pose.position()), scan.range_max);
+  EnsureContains(reach_box);
+  const int reach = reach_box.width / 2;
 
   GridLimits frame;  // Cell (0, 0) has its corner at this map's origin.
   frame.resolution = options_.resolution_m;

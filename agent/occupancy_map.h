@@ -75,6 +75,11 @@ class OccupancyMap {
   // received from a teammate.
   static OccupancyMap FromCells(const OccupancyMapOptions& options, const CellBox& box,
                                 const std::vector<float>& log_odds, const std::vector<CellClass>& classes);
+  // Gives the map, now, the storage every scan of at most `range_max` taken
+  // from inside the rectangle [low, high] needs (it grows on demand
+  // otherwise, copying what it holds): for a map whose extent is known in
+  // advance, such as the simulator's own in the world frame.
+  void ReserveForScans(const Point2& low, const Point2& high, double range_max);
   // The smallest box holding every known cell (empty when none is known).
   CellBox KnownBox() const;
   // A copy with storage over KnownBox() only (growth leaves margins that
@@ -110,6 +115,8 @@ class OccupancyMap {
   static CellClass ClassIn(std::uint8_t cell) { return static_cast<CellClass>(cell & kClassBits); }
 
   void EnsureContains(const CellBox& box);
+  // The cells a scan of at most `range_max` from `origin` may touch.
+  CellBox ScanBox(const CellIndex& origin, double range_max) const;
   // Writes a cell's log-odds and class (and so whether it is saturated).
   void Set(int flat, float log_odds, CellClass cell_class);
   // Adds `delta` to the cell's log-odds and records a class change. Most

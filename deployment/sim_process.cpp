@@ -63,10 +63,9 @@ int RunSimulatorProcess(const SimOptions& options) {
   const std::string map_path = ResolveMapPath(config);
   const GroundTruthMap map = LoadRosMap(map_path);
   PrepareOutputDirectory(options.output_directory);
-  Episode episode = [&]() {
-    WorkerPool pool(DefaultThreadCount());  // For the start-up analyses, before any agent runs.
-    return Episode(config, map, CoverageSource::kScans, nullptr, nullptr, &pool);
-  }();
+  // For the start-up analyses, before any agent runs, then the robots' lidars.
+  WorkerPool pool(DefaultThreadCount());
+  Episode episode(config, map, CoverageSource::kScans, nullptr, nullptr, &pool);
   LiveWorld& world = episode.world();
   const int robots = world.robot_count();
   const pid_t parent = getppid();
@@ -193,7 +192,7 @@ int RunSimulatorProcess(const SimOptions& options) {
       for (int id = 0; id < robots; ++id) {
         if (episode.present(id) && !world.Vanished(id)) scanning.push_back(id);
       }
-      for (const StampedScan& scan : episode.Scans(scanning)) {
+      for (const StampedScan& scan : episode.Scans(scanning, &pool)) {
         wire::ToWire(scan, [&](const rendezvous_msg_LaserScan& sample) {
           agents[scan.robot_id].scan->Write(sample, wire::PayloadBytes(sample));
         });

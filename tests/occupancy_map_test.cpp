@@ -100,5 +100,22 @@ TEST_CASE("occupancy map: a cropped copy holds the same cells over the known box
   CHECK(OccupancyMap(OccupancyMapOptions{}).Cropped().box().CellCount() == 0);
 }
 
+TEST_CASE("occupancy map: storage reserved for scans from a rectangle does not grow, and maps the same") {
+  OccupancyMap reserved(OccupancyMapOptions{}), grown(OccupancyMapOptions{});
+  reserved.ReserveForScans({-5.0, -2.0}, {5.0, 3.0}, 10.0);
+  const CellBox box = reserved.box();
+  for (const Pose2& pose : {Pose2{-5.0, -2.0, 0.0}, Pose2{5.0, 3.0, 1.0}, Pose2{4.99, -1.99, 2.0}, Pose2{0.0, 0.0, -1.0}}) {
+    for (const double angle : {0.0, 0.7, 2.4, -3.0}) {
+      const auto a = reserved.IntegrateScan(pose, SingleBeam(angle, 9.5f));
+      const auto b = grown.IntegrateScan(pose, SingleBeam(angle, 9.5f));
+      REQUIRE(a.size() == b.size());
+      for (size_t i = 0; i < a.size(); ++i) CHECK((a[i].cell == b[i].cell && a[i].after == b[i].after));
+    }
+  }
+  CHECK(reserved.box() == box);
+  CHECK(grown.box() != box);
+  CHECK(reserved.known_cell_count() == grown.known_cell_count());
+}
+
 }  // namespace
 }  // namespace rendezvous

@@ -40,6 +40,15 @@ Episode::Episode(const RunConfig& config, const GroundTruthMap& map, CoverageSou
       robots_(world_.robot_count()),
       present_(world_.robot_count(), true),
       moving_(world_.robot_count(), true) {
+  if (coverage_source_ == CoverageSource::kScans) {
+    // Robots stay inside the building: storage for all their scans now,
+    // before the clock runs, instead of growth copies in the first steps
+    // (8 robots spread over Ring: 100 ms of the deployment's first step).
+    const GridLimits& limits = map.limits();
+    sensed_.ReserveForScans(limits.origin,
+                            limits.origin + Point2(limits.width, limits.height) * limits.resolution,
+                            config.lidar.range_m);
+  }
   ExplorableAreaOptions explorable;
   explorable.robot_radius_m = config.robot.radius_m;
   explorable.lidar = config.lidar;
