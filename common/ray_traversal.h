@@ -65,9 +65,10 @@ double TraverseRay(const GridLimits& limits, const Point2& origin, double direct
 // TraverseRay's cells, in the same order, as flat indices into a row-major
 // grid `width` cells wide whose first cell is `first` (it must hold every
 // cell within `max_range` of `origin`): `visit(flat)` instead of
-// `visit(cell)`, with no bounds tests, for the map update's beam loop. The
-// step is branch-free: which edge comes next along a beam is a coin toss the
-// branch predictor loses.
+// `visit(cell)`, with no bounds tests, for the map update's beam loop.
+// (A step built from bit masks instead of branches, tried, made the map
+// update 2.3 times slower: the masks lengthen the chain of dependent adds
+// that speculation otherwise runs ahead of.)
 template <typename Visit>
 void TraverseRayFlat(const GridLimits& limits, const CellIndex& first, int width, const Point2& origin,
                      double direction_x, double direction_y, double max_range, Visit&& visit) {
