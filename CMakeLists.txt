@@ -101,6 +101,9 @@ target_compile_definitions(rendezvous_simulator PRIVATE RENDEZVOUS_SOURCE_DIR="$
 
 # Pictures of runs and campaigns, rendered offscreen with OpenGL: OSMesa always,
 # EGL when found. GL stays private to this library (its headers name no GL type).
+# Only their headers are used here: the libraries are opened when a picture is
+# first drawn (visualizer/gl_context.cpp), so processes that never draw do not
+# load Mesa and LLVM.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL IMPORTED_TARGET egl)
 add_library(rendezvous_visualizer STATIC
@@ -109,9 +112,10 @@ add_library(rendezvous_visualizer STATIC
   visualizer/gl_context.cpp
   visualizer/line_plot.cpp
   visualizer/trajectory_report.cpp)
-target_link_libraries(rendezvous_visualizer PUBLIC rendezvous_simulator opencv PRIVATE PkgConfig::OSMESA)
+target_link_libraries(rendezvous_visualizer PUBLIC rendezvous_simulator opencv PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(rendezvous_visualizer PRIVATE ${OSMESA_INCLUDE_DIRS})
 if(EGL_FOUND)
-  target_link_libraries(rendezvous_visualizer PRIVATE PkgConfig::EGL)
+  target_include_directories(rendezvous_visualizer PRIVATE ${EGL_INCLUDE_DIRS})
   target_compile_definitions(rendezvous_visualizer PRIVATE RENDEZVOUS_HAVE_EGL)
 endif()
 

@@ -107,6 +107,22 @@ TEST_CASE("cli: the config reference in docs/configuration.md is what `config re
   CHECK(Contains(reference.out, "| `exploration.alpha` | 0.25 | number in [0, 1] |"));
 }
 
+TEST_CASE("cli: only a process that draws loads Mesa (the renderer's libraries open on first use)") {
+  // The dynamic linker's own record of the files it opens.
+  TempDir dir;
+  const std::string run = "LD_DEBUG=files " + testing::ShellQuote(RENDEZVOUS_BINARY) +
+                          " run --quiet --set map=ring --set robots=2 --set time_limit_s=2 --out ";
+  const CliResult without = testing::RunShell(run + testing::ShellQuote(dir.File("without")) + " --set write_png=false");
+  REQUIRE(without.exit_code == 0);
+  CHECK(Contains(without.err, "libddsc"));  // The record is there...
+  CHECK_FALSE(Contains(without.err, "libOSMesa"));  // ...and names no Mesa.
+  CHECK_FALSE(Contains(without.err, "libLLVM"));
+  const CliResult with = testing::RunShell(run + testing::ShellQuote(dir.File("with")));
+  REQUIRE(with.exit_code == 0);
+  CHECK(Contains(with.err, "libOSMesa"));
+  CHECK(std::filesystem::file_size(dir.File("with") + "/trajectories.png") > 1000);
+}
+
 // --- Config errors ---------------------------------------------------------
 
 TEST_CASE("cli: a config with an unknown key exits 2 with one line naming the file and key") {

@@ -3,10 +3,13 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 
 #include <cstdio>
+#include <initializer_list>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #ifdef RENDEZVOUS_HAVE_EGL
@@ -35,6 +38,58 @@ namespace {
 // share Mesa's dispatch table and each only knows its own contexts.
 thread_local GlContext::Binding* current_binding = nullptr;
 
+// The backends' libraries are opened on first use, not linked: Mesa's
+// OSMesa brings LLVM along, 43 MB of resident memory and most of the
+// dynamic linker's start-up work in every process, agents and simulator
+// included, that never draws. Each library is opened once and kept.
+class SharedLibrary {
+ public:
+  // The first of `names` that opens; InputError(`backend`: why) if none does.
+  SharedLibrary(const char* backend, std::initializer_list<const char*> names) : backend_(backend) {
+    std::string errors;
+    for (const char* name : names) {
+      handle_ = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+      if (handle_ != nullptr) return;
+      const char* error = dlerror();
+      errors += std::string(errors.empty() ? "" : "; ") + (error ? error : name);
+    }
+    error_ = std::string(backend) + ": cannot load its library (" + errors + ")";
+  }
+  // The function `name`, as `Function`; throws InputError when the library
+  // did not open or lacks it.
+  template <typename Function>
+  Function Symbol(const char* name) const {
+    if (handle_ == nullptr) throw InputError(error_);
+    void* address = dlsym(handle_, name);
+    if (address == nullptr) throw InputError(std::string(backend_) + ": its library lacks " + name);
+    return reinterpret_cast<Function>(address);
+  }
+
+ private:
+  const char* backend_;
+  void* handle_ = nullptr;
+  std::string error_;
+};
+
+// OSMesa's entry points, looked up once.
+struct OsMesaApi {
+  explicit OsMesaApi(const SharedLibrary& library)
+      : create_context(library.Symbol<decltype(&OSMesaCreateContextAttribs)>("OSMesaCreateContextAttribs")),
+        destroy_context(library.Symbol<decltype(&OSMesaDestroyContext)>("OSMesaDestroyContext")),
+        make_current(library.Symbol<decltype(&OSMesaMakeCurrent)>("OSMesaMakeCurrent")),
+        get_proc_address(library.Symbol<decltype(&OSMesaGetProcAddress)>("OSMesaGetProcAddress")) {}
+  decltype(&OSMesaCreateContextAttribs) create_context;
+  decltype(&OSMesaDestroyContext) destroy_context;
+  decltype(&OSMesaMakeCurrent) make_current;
+  decltype(&OSMesaGetProcAddress) get_proc_address;
+};
+
+const OsMesaApi& OsMesa() {
+  static const SharedLibrary library("OSMesa", {"libOSMesa.so.8", "libOSMesa.so"});
+  static const OsMesaApi api(library);  // Throws again at each use while it cannot be made.
+  return api;
+}
+
 std::string HexText(unsigned value) {
   char text[16];
   std::snprintf(text, sizeof(text), "0x%04x", value);
@@ -47,21 +102,21 @@ class OsMesaBinding : public GlContext::Binding {
  public:
   OsMesaBinding() {
     const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+    context_ = OsMesa().create_context(attributes, nullptr);
     if (context_ == nullptr) {
       throw InputError("OSMesa: cannot create a compatibility-profile context");
     }
   }
-  ~OsMesaBinding() override { OSMesaDestroyContext(context_); }  // Frees the framebuffer too.
+  ~OsMesaBinding() override { OsMesa().destroy_context(context_); }  // Frees the framebuffer too.
 
   void Bind() override {
-    if (!OSMesaMakeCurrent(context_, pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
+    if (!OsMesa().make_current(context_, pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
       throw InputError("OSMesa: cannot make the context current");
     }
   }
-  void Release() override { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
+  void Release() override { OsMesa().make_current(nullptr, nullptr, 0, 0, 0); }
   GlContext::FunctionAddress Lookup(const char* name) override {
-    return OSMesaGetProcAddress(name);
+    return OsMesa().get_proc_address(name);
   }
 
  private:
@@ -70,6 +125,37 @@ class OsMesaBinding : public GlContext::Binding {
 };
 
 #ifdef RENDEZVOUS_HAVE_EGL
+
+// EGL's entry points, looked up once.
+struct EglApi {
+  explicit EglApi(const SharedLibrary& library)
+      : get_proc_address(library.Symbol<decltype(&eglGetProcAddress)>("eglGetProcAddress")),
+        initialize(library.Symbol<decltype(&eglInitialize)>("eglInitialize")),
+        terminate(library.Symbol<decltype(&eglTerminate)>("eglTerminate")),
+        query_string(library.Symbol<decltype(&eglQueryString)>("eglQueryString")),
+        get_error(library.Symbol<decltype(&eglGetError)>("eglGetError")),
+        bind_api(library.Symbol<decltype(&eglBindAPI)>("eglBindAPI")),
+        choose_config(library.Symbol<decltype(&eglChooseConfig)>("eglChooseConfig")),
+        create_context(library.Symbol<decltype(&eglCreateContext)>("eglCreateContext")),
+        destroy_context(library.Symbol<decltype(&eglDestroyContext)>("eglDestroyContext")),
+        make_current(library.Symbol<decltype(&eglMakeCurrent)>("eglMakeCurrent")) {}
+  decltype(&eglGetProcAddress) get_proc_address;
+  decltype(&eglInitialize) initialize;
+  decltype(&eglTerminate) terminate;
+  decltype(&eglQueryString) query_string;
+  decltype(&eglGetError) get_error;
+  decltype(&eglBindAPI) bind_api;
+  decltype(&eglChooseConfig) choose_config;
+  decltype(&eglCreateContext) create_context;
+  decltype(&eglDestroyContext) destroy_context;
+  decltype(&eglMakeCurrent) make_current;
+};
+
+const EglApi& Egl() {
+  static const SharedLibrary library("EGL", {"libEGL.so.1", "libEGL.so"});
+  static const EglApi api(library);
+  return api;
+}
 
 bool HasToken(const char* list, const std::string& token) {
   std::istringstream words(list == nullptr ? "" : list);
@@ -88,14 +174,14 @@ struct EglDisplayChoice {
 
 EglDisplayChoice ChooseEglDisplay() {
   const auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+      Egl().get_proc_address("eglGetPlatformDisplayEXT"));
   if (get_platform_display == nullptr) {
     return {EGL_NO_DISPLAY, "EGL: no display/device (EGL_EXT_platform_base missing)"};
   }
   // Devices first (a GPU, or Mesa's software device), then Mesa's surfaceless platform.
   std::vector<EGLDisplay> candidates;
   const auto query_devices =
-      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(Egl().get_proc_address("eglQueryDevicesEXT"));
   EGLDeviceEXT devices[16];
   EGLint device_count = 0;
   if (query_devices != nullptr && query_devices(16, devices, &device_count)) {
@@ -108,13 +194,13 @@ EglDisplayChoice ChooseEglDisplay() {
   bool initialized_any = false;
   for (const EGLDisplay display : candidates) {
     EGLint major = 0, minor = 0;
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) continue;
+    if (display == EGL_NO_DISPLAY || !Egl().initialize(display, &major, &minor)) continue;
     initialized_any = true;
-    if (HasToken(eglQueryString(display, EGL_CLIENT_APIS), "OpenGL") &&
-        HasToken(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
+    if (HasToken(Egl().query_string(display, EGL_CLIENT_APIS), "OpenGL") &&
+        HasToken(Egl().query_string(display, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
       return {display, ""};
     }
-    eglTerminate(display);
+    Egl().terminate(display);
   }
   return {EGL_NO_DISPLAY, initialized_any
                               ? "EGL: no display offers desktop OpenGL without a surface"
@@ -128,14 +214,14 @@ const EglDisplayChoice& ProcessEglDisplay() {
   return choice;
 }
 
-std::string EglErrorText() { return HexText(eglGetError()); }
+std::string EglErrorText() { return HexText(Egl().get_error()); }
 
 // A context without a surface (EGL_KHR_surfaceless_context).
 class EglBinding : public GlContext::Binding {
  public:
   EglBinding() : display_(ProcessEglDisplay().display) {
     if (display_ == EGL_NO_DISPLAY) throw InputError(ProcessEglDisplay().error);
-    if (!eglBindAPI(EGL_OPENGL_API)) {
+    if (!Egl().bind_api(EGL_OPENGL_API)) {
       throw InputError("EGL: desktop OpenGL unavailable (eglBindAPI failed, " + EglErrorText() +
                        ")");
     }
@@ -143,28 +229,28 @@ class EglBinding : public GlContext::Binding {
                                         EGL_DONT_CARE, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint config_count = 0;
-    if (!eglChooseConfig(display_, config_attributes, &config, 1, &config_count) ||
+    if (!Egl().choose_config(display_, config_attributes, &config, 1, &config_count) ||
         config_count == 0) {
       throw InputError("EGL: no config for desktop OpenGL (eglChooseConfig, " + EglErrorText() +
                        ")");
     }
-    context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, nullptr);
+    context_ = Egl().create_context(display_, config, EGL_NO_CONTEXT, nullptr);
     if (context_ == EGL_NO_CONTEXT) {
       throw InputError("EGL: cannot create an OpenGL context (eglCreateContext, " + EglErrorText() +
                        ")");
     }
   }
-  ~EglBinding() override { eglDestroyContext(display_, context_); }  // Frees the framebuffer too.
+  ~EglBinding() override { Egl().destroy_context(display_, context_); }  // Frees the framebuffer too.
 
   void Bind() override {
-    if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    if (!Egl().make_current(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
       throw InputError("EGL: cannot make a surfaceless context current (" + EglErrorText() + ")");
     }
   }
   void Release() override {
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    Egl().make_current(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
-  GlContext::FunctionAddress Lookup(const char* name) override { return eglGetProcAddress(name); }
+  GlContext::FunctionAddress Lookup(const char* name) override { return Egl().get_proc_address(name); }
 
  private:
   const EGLDisplay display_;
