@@ -1,8 +1,8 @@
 // How the per-cycle costs of the robot's mapping stack grow with the area it
 // has already explored. A robot has mapped an L x L m hall (pillars every 4 m);
 // each benchmark then times one cycle at the hall's centre: integrating a
-// scan (map, costmap, frontier bookkeeping), extracting and grouping the
-// frontiers, and planning a fixed 8 m path. Incremental updates should stay
+// scan (the lidar, map, costmap, frontier bookkeeping), the lidar alone,
+// extracting and grouping the frontiers, and planning a fixed 8 m path. Incremental updates should stay
 // flat as L grows; extraction grows with the frontier (the hall's perimeter),
 // not its area.
 #include <benchmark/benchmark.h>
@@ -70,6 +70,12 @@ void ScanIntegration(benchmark::State& state) {
   state.counters["known_m2"] = hall.map.known_cell_count() * 0.0025;
 }
 
+// The simulated lidar alone (360 beams through the ground truth, no noise).
+void LidarBeams(benchmark::State& state) {
+  MappedHall& hall = HallOfSide(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(CastBeams(hall.world, hall.center, LidarOptions{}));
+}
+
 void FrontierExtraction(benchmark::State& state) {
   MappedHall& hall = HallOfSide(static_cast<int>(state.range(0)));
   size_t count = 0;
@@ -86,6 +92,7 @@ void PlanEightMetres(benchmark::State& state) {
 }
 
 BENCHMARK(ScanIntegration)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
+BENCHMARK(LidarBeams)->Arg(20)->Arg(160)->Unit(benchmark::kMicrosecond);
 BENCHMARK(FrontierExtraction)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
 BENCHMARK(PlanEightMetres)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
 
