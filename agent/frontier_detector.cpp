@@ -82,16 +82,22 @@ void FrontierDetector::Update(const std::vector<CellClassChange>& changes) {
 std::vector<Frontier> FrontierDetector::ExtractFrontiers(double min_length_m, FrontierLength length) {
   // Drop cells that stopped being frontier cells; sorting makes the grouping
   // (and so the whole run) independent of the order cells were listed in.
-  listed_.erase(std::remove_if(listed_.begin(), listed_.end(),
-                               [&](const CellIndex& cell) {
-                                 if (flags_.at(cell) & kFrontier) return false;
-                                 flags_.at(cell) &= ~kListed;
-                                 return true;
-                               }),
-                listed_.end());
-  std::sort(listed_.begin(), listed_.end(), [](const CellIndex& a, const CellIndex& b) {
-    return a.y != b.y ? a.y < b.y : a.x < b.x;
-  });
+  // The cells listed up to the last extraction are still in order (removal
+  // keeps it): only those listed since are sorted, then merged in.
+  const auto dropped = [&](const CellIndex& cell) {
+    if (flags_.at(cell) & kFrontier) return false;
+    flags_.at(cell) &= ~kListed;
+    return true;
+  };
+  const auto sorted_end = std::remove_if(listed_.begin(), listed_.begin() + sorted_count_, dropped);
+  const auto kept_sorted = sorted_end - listed_.begin();
+  const auto tail_end = std::remove_if(listed_.begin() + sorted_count_, listed_.end(), dropped);
+  listed_.erase(std::move(listed_.begin() + sorted_count_, tail_end, sorted_end), listed_.end());
+  const auto in_rows = [](const CellIndex& a, const CellIndex& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; };
+  const auto new_begin = listed_.begin() + kept_sorted;
+  std::sort(new_begin, listed_.end(), in_rows);
+  std::inplace_merge(listed_.begin(), new_begin, listed_.end(), in_rows);
+  sorted_count_ = listed_.size();
   // Grouping marks a cell visited by clearing its kListed bit; all are set
   // again at the end.
   std::vector<Frontier> frontiers;

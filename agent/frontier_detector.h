@@ -66,6 +66,7 @@ class FrontierDetector {
   static constexpr std::uint8_t kFrontier = 1, kListed = 2;
   GrowableGrid<std::uint8_t> flags_;
   std::vector<CellIndex> listed_;
+  size_t sorted_count_ = 0;  // listed_'s first cells, in row order as of the last extraction.
   int frontier_cell_count_ = 0;
 };
 

@@ -145,5 +145,24 @@ TEST_CASE("frontier detector: FrontiersOf a map finds what the incremental detec
   }
 }
 
+TEST_CASE("frontier detector: extractions between scans give, cell for cell, what a detector fed the whole map gives") {
+  // Each extraction sorts only the cells listed since the last one and merges
+  // them into the rest: the order must be that of a full sort every time.
+  const GroundTruthMap world = testing::FourRoomBuilding();
+  MappedWorld mapped;
+  int compared = 0;
+  for (const Pose2& pose : {Pose2{2.0, 2.0, 0.0}, Pose2{3.0, 2.5, 1.0}, Pose2{7.0, 2.0, 2.0}, Pose2{2.5, 6.5, -1.0},
+                            Pose2{7.5, 7.0, 0.5}, Pose2{5.0, 4.5, 3.0}}) {
+    if (!world.IsFree(pose.position())) continue;
+    ScanFrom(world, pose, 3.0, &mapped);
+    const std::vector<Frontier> incremental = mapped.detector.ExtractFrontiers(0.2);
+    const std::vector<Frontier> whole = FrontiersOf(mapped.map, 0.2);
+    REQUIRE(incremental.size() == whole.size());
+    for (size_t i = 0; i < whole.size(); ++i) CHECK(incremental[i].cells == whole[i].cells);
+    ++compared;
+  }
+  CHECK(compared >= 4);
+}
+
 }  // namespace
 }  // namespace rendezvous
