@@ -41,7 +41,7 @@ void OccupancyMap::Apply(const CellIndex& cell, int flat, float delta, std::vect
   const CellClass after = log_odds > 0.0f ? CellClass::kOccupied : CellClass::kFree;
   Set(flat, log_odds, after);
   if (after == before) return;
-  if (before == CellClass::kUnknown) ++known_cell_count_;
+  if (before == CellClass::kUnknown) BecameKnown(cell);
   changes->push_back({cell, before, after});
 }
 
@@ -128,19 +128,8 @@ bool OccupancyMap::ClearLine(const Point2& from, const Point2& to) const {
 }
 
 CellBox OccupancyMap::KnownBox() const {
-  const CellBox& storage = cells_.box();
-  int min_x = std::numeric_limits<int>::max(), min_y = min_x;
-  int max_x = std::numeric_limits<int>::min(), max_y = max_x;
-  for (int flat = 0; flat < storage.CellCount(); ++flat) {
-    if (ClassAt(flat) == CellClass::kUnknown) continue;
-    const CellIndex cell = storage.Unflat(flat);
-    min_x = std::min(min_x, cell.x);
-    max_x = std::max(max_x, cell.x);
-    min_y = std::min(min_y, cell.y);
-    max_y = std::max(max_y, cell.y);
-  }
-  if (max_x < min_x) return {};
-  return {{min_x, min_y}, max_x - min_x + 1, max_y - min_y + 1};
+  if (known_cell_count_ == 0) return {};
+  return {known_min_, known_max_.x - known_min_.x + 1, known_max_.y - known_min_.y + 1};
 }
 
 OccupancyMap OccupancyMap::Cropped() const {
@@ -153,6 +142,8 @@ OccupancyMap OccupancyMap::Cropped() const {
     std::copy_n(&cells_[from], known.width, &copy.cells_[to]);
   }
   copy.known_cell_count_ = known_cell_count_;
+  copy.known_min_ = known_min_;
+  copy.known_max_ = known_max_;
   return copy;
 }
 
@@ -165,7 +156,7 @@ OccupancyMap OccupancyMap::FromCells(const OccupancyMapOptions& options, const C
     if (classes[flat] == CellClass::kUnknown) continue;
     map.Set(map.box().Flat(cell), std::clamp(log_odds[flat], options.log_odds_min, options.log_odds_max),
             classes[flat]);
-    ++map.known_cell_count_;
+    map.BecameKnown(cell);
   }
   return map;
 }

@@ -4,7 +4,9 @@
 // it is occupied while its log-odds is positive and free otherwise.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "agent/growable_grid.h"
@@ -115,6 +117,12 @@ class OccupancyMap {
   static CellClass ClassIn(std::uint8_t cell) { return static_cast<CellClass>(cell & kClassBits); }
 
   void EnsureContains(const CellBox& box);
+  // Counts `cell`, unknown until now, as known.
+  void BecameKnown(const CellIndex& cell) {
+    ++known_cell_count_;
+    known_min_ = {std::min(known_min_.x, cell.x), std::min(known_min_.y, cell.y)};
+    known_max_ = {std::max(known_max_.x, cell.x), std::max(known_max_.y, cell.y)};
+  }
   // The cells a scan of at most `range_max` from `origin` may touch.
   CellBox ScanBox(const CellIndex& origin, double range_max) const;
   // Writes a cell's log-odds and class (and so whether it is saturated).
@@ -135,6 +143,10 @@ class OccupancyMap {
   GrowableGrid<float> log_odds_;
   GrowableGrid<std::uint8_t> cells_;  // Class and saturation, see kSaturated.
   int known_cell_count_ = 0;
+  // The bounds of the known cells (empty while none is): cells never become
+  // unknown again, so each cell that becomes known widens them.
+  CellIndex known_min_{std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+  CellIndex known_max_{std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
 };
 
 }  // namespace rendezvous

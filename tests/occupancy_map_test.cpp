@@ -1,6 +1,8 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "agent/occupancy_map.h"
 
@@ -73,6 +75,40 @@ TEST_CASE("occupancy map: grows to negative cell coordinates and keeps what it k
   CHECK(map.ClassOf(map.CellOf({-31.02, -20.0})) == CellClass::kOccupied);
   CHECK(map.ClassOf(map.CellOf({-30.5, -20.0})) == CellClass::kFree);
   CHECK(map.box().Contains(map.CellOf({-40.0, -30.0})));
+}
+
+// The box around the known cells, by looking at every cell.
+CellBox KnownBoxByScan(const OccupancyMap& map) {
+  int min_x = 1 << 30, min_y = 1 << 30, max_x = -(1 << 30), max_y = -(1 << 30);
+  for (int flat = 0; flat < map.box().CellCount(); ++flat) {
+    if (map.ClassAt(flat) == CellClass::kUnknown) continue;
+    const CellIndex cell = map.box().Unflat(flat);
+    min_x = std::min(min_x, cell.x), max_x = std::max(max_x, cell.x);
+    min_y = std::min(min_y, cell.y), max_y = std::max(max_y, cell.y);
+  }
+  if (max_x < min_x) return {};
+  return {{min_x, min_y}, max_x - min_x + 1, max_y - min_y + 1};
+}
+
+TEST_CASE("occupancy map: the known box follows every scan, merge and copy") {
+  OccupancyMap map(OccupancyMapOptions{});
+  CHECK(map.KnownBox().CellCount() == 0);
+  for (const Pose2& pose : {Pose2{0.0, 0.0, 0.0}, Pose2{-3.0, 2.0, 1.0}, Pose2{4.0, -6.0, 2.5}}) {
+    for (const double angle : {0.0, 1.3, -2.2, 3.0}) map.IntegrateScan(pose, SingleBeam(angle, 2.5f));
+    CHECK(map.KnownBox() == KnownBoxByScan(map));
+  }
+  OccupancyMap other(OccupancyMapOptions{});
+  other.IntegrateScan({1.0, 1.0, 0.0}, SingleBeam(0.5, 4.0f));
+  map.MergeFrom(other, {10.0, -4.0, 0.7});
+  CHECK(map.KnownBox() == KnownBoxByScan(map));
+  CHECK(map.Cropped().KnownBox() == map.KnownBox());
+  std::vector<float> log_odds(map.box().CellCount());
+  std::vector<CellClass> classes(map.box().CellCount());
+  for (int flat = 0; flat < map.box().CellCount(); ++flat) {
+    log_odds[flat] = map.LogOddsOf(map.box().Unflat(flat));
+    classes[flat] = map.ClassAt(flat);
+  }
+  CHECK(OccupancyMap::FromCells(OccupancyMapOptions{}, map.box(), log_odds, classes).KnownBox() == map.KnownBox());
 }
 
 TEST_CASE("occupancy map: a cropped copy holds the same cells over the known box only") {
