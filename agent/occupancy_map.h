@@ -127,10 +127,8 @@ class OccupancyMap {
   CellBox ScanBox(const CellIndex& origin, double range_max) const;
   // Writes a cell's log-odds and class (and so whether it is saturated).
   void Set(int flat, float log_odds, CellClass cell_class);
-  // Adds `delta` to the cell's log-odds and records a class change. Most
-  // cells a beam crosses are saturated free, so that test is inline and the
-  // rest out of line: the beam loop makes no call for them and keeps its
-  // registers.
+  // Adds `delta` to the cell's log-odds and records a class change, unless
+  // it is a miss on a saturated free cell (which changes nothing).
   void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes) {
     const int flat = cells_.box().Flat(cell);
     // Saturated free cells stay free: skip the write to keep re-traced space cheap.

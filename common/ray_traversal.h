@@ -66,9 +66,6 @@ double TraverseRay(const GridLimits& limits, const Point2& origin, double direct
 // grid `width` cells wide whose first cell is `first` (it must hold every
 // cell within `max_range` of `origin`): `visit(flat)` instead of
 // `visit(cell)`, with no bounds tests, for the map update's beam loop.
-// (A step built from bit masks instead of branches, tried, made the map
-// update 2.3 times slower: the masks lengthen the chain of dependent adds
-// that speculation otherwise runs ahead of.)
 template <typename Visit>
 void TraverseRayFlat(const GridLimits& limits, const CellIndex& first, int width, const Point2& origin,
                      double direction_x, double direction_y, double max_range, Visit&& visit) {
@@ -76,14 +73,18 @@ void TraverseRayFlat(const GridLimits& limits, const CellIndex& first, int width
   const double max_cells = max_range / limits.resolution;
   int flat = (ray.cell.y - first.y) * width + (ray.cell.x - first.x);
   const int row_step = ray.step_y * width;
-  double travelled = 0.0, next_x = ray.next_x, next_y = ray.next_y;
+  double travelled = 0.0;
   while (travelled < max_cells) {
     if (!visit(flat)) return;
-    const bool along_x = next_x < next_y;
-    travelled = along_x ? next_x : next_y;
-    next_x += along_x ? ray.delta_x : 0.0;
-    next_y += along_x ? 0.0 : ray.delta_y;
-    flat += along_x ? ray.step_x : row_step;
+    if (ray.next_x < ray.next_y) {
+      travelled = ray.next_x;
+      ray.next_x += ray.delta_x;
+      flat += ray.step_x;
+    } else {
+      travelled = ray.next_y;
+      ray.next_y += ray.delta_y;
+      flat += row_step;
+    }
   }
 }
 
