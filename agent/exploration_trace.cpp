@@ -42,18 +42,8 @@ ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOp
   }
 }
 
-ExplorationTrace ExplorationTrace::FromParts(double resolution_m, const ExplorationTraceOptions& options,
-                                             const std::vector<TracePose>& poses,
-                                             std::vector<Frontier> virtual_frontiers) {
-  ExplorationTrace trace(resolution_m, options);
-  for (const TracePose& pose : poses) {
-    trace.remembered_.push_back(pose);
-    trace.Stamp(pose.position, +1);
-  }
-  if (!poses.empty()) trace.last_pose_time_s_ = poses.back().time_s;
-  for (Frontier& frontier : virtual_frontiers) trace.AppendVirtualFrontier(std::move(frontier));
-  trace.clip_all_pending_ = true;
-  return trace;
+SharedTrace ExplorationTrace::Shared() const {
+  return {resolution_m_, {remembered_.begin(), remembered_.end()}, virtual_frontiers_};
 }
 
 CellIndex ExplorationTrace::CellOf(const Point2& point) const {
@@ -104,15 +94,10 @@ void ExplorationTrace::Update(double time_s, const Point2& position, const Occup
     }
   }
   if (!changed) return;
-  if (clip_all_pending_) {
-    ClipVirtualFrontiers(coverage_count_.box());
-    clip_all_pending_ = false;
-  } else if (stamped.CellCount() > 0) {
-    ClipVirtualFrontiers(stamped);
-  }
+  if (stamped.CellCount() > 0) ClipVirtualFrontiers(stamped);
 }
 
-void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this) {
+void ExplorationTrace::MergeFrom(const SharedTrace& other, const Pose2& other_in_this) {
   // Robots that meet again (or met through a third) already hold some of each
   // other's poses: a pose of the same time within a robot's diameter of one
   // held is that pose, mapped through another chain of frames. Taking it
@@ -127,7 +112,7 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
     return false;
   };
   std::deque<TracePose> mapped;
-  for (const TracePose& pose : other.remembered_) {
+  for (const TracePose& pose : other.poses) {
     const TracePose here{pose.time_s, other_in_this * pose.position};
     if (already_held(here)) continue;
     mapped.push_back(here);
@@ -168,8 +153,8 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   };
   // A teammate cell that two of its frontiers share is taken once.
   std::unordered_set<std::int64_t> taken;
-  std::vector<Frontier> added;  // Appended after the loop: `other` may be this trace.
-  for (const Frontier& frontier : other.virtual_frontiers_) {
+  std::vector<Frontier> added;
+  for (const Frontier& frontier : other.virtual_frontiers) {
     std::vector<CellIndex> kept;
     for (const CellIndex& cell : frontier.cells) {
       const CellIndex here =
@@ -182,7 +167,6 @@ void ExplorationTrace::MergeFrom(const ExplorationTrace& other, const Pose2& oth
   }
   for (Frontier& frontier : added) AppendVirtualFrontier(std::move(frontier));
   ClipVirtualFrontiers(coverage_count_.box());
-  clip_all_pending_ = false;
 }
 
 void ExplorationTrace::AddVirtualFrontiers(const OccupancyMap& map) {

@@ -48,14 +48,19 @@ struct TracePose {
   Point2 position;  // In the map frame.
 };
 
+// What a robot gives its teammates of its trace, in its map frame: the
+// remembered poses (time-ordered) and the virtual frontiers. The coverage
+// follows from the poses, so a snapshot carries no grid.
+struct SharedTrace {
+  double resolution_m = 0.05;
+  std::vector<TracePose> poses;
+  std::vector<Frontier> virtual_frontiers;
+};
+
 class ExplorationTrace {
  public:
   ExplorationTrace(double resolution_m, const ExplorationTraceOptions& options);
 
-  // A trace holding `poses` (time-ordered) and `virtual_frontiers`, e.g. one
-  // received from a teammate; it forgets and clips from there on as usual.
-  static ExplorationTrace FromParts(double resolution_m, const ExplorationTraceOptions& options,
-                                    const std::vector<TracePose>& poses, std::vector<Frontier> virtual_frontiers);
   double resolution() const { return resolution_m_; }
   // Records the robot at `position` when a pose period has passed, forgets
   // poses older than the decay time (turning every batch of them into
@@ -66,7 +71,8 @@ class ExplorationTrace {
   // Adds a teammate's remembered poses (their positions mapped by
   // `other_in_this` into this trace's frame, times kept) and virtual
   // frontiers; virtual frontiers inside either robot's trace are then clipped.
-  void MergeFrom(const ExplorationTrace& other, const Pose2& other_in_this);
+  void MergeFrom(const SharedTrace& other, const Pose2& other_in_this);
+  SharedTrace Shared() const;
 
   // Whether `cell` lies inside the disc of a remembered pose.
   bool Covers(const CellIndex& cell) const { return coverage_count_.Get(cell) > 0; }
@@ -98,8 +104,6 @@ class ExplorationTrace {
   std::vector<TracePose> forgotten_batch_;
   std::vector<Frontier> virtual_frontiers_;
   std::vector<CellBox> virtual_bounds_;  // The box around each virtual frontier's cells.
-  // Set by FromParts: the received frontiers are clipped at the next change.
-  bool clip_all_pending_ = false;
   double last_pose_time_s_ = -1e300;
 };
 

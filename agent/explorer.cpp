@@ -435,7 +435,7 @@ VelocityCommand Explorer::Step(double time_s, const Pose2& pose) {
   return follower_.Command(pose);
 }
 
-void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this) {
+void Explorer::MergeTeammate(const OccupancyMap& map, const SharedTrace* trace, const Pose2& other_in_this) {
   std::vector<CellClassChange> changes;
   {
     ScopedTimer timer(timing_, "map_merge");
@@ -458,7 +458,7 @@ void Explorer::MergeTeammate(const OccupancyMap& map, const ExplorationTrace* tr
   reselect_requested_ = true;
 }
 
-void Explorer::MergeTeammateTrace(const ExplorationTrace& trace, const Pose2& other_in_this) {
+void Explorer::MergeTeammateTrace(const SharedTrace& trace, const Pose2& other_in_this) {
   if (!trace_) return;
   {
     ScopedTimer timer(timing_, "trace_merge");

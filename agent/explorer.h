@@ -144,7 +144,7 @@ class Explorer {
 
   // Merges a teammate's map and (if both keep one) exploration trace; their
   // frame is `other_in_this` in this robot's map frame.
-  void MergeTeammate(const OccupancyMap& map, const ExplorationTrace* trace, const Pose2& other_in_this);
+  void MergeTeammate(const OccupancyMap& map, const SharedTrace* trace, const Pose2& other_in_this);
 
   // The authors' cluster model, where a leader keeps navigating on its own
   // map (move_controller.py): a teammate's trace joins this one's
@@ -152,7 +152,7 @@ class Explorer {
   // frame) are inherited (move_controller.py:73-86), ranked with a utility
   // fixed when they are first ranked, ten times what it is then; one is
   // dropped once reached (lines 31-35).
-  void MergeTeammateTrace(const ExplorationTrace& trace, const Pose2& other_in_this);
+  void MergeTeammateTrace(const SharedTrace& trace, const Pose2& other_in_this);
   void InheritFrontiers(std::vector<Frontier> frontiers);
   int inherited_frontier_count() const { return static_cast<int>(inherited_.size()); }
   bool uses_virtual_frontiers() const { return strategy_->uses_virtual_frontiers(); }

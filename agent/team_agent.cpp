@@ -65,7 +65,11 @@ std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
   for (auto it = snapshots_.begin(); it != snapshots_.end();) it = gone(it->first) ? snapshots_.erase(it) : ++it;
 
   std::optional<MapSnapshot> snapshot;
-  if (snapshot_epoch) snapshot.emplace(MapSnapshot{self_id_, state.time_s, *snapshot_epoch, explorer_->map().Cropped(), explorer_->trace()});
+  if (snapshot_epoch) {
+    const std::optional<ExplorationTrace>& trace = explorer_->trace();
+    snapshot.emplace(MapSnapshot{self_id_, state.time_s, *snapshot_epoch, explorer_->map().Cropped(),
+                                 trace ? std::optional<SharedTrace>(trace->Shared()) : std::nullopt});
+  }
   return snapshot;
 }
 

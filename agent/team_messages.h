@@ -62,7 +62,7 @@ struct MapSnapshot {
   double time_s = 0.0;
   std::uint32_t epoch = 0;
   OccupancyMap map;
-  std::optional<ExplorationTrace> trace;
+  std::optional<SharedTrace> trace;
 };
 
 // How often an agent tells its cluster (and the simulator) its status.

@@ -2,7 +2,8 @@
 // has already explored. A robot has mapped an L x L m hall (pillars every 4 m);
 // each benchmark then times one cycle at the hall's centre: integrating a
 // scan (the lidar, map, costmap, frontier bookkeeping), the lidar alone,
-// extracting and grouping the frontiers, and planning a fixed 8 m path. Incremental updates should stay
+// extracting and grouping the frontiers, planning a fixed 8 m path, and
+// merging the hall's map into a teammate's. Incremental updates should stay
 // flat as L grows; extraction grows with the frontier (the hall's perimeter),
 // not its area.
 #include <benchmark/benchmark.h>
@@ -91,10 +92,29 @@ void PlanEightMetres(benchmark::State& state) {
   state.counters["expansions"] = hall.planner.last_expansion_count();
 }
 
+// Merging the hall's map into a teammate's map of the same hall, in a frame
+// turned by half a radian, as a meeting does; the teammate already holds the
+// hall, so its storage does not grow. A fresh copy of it per iteration.
+void MapMerge(benchmark::State& state) {
+  MappedHall& hall = HallOfSide(static_cast<int>(state.range(0)));
+  const Pose2 turned{1.0, -2.0, 0.5};
+  OccupancyMap teammate(OccupancyMapOptions{});
+  teammate.MergeFrom(hall.map, turned);
+  std::unique_ptr<OccupancyMap> target;
+  for (auto _ : state) {
+    state.PauseTiming();
+    target = std::make_unique<OccupancyMap>(teammate);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(target->MergeFrom(hall.map, turned));
+  }
+  state.counters["known_cells"] = hall.map.known_cell_count();
+}
+
 BENCHMARK(ScanIntegration)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
 BENCHMARK(LidarBeams)->Arg(20)->Arg(160)->Unit(benchmark::kMicrosecond);
 BENCHMARK(FrontierExtraction)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
 BENCHMARK(PlanEightMetres)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
+BENCHMARK(MapMerge)->Arg(20)->Arg(80)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace rendezvous

@@ -21,8 +21,7 @@ void VisitStreamed(Message& message, const Visit& visit) {
 }  // namespace
 
 TeamDecoding DecodingFor(const RunConfig& config, const GridLimits& building) {
-  TeamDecoding decoding{{config.robots, config.time_limit_s}, config.exploration.mapping, config.exploration.trace,
-                        config.simulation.step_s};
+  TeamDecoding decoding{{config.robots, config.time_limit_s}, config.exploration.mapping, config.simulation.step_s};
   decoding.bounds.max_map_cells = wire::MaxMapCells(std::hypot(building.width, building.height) * building.resolution,
                                                     config.lidar.range_m, config.exploration.mapping.resolution_m);
   return decoding;
@@ -141,7 +140,7 @@ std::vector<std::shared_ptr<const MapSnapshot>> ClusterReaders::TakeSnapshots() 
       return wire::MapFromWire(sample, decoding_.mapping);
     });
     TakeLatest(*mate->trace, peer, &mate->received_trace, [&](const rendezvous_msg_ExplorationTrace& sample) {
-      return wire::TraceFromWire(sample, decoding_.mapping, decoding_.trace);
+      return wire::TraceFromWire(sample, decoding_.mapping);
     });
     if (mate->received_map && mate->received_trace && mate->received_map->epoch == mate->received_trace->epoch) {
       whole.push_back(std::make_shared<const MapSnapshot>(

@@ -74,7 +74,6 @@ class DdsTeamRadio final : public AgentRadio {
 struct TeamDecoding {
   wire::TeamBounds bounds;
   OccupancyMapOptions mapping;
-  ExplorationTraceOptions trace;
   // > 0: every stamp snaps to the simulation's step grid (the simulator
   // stamps step * step_s), so the agent sees the very times batch mode's
   // agent sees: the wire's nanoseconds round them, and a periodic test at

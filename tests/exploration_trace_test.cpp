@@ -191,11 +191,10 @@ TEST_CASE("exploration trace: a new pose clips only the virtual frontiers under 
   CHECK(clipped_b < length_b - 1.0);
   CHECK(clipped_b > 0.0);
 
-  // Received with poses that cover part of it, A is clipped at the next
-  // change, though the new pose lies far from it.
-  ExplorationTrace received = ExplorationTrace::FromParts(0.05, FastDecay(1), {{20.0, {3.8, 6.0}}},
-                                                          {trace.virtual_frontiers()[0]});
-  received.Update(22.0, {9.0, 9.0}, room.map);
+  // Merged into a trace with no pose from a teammate whose pose covers part
+  // of it, A is clipped at once.
+  ExplorationTrace received(0.05, FastDecay(1));
+  received.MergeFrom(SharedTrace{0.05, {{20.0, {3.8, 6.0}}}, {trace.virtual_frontiers()[0]}}, Pose2{});
   REQUIRE_FALSE(received.virtual_frontiers().empty());
   size_t kept = 0;
   for (const Frontier& piece : received.virtual_frontiers()) {
@@ -219,7 +218,7 @@ TEST_CASE("exploration trace: a trace of poses only forgets and covers as usual 
   REQUIRE(bare.remembered_poses().size() == 1u);
   CHECK(bare.Covers(Point2(8.0, 7.4)));
   CHECK_FALSE(bare.Covers(Point2(4.0, 6.0)));  // Forgotten.
-  bare.MergeFrom(full, Pose2{});
+  bare.MergeFrom(full.Shared(), Pose2{});
   CHECK(bare.virtual_frontiers().empty());
   CHECK(bare.remembered_poses().size() == 1u);  // The same pose, held once.
 }
@@ -252,14 +251,14 @@ TEST_CASE("exploration trace: merging a teammate's trace again does not duplicat
     return cells;
   };
   mine.Update(10.5, {9.0, 3.0}, room.map);
-  mine.MergeFrom(teammate, Pose2{});
+  mine.MergeFrom(teammate.Shared(), Pose2{});
   const size_t after_first = cell_count(mine);
   CHECK(after_first > 0u);
-  mine.MergeFrom(teammate, Pose2{});
+  mine.MergeFrom(teammate.Shared(), Pose2{});
   CHECK(cell_count(mine) == after_first);
   // Again through slightly different frames (another measurement, another chain).
   for (int meeting = 0; meeting < 5; ++meeting) {
-    mine.MergeFrom(teammate, Pose2{0.04 * (meeting % 2), -0.03, 0.002 * meeting});
+    mine.MergeFrom(teammate.Shared(), Pose2{0.04 * (meeting % 2), -0.03, 0.002 * meeting});
     CHECK(cell_count(mine) <= after_first + after_first / 10);
   }
   // And the teammate's remembered poses now clip this robot's frontiers too.
@@ -300,10 +299,10 @@ TEST_CASE("exploration trace: merging keeps touching virtual frontiers apart ins
 
   // A teammate that has none of its own: this robot's frontiers are unchanged.
   ExplorationTrace teammate(0.05, FastDecay(1));
-  mine.MergeFrom(teammate, Pose2{});
+  mine.MergeFrom(teammate.Shared(), Pose2{});
   CHECK(lengths(mine) == before);
   // The other way round: the teammate takes them as two frontiers too.
-  teammate.MergeFrom(mine, Pose2{});
+  teammate.MergeFrom(mine.Shared(), Pose2{});
   CHECK(lengths(teammate) == before);
 }
 
@@ -317,14 +316,14 @@ TEST_CASE("exploration trace: robots that meet again do not multiply each other'
   REQUIRE(a.remembered_poses().size() == 10u);
   // b's frame is a's shifted by 1 cm (a slightly different measurement each time).
   const Pose2 b_in_a{0.01, 0.0, 0.0};
-  a.MergeFrom(b, b_in_a);
-  b.MergeFrom(a, b_in_a.inverse());
+  a.MergeFrom(b.Shared(), b_in_a);
+  b.MergeFrom(a.Shared(), b_in_a.inverse());
   CHECK(a.remembered_poses().size() == 20u);
   CHECK(b.remembered_poses().size() == 20u);
   // Meeting again, and again through a third chain of frames: nothing new.
   for (int meeting = 0; meeting < 5; ++meeting) {
-    a.MergeFrom(b, Pose2{0.02, -0.01, 0.001});
-    b.MergeFrom(a, Pose2{-0.02, 0.01, -0.001});
+    a.MergeFrom(b.Shared(), Pose2{0.02, -0.01, 0.001});
+    b.MergeFrom(a.Shared(), Pose2{-0.02, 0.01, -0.001});
   }
   CHECK(a.remembered_poses().size() == 20u);
   CHECK(b.remembered_poses().size() == 20u);

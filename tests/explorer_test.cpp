@@ -231,7 +231,7 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     std::optional<Point2> goal;
     bool finished;
   };
-  const auto first_step = [&](const std::string& method, bool skip, const ExplorationTrace* teammate) {
+  const auto first_step = [&](const std::string& method, bool skip, const SharedTrace* teammate) {
     ExplorerOptions options;
     options.fbe_skips_traced_frontiers = skip;
     Explorer explorer(options, MakeExplorationStrategy(method, 0.25, 10000.0));
@@ -240,7 +240,7 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     explorer.Step(0.0, pose);
     return FirstStep{explorer.goal(), explorer.finished()};
   };
-  const auto first_goal = [&](const std::string& method, bool skip, const ExplorationTrace* teammate) {
+  const auto first_goal = [&](const std::string& method, bool skip, const SharedTrace* teammate) {
     const FirstStep step = first_step(method, skip, teammate);
     REQUIRE(step.goal.has_value());
     return *step.goal;
@@ -260,8 +260,7 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     return distance_to(a, plain) < distance_to(b, plain);
   });
   REQUIRE(distance_to(chosen, plain) < 0.1);
-  const ExplorationTrace teammate =
-      ExplorationTrace::FromParts(0.05, ExplorationTraceOptions{}, {{0.0, chosen.centroid}}, {});
+  const SharedTrace teammate{0.05, {{0.0, chosen.centroid}}, {}};
 
   // Its own trace covers only the start: the same choice.
   CHECK((first_goal("fbe", true, nullptr) - plain).norm() < 1e-9);
@@ -280,7 +279,7 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
   // plain FBE: no robot stands idle while it knows a frontier.
   std::vector<TracePose> everywhere;
   for (const Frontier& frontier : frontiers) everywhere.push_back({0.0, frontier.centroid});
-  const ExplorationTrace covering = ExplorationTrace::FromParts(0.05, ExplorationTraceOptions{}, everywhere, {});
+  const SharedTrace covering{0.05, everywhere, {}};
   for (const std::string method : {"fbe", "fbr"}) {
     CAPTURE(method);
     const FirstStep step = first_step(method, method == "fbe", &covering);

@@ -266,7 +266,7 @@ TEST_CASE("team agent: an FBR snapshot carries the trace") {
   const std::optional<MapSnapshot> snapshot = agent.OnLinkState(Links(1, {0, 0}, {MeetingOf(1, 0, 1, rooms.bodies)}));
   REQUIRE(snapshot);
   REQUIRE(snapshot->trace);
-  CHECK(snapshot->trace->remembered_poses().size() == 1u);
+  CHECK(snapshot->trace->poses.size() == 1u);
 }
 
 TEST_CASE("team agent: in the authors' cluster model a robot keeps its own map, takes the trace and, for FBR, the frontiers") {

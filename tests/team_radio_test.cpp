@@ -19,7 +19,7 @@ constexpr int kDomain = 11;
 
 std::string UniquePrefix(const char* test) { return std::string(test) + "-" + std::to_string(getpid()); }
 
-TeamDecoding ThreeRobots() { return {{3, 1000.0}, OccupancyMapOptions{}, ExplorationTraceOptions{}}; }
+TeamDecoding ThreeRobots() { return {{3, 1000.0}, OccupancyMapOptions{}}; }
 
 // Polls `take` for up to `seconds` until `done`.
 template <typename Take, typename Done>

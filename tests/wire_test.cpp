@@ -71,7 +71,7 @@ OccupancyMap SensedRoom(const OccupancyMapOptions& mapping) {
 }
 
 MapSnapshot SnapshotOf(int robot, std::uint32_t epoch, const OccupancyMap& map,
-                       std::optional<ExplorationTrace> trace = std::nullopt) {
+                       std::optional<SharedTrace> trace = std::nullopt) {
   return MapSnapshot{robot, 12.75, epoch, map, std::move(trace)};
 }
 
@@ -512,7 +512,7 @@ TEST_CASE("wire: an exploration trace round-trips its poses and virtual frontier
   const std::vector<TracePose> poses = {{2.0, {0.5, 0.25}}, {4.0, {1.5, -0.75}}, {6.5, {-2.0, 3.0}}};
   std::vector<Frontier> frontiers = {MakeFrontier({{10, 10}, {11, 10}, {12, 11}}, mapping.resolution_m),
                                      MakeFrontier({{-40, 5}, {-40, 6}}, mapping.resolution_m)};
-  const ExplorationTrace trace = ExplorationTrace::FromParts(mapping.resolution_m, trace_options, poses, frontiers);
+  const SharedTrace trace{mapping.resolution_m, poses, frontiers};
   const OccupancyMap map(mapping);
   wire::TraceToWire(SnapshotOf(2, 5, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     CHECK(sample.valid);
@@ -523,26 +523,28 @@ TEST_CASE("wire: an exploration trace round-trips its poses and virtual frontier
     REQUIRE(sample.virtual_frontiers._length == 2u);
     CHECK(sample.virtual_frontiers._buffer[0].is_virtual);
 
-    const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping, trace_options);
+    const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping);
     CHECK(received.robot_id == 2);
     CHECK(received.epoch == 5u);
     REQUIRE(received.trace);
-    REQUIRE(received.trace->remembered_poses().size() == poses.size());
+    REQUIRE(received.trace->poses.size() == poses.size());
     for (size_t index = 0; index < poses.size(); ++index) {
-      CHECK(received.trace->remembered_poses()[index].time_s == poses[index].time_s);
-      CHECK(received.trace->remembered_poses()[index].position == poses[index].position);
+      CHECK(received.trace->poses[index].time_s == poses[index].time_s);
+      CHECK(received.trace->poses[index].position == poses[index].position);
     }
-    REQUIRE(received.trace->virtual_frontiers().size() == frontiers.size());
+    REQUIRE(received.trace->virtual_frontiers.size() == frontiers.size());
     for (size_t index = 0; index < frontiers.size(); ++index) {
-      const Frontier& out = received.trace->virtual_frontiers()[index];
+      const Frontier& out = received.trace->virtual_frontiers[index];
       CHECK(out.cells == frontiers[index].cells);
       CHECK(out.length_m == frontiers[index].length_m);
       CHECK(out.centroid == frontiers[index].centroid);
     }
-    // The received trace covers what the sent one covers.
-    CHECK(received.trace->Covers(Point2(0.5, 0.25)));
-    CHECK(received.trace->Covers(Point2(-2.0, 4.4)));
-    CHECK_FALSE(received.trace->Covers(Point2(-2.0, 4.6)));
+    // Merged, it covers the discs of its poses.
+    ExplorationTrace merged(mapping.resolution_m, trace_options);
+    merged.MergeFrom(*received.trace, Pose2{});
+    CHECK(merged.Covers(Point2(0.5, 0.25)));
+    CHECK(merged.Covers(Point2(-2.0, 4.4)));
+    CHECK_FALSE(merged.Covers(Point2(-2.0, 4.6)));
   }));
 }
 
@@ -573,18 +575,18 @@ TEST_CASE("wire: a trace that forgot poses into virtual frontiers round-trips th
   }
   REQUIRE_FALSE(trace.virtual_frontiers().empty());
   REQUIRE_FALSE(trace.remembered_poses().empty());
-  wire::TraceToWire(SnapshotOf(0, 3, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
-    const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping, trace_options);
+  wire::TraceToWire(SnapshotOf(0, 3, map, trace.Shared()), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
+    const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping);
     REQUIRE(received.trace);
-    REQUIRE(received.trace->remembered_poses().size() == trace.remembered_poses().size());
+    REQUIRE(received.trace->poses.size() == trace.remembered_poses().size());
     for (size_t index = 0; index < trace.remembered_poses().size(); ++index) {
-      CHECK(received.trace->remembered_poses()[index].time_s == trace.remembered_poses()[index].time_s);
-      CHECK(received.trace->remembered_poses()[index].position == trace.remembered_poses()[index].position);
+      CHECK(received.trace->poses[index].time_s == trace.remembered_poses()[index].time_s);
+      CHECK(received.trace->poses[index].position == trace.remembered_poses()[index].position);
     }
-    REQUIRE(received.trace->virtual_frontiers().size() == trace.virtual_frontiers().size());
+    REQUIRE(received.trace->virtual_frontiers.size() == trace.virtual_frontiers().size());
     for (size_t index = 0; index < trace.virtual_frontiers().size(); ++index) {
-      CHECK(received.trace->virtual_frontiers()[index].cells == trace.virtual_frontiers()[index].cells);
-      CHECK(received.trace->virtual_frontiers()[index].length_m == trace.virtual_frontiers()[index].length_m);
+      CHECK(received.trace->virtual_frontiers[index].cells == trace.virtual_frontiers()[index].cells);
+      CHECK(received.trace->virtual_frontiers[index].length_m == trace.virtual_frontiers()[index].length_m);
     }
   }));
 }
@@ -596,7 +598,7 @@ TEST_CASE("wire: a snapshot without a trace sends valid = false and reads back n
     CHECK_FALSE(sample.valid);
     CHECK(sample.poses._length == 0u);
     CHECK(sample.virtual_frontiers._length == 0u);
-    const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping, ExplorationTraceOptions{});
+    const wire::ReceivedTrace received = wire::TraceFromWire(sample, mapping);
     CHECK(received.robot_id == 4);
     CHECK(received.epoch == 8u);
     CHECK_FALSE(received.trace.has_value());
@@ -769,37 +771,35 @@ TEST_CASE("wire: raw occupancy grids are read as they are, and out-of-range valu
 
 TEST_CASE("wire: malformed traces are rejected naming the field") {
   const OccupancyMapOptions mapping;
-  const ExplorationTraceOptions trace_options;
   const std::vector<TracePose> poses = {{2.0, {0.5, 0.25}}, {4.0, {1.5, -0.75}}};
-  const ExplorationTrace trace = ExplorationTrace::FromParts(
-      mapping.resolution_m, trace_options, poses, {MakeFrontier({{1, 1}, {2, 1}}, mapping.resolution_m)});
+  const SharedTrace trace{mapping.resolution_m, poses, {MakeFrontier({{1, 1}, {2, 1}}, mapping.resolution_m)}};
   const OccupancyMap map(mapping);
   wire::TraceToWire(SnapshotOf(2, 5, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
-    REQUIRE_NOTHROW(wire::TraceFromWire(sample, mapping, trace_options));
+    REQUIRE_NOTHROW(wire::TraceFromWire(sample, mapping));
     rendezvous_msg_ExplorationTrace bad = sample;
     bad.resolution = 0.1;
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("trace resolution"),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping), doctest::Contains("trace resolution"),
                          WireError);
 
     std::vector<rendezvous_msg_TracePose> unordered = {{4.0, 0.0, 0.0}, {2.0, 1.0, 1.0}};
     bad = sample;
     bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(unordered);
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("time order"),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping), doctest::Contains("time order"),
                          WireError);
 
     std::vector<rendezvous_msg_TracePose> not_finite = {{1.0, kNaN, 0.0}};
     bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(not_finite);
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("trace pose x"),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping), doctest::Contains("trace pose x"),
                          WireError);
 
     bad = sample;
     bad.poses._buffer = nullptr;
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("trace poses has no buffer"),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping), doctest::Contains("trace poses has no buffer"),
                          WireError);
 
     bad = sample;
     bad.robot_id = -3;
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("robot_id -3"),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping), doctest::Contains("robot_id -3"),
                          WireError);
 
     // A frontier with cells but no buffer.
@@ -808,18 +808,18 @@ TEST_CASE("wire: malformed traces are rejected naming the field") {
     frontiers[0].cells._buffer = nullptr;
     bad = sample;
     bad.virtual_frontiers = ViewOf<dds_sequence_rendezvous_msg_Frontier>(frontiers);
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping),
                          doctest::Contains("virtual frontier cells has no buffer"), WireError);
 
     // Poses far apart would make the receiver allocate a grid spanning them.
     std::vector<rendezvous_msg_TracePose> far_apart = {{1.0, 0.0, 0.0}, {2.0, 2000.0, 2000.0}};
     bad = sample;
     bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(far_apart);
-    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping, trace_options), doctest::Contains("trace poses span"),
+    CHECK_THROWS_WITH_AS(wire::TraceFromWire(bad, mapping), doctest::Contains("trace poses span"),
                          WireError);
     std::vector<rendezvous_msg_TracePose> far_off = {{1.0, 1e6, 0.0}};
     bad.poses = ViewOf<dds_sequence_rendezvous_msg_TracePose>(far_off);
-    CHECK_THROWS_AS(wire::TraceFromWire(bad, mapping, trace_options), WireError);
+    CHECK_THROWS_AS(wire::TraceFromWire(bad, mapping), WireError);
   }));
 }
 

@@ -379,11 +379,11 @@ void TraceToWire(const MapSnapshot& snapshot, const std::function<void(const ren
   sample.epoch = snapshot.epoch;
   sample.valid = snapshot.trace.has_value();
   if (snapshot.trace) {
-    sample.resolution = snapshot.trace->resolution();
-    for (const TracePose& pose : snapshot.trace->remembered_poses()) {
+    sample.resolution = snapshot.trace->resolution_m;
+    for (const TracePose& pose : snapshot.trace->poses) {
       poses.push_back({pose.time_s, pose.position.x(), pose.position.y()});
     }
-    FrontiersToWire(snapshot.trace->virtual_frontiers(), true, cells, frontiers);
+    FrontiersToWire(snapshot.trace->virtual_frontiers, true, cells, frontiers);
   }
   sample.poses = View<dds_sequence_rendezvous_msg_TracePose>(poses);
   sample.virtual_frontiers = View<dds_sequence_rendezvous_msg_Frontier>(frontiers);
@@ -439,8 +439,7 @@ ReceivedMap MapFromWire(const rendezvous_msg_OccupancyGrid& grid, const Occupanc
   return {robot, StampOf(grid.header), grid.epoch, OccupancyMap::FromCells(mapping, box, log_odds, classes)};
 }
 
-ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const OccupancyMapOptions& mapping,
-                            const ExplorationTraceOptions& trace_options) {
+ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const OccupancyMapOptions& mapping) {
   ReceivedTrace received{RobotId(trace.robot_id, "robot_id"), trace.epoch, std::nullopt};
   if (trace.valid) {
     if (std::abs(trace.resolution - mapping.resolution_m) > 1e-6) {
@@ -448,7 +447,8 @@ ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const 
     }
     CheckLength(trace.poses, kMaxTracePoses, "trace poses");
     CheckLength(trace.virtual_frontiers, kMaxMapCells, "trace virtual_frontiers");
-    std::vector<TracePose> poses;
+    SharedTrace& shared = received.trace.emplace(SharedTrace{mapping.resolution_m, {}, {}});
+    std::vector<TracePose>& poses = shared.poses;
     CellExtent extent;
     for (std::uint32_t index = 0; index < trace.poses._length; ++index) {
       const rendezvous_msg_TracePose& pose = trace.poses._buffer[index];
@@ -456,11 +456,9 @@ ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const 
       poses.push_back({Finite(pose.time_s, "trace pose time_s"), {Finite(pose.x, "trace pose x"), Finite(pose.y, "trace pose y")}});
       extent.Add(poses.back().position / mapping.resolution_m, "trace poses");
     }
-    std::vector<Frontier> frontiers;
     for (auto& [frontier, is_virtual] : FrontiersFromWire(trace.virtual_frontiers, "virtual frontier cells", &extent)) {
-      frontiers.push_back(std::move(frontier));
+      shared.virtual_frontiers.push_back(std::move(frontier));
     }
-    received.trace.emplace(ExplorationTrace::FromParts(mapping.resolution_m, trace_options, poses, std::move(frontiers)));
   }
   return received;
 }

@@ -104,10 +104,9 @@ ReceivedMap MapFromWire(const rendezvous_msg_OccupancyGrid& grid, const Occupanc
 struct ReceivedTrace {
   int robot_id = -1;
   std::uint32_t epoch = 0;
-  std::optional<ExplorationTrace> trace;  // Absent when the sender keeps none.
+  std::optional<SharedTrace> trace;  // Absent when the sender keeps none.
 };
-ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const OccupancyMapOptions& mapping,
-                            const ExplorationTraceOptions& trace_options);
+ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const OccupancyMapOptions& mapping);
 
 void ToWire(const ElectionMessage& message, double time_s, const std::function<void(const rendezvous_msg_Election&)>& send);
 ElectionMessage FromWire(const rendezvous_msg_Election& sample);
