@@ -8,20 +8,6 @@
 
 namespace rendezvous {
 
-std::vector<Costmap::DiscRow> Costmap::DiscRows(double radius_m, double resolution_m) {
-  const int reach = static_cast<int>(std::ceil(radius_m / resolution_m));
-  const double limit = radius_m / resolution_m;
-  std::vector<Costmap::DiscRow> rows;
-  for (int dy = -reach; dy <= reach; ++dy) {
-    int half_width = -1;
-    for (int dx = 0; dx <= reach; ++dx) {
-      if (std::hypot(dx, dy) <= limit) half_width = dx;
-    }
-    if (half_width >= 0) rows.push_back({dy, half_width});
-  }
-  return rows;
-}
-
 Costmap::Zone::Zone(std::vector<DiscRow> disc) : disc_(std::move(disc)) {
   int cells = 0;
   for (const DiscRow& row : disc_) cells += 2 * row.half_width + 1;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "agent/disc_rows.h"
 #include "agent/growable_grid.h"
 #include "agent/occupancy_map.h"
 
@@ -70,12 +71,6 @@ class Costmap {
   const CostmapOptions& options() const { return options_; }
 
  private:
-  // A disc's cells in one row: dx in [-half_width, half_width] at dy.
-  struct DiscRow {
-    int dy;
-    int half_width;
-  };
-  static std::vector<DiscRow> DiscRows(double radius_m, double resolution_m);
   // The occupied cells within a zone's radius of each cell, counted so that
   // a cell turning free takes its disc back. A count never exceeds the
   // disc's cell count, so it takes one byte a cell when the disc has at most

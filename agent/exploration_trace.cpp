@@ -32,15 +32,10 @@ bool Overlap(const CellBox& a, const CellBox& b) {
 }  // namespace
 
 ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOptions& options)
-    : resolution_m_(resolution_m), options_(options), coverage_count_(0) {
-  const double radius = options.footprint_radius_m / resolution_m;
-  const int reach = static_cast<int>(std::ceil(radius));
-  for (int dy = -reach; dy <= reach; ++dy) {
-    for (int dx = -reach; dx <= reach; ++dx) {
-      if (std::hypot(dx, dy) <= radius) disc_.push_back({dx, dy});
-    }
-  }
-}
+    : resolution_m_(resolution_m),
+      options_(options),
+      disc_(DiscRows(options.footprint_radius_m, resolution_m)),
+      coverage_count_(0) {}
 
 SharedTrace ExplorationTrace::Shared() const {
   return {resolution_m_, {remembered_.begin(), remembered_.end()}, virtual_frontiers_};
@@ -63,7 +58,10 @@ void ExplorationTrace::Stamp(const Point2& center, int delta) {
   if (!coverage_count_.box().Contains(needed)) {
     coverage_count_.Reshape(GrownToContain(coverage_count_.box(), needed));
   }
-  for (const CellIndex& offset : disc_) coverage_count_.at({cell.x + offset.x, cell.y + offset.y}) += delta;
+  for (const DiscRow& row : disc_) {
+    std::uint16_t* const run = &coverage_count_.at({cell.x - row.half_width, cell.y + row.dy});
+    for (int i = 0; i <= 2 * row.half_width; ++i) run[i] += delta;
+  }
 }
 
 void ExplorationTrace::Update(double time_s, const Point2& position, const OccupancyMap& map) {
@@ -176,9 +174,11 @@ void ExplorationTrace::AddVirtualFrontiers(const OccupancyMap& map) {
   std::vector<std::int64_t> region;
   for (const TracePose& pose : forgotten_batch_) {
     const CellIndex center = CellOf(pose.position);
-    for (const CellIndex& offset : disc_) {
-      const CellIndex cell{center.x + offset.x, center.y + offset.y};
-      if (!Covers(cell)) region.push_back(Key(cell));
+    for (const DiscRow& row : disc_) {
+      for (int dx = -row.half_width; dx <= row.half_width; ++dx) {
+        const CellIndex cell{center.x + dx, center.y + row.dy};
+        if (!Covers(cell)) region.push_back(Key(cell));
+      }
     }
   }
   std::sort(region.begin(), region.end());

@@ -15,6 +15,7 @@
 #include <deque>
 #include <vector>
 
+#include "agent/disc_rows.h"
 #include "agent/frontier_detector.h"
 #include "agent/growable_grid.h"
 #include "agent/occupancy_map.h"
@@ -98,7 +99,7 @@ class ExplorationTrace {
 
   const double resolution_m_;
   const ExplorationTraceOptions options_;
-  std::vector<CellIndex> disc_;  // Offsets within the footprint radius.
+  std::vector<DiscRow> disc_;  // The footprint.
   GrowableGrid<std::uint16_t> coverage_count_;  // Remembered discs covering each cell.
   std::deque<TracePose> remembered_;
   std::vector<TracePose> forgotten_batch_;
