@@ -495,7 +495,7 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
     const std::optional<CellIndex> cell =
         SnapGoal(target, {}, [&](const CellIndex& candidate) { return costmap_.IsComfortable(candidate); });
     std::optional<PlannedPath> path;
-    if (cell) path = planner_.PlanPath(pose.position(), map_.CenterOf(*cell));
+    if (cell) path = planner_.PlanPath(pose.position(), map_.CenterOf(*cell), PathPlanner::PocketCheck::kSkip);
     follower_.SetPath(path ? std::move(path->points) : std::vector<Point2>{});
     follow_plan_failed_ = !path;
   }

@@ -167,13 +167,14 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   return !goal;
 }
 
-std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Point2& goal) {
+std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Point2& goal, PocketCheck pocket_check) {
   const OccupancyMap& map = costmap_.map();
   const CellIndex start_cell = map.CellOf(start), goal_cell = map.CellOf(goal);
   if (!CanGoTo(goal_cell)) return std::nullopt;
   const double cell_area = map.resolution() * map.resolution();
   const int pocket_cells = static_cast<int>(options_.pocket_check_area_m2 / cell_area);
-  if (pocket_cells > 0 && !Search(goal_cell, start_cell, pocket_cells) && last_search_exhausted_) {
+  if (pocket_check == PocketCheck::kFirst && pocket_cells > 0 && !Search(goal_cell, start_cell, pocket_cells) &&
+      last_search_exhausted_) {
     last_search_exhausted_ = false;  // What was exhausted is the goal's pocket, not the robot's reach.
     return std::nullopt;
   }

@@ -61,9 +61,18 @@ class PathPlanner {
   PathPlanner(const Costmap& costmap, const PathPlannerOptions& options);
   ~PathPlanner();
 
+  // Whether PlanPath first searches around the goal for a pocket (see
+  // pocket_check_area_m2). The path is the same either way, since a goal is
+  // reachable from the start exactly when the start is from the goal (steps
+  // enter cells by the same test both ways); the check only makes a goal in
+  // a pocket fail fast, and costs up to its area in expansions for every
+  // other goal. kSkip is for goals that are seldom in a pocket, such as the
+  // teammate a follower drives to.
+  enum class PocketCheck { kFirst, kSkip };
   // Shortest path from `start` to `goal`, or nullopt when the goal is not
   // traversable (CanGoTo) or not reachable.
-  std::optional<PlannedPath> PlanPath(const Point2& start, const Point2& goal);
+  std::optional<PlannedPath> PlanPath(const Point2& start, const Point2& goal,
+                                      PocketCheck pocket_check = PocketCheck::kFirst);
   // Whether a path may end at `cell`: traversable, or with unknown_is_free
   // a clear unknown cell.
   bool CanGoTo(const CellIndex& cell) const;

@@ -115,6 +115,44 @@ TEST_CASE("path planner: an unreachable goal gives no path") {
   CHECK_FALSE(known.planner.PlanPath({1.0, 1.25}, {20.0, 20.0}));  // Unknown space.
 }
 
+TEST_CASE("path planner: the pocket check changes how fast a goal in a pocket fails, never a path") {
+  // Two rooms joined by a door, and a closed 1 m closet on the right.
+  const GroundTruthMap world = testing::WorldFromText({"##############",
+                                                       "#...#....#...#",
+                                                       "#...#....#...#",
+                                                       "#...#....#...#",
+                                                       "#........#...#",
+                                                       "#........#...#",
+                                                       "##############"},
+                                                      0.5);
+  for (const bool unknown_is_free : {false, true}) {
+    CAPTURE(unknown_is_free);
+    PathPlannerOptions options;
+    options.unknown_is_free = unknown_is_free;
+    KnownWorld known(world, {{1.0, 1.0}, {3.5, 1.0}, {1.0, 2.5}, {3.5, 2.5}, {5.8, 1.5}, {5.8, 2.5}}, options);
+    for (double x = 0.8; x < 4.5; x += 0.7) {
+      for (double y = 0.8; y < 3.0; y += 0.6) {
+        CAPTURE(x);
+        CAPTURE(y);
+        const std::optional<PlannedPath> checked = known.planner.PlanPath({1.0, 1.0}, {x, y});
+        const std::optional<PlannedPath> skipped =
+            known.planner.PlanPath({1.0, 1.0}, {x, y}, PathPlanner::PocketCheck::kSkip);
+        REQUIRE(checked.has_value() == skipped.has_value());
+        if (!checked) continue;
+        CHECK(checked->points == skipped->points);
+        CHECK(checked->cost == skipped->cost);
+      }
+    }
+    // The closet: no path either way; the check finds out within the
+    // closet, without the search through both rooms.
+    const Point2 closet(5.8, 2.0);
+    CHECK_FALSE(known.planner.PlanPath({1.0, 1.0}, closet));
+    const int checked_expansions = known.planner.last_expansion_count();
+    CHECK_FALSE(known.planner.PlanPath({1.0, 1.0}, closet, PathPlanner::PocketCheck::kSkip));
+    CHECK(checked_expansions < known.planner.last_expansion_count());
+  }
+}
+
 TEST_CASE("path planner: with unknown space free, a path crosses what is not yet seen, but not a seen wall") {
   // Seen: the left room only (robot at 1.0, 1.25). The right room is
   // unknown; the door between them is unseen too.
