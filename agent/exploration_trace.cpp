@@ -38,7 +38,7 @@ ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOp
       coverage_count_(0) {}
 
 SharedTrace ExplorationTrace::Shared() const {
-  return {resolution_m_, {remembered_.begin(), remembered_.end()}, virtual_frontiers_};
+  return {{remembered_.begin(), remembered_.end()}, virtual_frontiers_};
 }
 
 CellIndex ExplorationTrace::CellOf(const Point2& point) const {
@@ -151,7 +151,6 @@ void ExplorationTrace::MergeFrom(const SharedTrace& other, const Pose2& other_in
   };
   // A teammate cell that two of its frontiers share is taken once.
   std::unordered_set<std::int64_t> taken;
-  std::vector<Frontier> added;
   for (const Frontier& frontier : other.virtual_frontiers) {
     std::vector<CellIndex> kept;
     for (const CellIndex& cell : frontier.cells) {
@@ -161,9 +160,8 @@ void ExplorationTrace::MergeFrom(const SharedTrace& other, const Pose2& other_in
     }
     // What is left of it (mapping and dedup may cut it) stays its own: only
     // its own cells are grouped, and pieces shorter than the minimum go.
-    for (Frontier& piece : Pieces(kept)) added.push_back(std::move(piece));
+    for (Frontier& piece : Pieces(kept)) AppendVirtualFrontier(std::move(piece));
   }
-  for (Frontier& frontier : added) AppendVirtualFrontier(std::move(frontier));
   ClipVirtualFrontiers(coverage_count_.box());
 }
 

@@ -49,11 +49,10 @@ struct TracePose {
   Point2 position;  // In the map frame.
 };
 
-// What a robot gives its teammates of its trace, in its map frame: the
-// remembered poses (time-ordered) and the virtual frontiers. The coverage
-// follows from the poses, so a snapshot carries no grid.
+// What a robot gives its teammates of its trace, in its map frame and cells:
+// the remembered poses (time-ordered) and the virtual frontiers. The
+// coverage follows from the poses, so a snapshot carries no grid.
 struct SharedTrace {
-  double resolution_m = 0.05;
   std::vector<TracePose> poses;
   std::vector<Frontier> virtual_frontiers;
 };

@@ -194,7 +194,7 @@ TEST_CASE("exploration trace: a new pose clips only the virtual frontiers under 
   // Merged into a trace with no pose from a teammate whose pose covers part
   // of it, A is clipped at once.
   ExplorationTrace received(0.05, FastDecay(1));
-  received.MergeFrom(SharedTrace{0.05, {{20.0, {3.8, 6.0}}}, {trace.virtual_frontiers()[0]}}, Pose2{});
+  received.MergeFrom(SharedTrace{{{20.0, {3.8, 6.0}}}, {trace.virtual_frontiers()[0]}}, Pose2{});
   REQUIRE_FALSE(received.virtual_frontiers().empty());
   size_t kept = 0;
   for (const Frontier& piece : received.virtual_frontiers()) {

@@ -260,7 +260,7 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
     return distance_to(a, plain) < distance_to(b, plain);
   });
   REQUIRE(distance_to(chosen, plain) < 0.1);
-  const SharedTrace teammate{0.05, {{0.0, chosen.centroid}}, {}};
+  const SharedTrace teammate{{{0.0, chosen.centroid}}, {}};
 
   // Its own trace covers only the start: the same choice.
   CHECK((first_goal("fbe", true, nullptr) - plain).norm() < 1e-9);
@@ -279,7 +279,7 @@ TEST_CASE("explorer: a real frontier whose centroid the trace covers is skipped 
   // plain FBE: no robot stands idle while it knows a frontier.
   std::vector<TracePose> everywhere;
   for (const Frontier& frontier : frontiers) everywhere.push_back({0.0, frontier.centroid});
-  const SharedTrace covering{0.05, everywhere, {}};
+  const SharedTrace covering{everywhere, {}};
   for (const std::string method : {"fbe", "fbr"}) {
     CAPTURE(method);
     const FirstStep step = first_step(method, method == "fbe", &covering);

@@ -512,7 +512,7 @@ TEST_CASE("wire: an exploration trace round-trips its poses and virtual frontier
   const std::vector<TracePose> poses = {{2.0, {0.5, 0.25}}, {4.0, {1.5, -0.75}}, {6.5, {-2.0, 3.0}}};
   std::vector<Frontier> frontiers = {MakeFrontier({{10, 10}, {11, 10}, {12, 11}}, mapping.resolution_m),
                                      MakeFrontier({{-40, 5}, {-40, 6}}, mapping.resolution_m)};
-  const SharedTrace trace{mapping.resolution_m, poses, frontiers};
+  const SharedTrace trace{poses, frontiers};
   const OccupancyMap map(mapping);
   wire::TraceToWire(SnapshotOf(2, 5, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     CHECK(sample.valid);
@@ -772,7 +772,7 @@ TEST_CASE("wire: raw occupancy grids are read as they are, and out-of-range valu
 TEST_CASE("wire: malformed traces are rejected naming the field") {
   const OccupancyMapOptions mapping;
   const std::vector<TracePose> poses = {{2.0, {0.5, 0.25}}, {4.0, {1.5, -0.75}}};
-  const SharedTrace trace{mapping.resolution_m, poses, {MakeFrontier({{1, 1}, {2, 1}}, mapping.resolution_m)}};
+  const SharedTrace trace{poses, {MakeFrontier({{1, 1}, {2, 1}}, mapping.resolution_m)}};
   const OccupancyMap map(mapping);
   wire::TraceToWire(SnapshotOf(2, 5, map, trace), MustRun()([&](const rendezvous_msg_ExplorationTrace& sample) {
     REQUIRE_NOTHROW(wire::TraceFromWire(sample, mapping));

@@ -379,7 +379,7 @@ void TraceToWire(const MapSnapshot& snapshot, const std::function<void(const ren
   sample.epoch = snapshot.epoch;
   sample.valid = snapshot.trace.has_value();
   if (snapshot.trace) {
-    sample.resolution = snapshot.trace->resolution_m;
+    sample.resolution = snapshot.map.resolution();
     for (const TracePose& pose : snapshot.trace->poses) {
       poses.push_back({pose.time_s, pose.position.x(), pose.position.y()});
     }
@@ -447,7 +447,7 @@ ReceivedTrace TraceFromWire(const rendezvous_msg_ExplorationTrace& trace, const 
     }
     CheckLength(trace.poses, kMaxTracePoses, "trace poses");
     CheckLength(trace.virtual_frontiers, kMaxMapCells, "trace virtual_frontiers");
-    SharedTrace& shared = received.trace.emplace(SharedTrace{mapping.resolution_m, {}, {}});
+    SharedTrace& shared = received.trace.emplace();
     std::vector<TracePose>& poses = shared.poses;
     CellExtent extent;
     for (std::uint32_t index = 0; index < trace.poses._length; ++index) {
