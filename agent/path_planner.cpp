@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <cstring>
+#include <utility>
 
 namespace rendezvous {
 namespace {
@@ -17,17 +18,72 @@ float Octile(const CellIndex& a, const CellIndex& b) {
   return static_cast<float>(std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
 }
 
+// The search's open list: a binary min-heap of entries that pack a
+// priority's bits above a cell's flat index. Priorities are finite and
+// non-negative, whose bits order as the floats do, so entries order by
+// priority, then flat index, in one integer comparison, and a sift picks the
+// smaller child without a branch. Entries are unique up to equal values, so
+// any correct heap pops the same sequence.
+class OpenList {
+ public:
+  bool empty() const { return heap_.empty(); }
+  void clear() { heap_.clear(); }
+
+  void Push(float priority, std::int32_t flat) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &priority, sizeof bits);
+    const Entry entry = static_cast<Entry>(bits) << 32 | static_cast<std::uint32_t>(flat);
+    heap_.push_back(entry);
+    SiftUp(heap_.size() - 1, entry);
+  }
+
+  // Removes the smallest entry; its priority and flat index.
+  std::pair<float, std::int32_t> Pop() {
+    const Entry top = heap_.front();
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    const std::size_t size = heap_.size();
+    if (size > 0) {
+      // Moves the hole at the root down along the smaller children to a leaf,
+      // then the last entry up from there: it belongs near the bottom, so
+      // this compares about half as often as sifting it down from the top.
+      std::size_t hole = 0, child = 1;
+      for (; child + 1 < size; child = 2 * hole + 1) {
+        child += heap_[child + 1] < heap_[child];
+        heap_[hole] = heap_[child];
+        hole = child;
+      }
+      if (child < size) {
+        heap_[hole] = heap_[child];
+        hole = child;
+      }
+      SiftUp(hole, last);
+    }
+    const auto bits = static_cast<std::uint32_t>(top >> 32);
+    float priority;
+    std::memcpy(&priority, &bits, sizeof priority);
+    return {priority, static_cast<std::int32_t>(top & 0xffffffffu)};
+  }
+
+ private:
+  using Entry = std::uint64_t;
+  void SiftUp(std::size_t hole, Entry entry) {
+    while (hole > 0) {
+      const std::size_t parent = (hole - 1) / 2;
+      if (heap_[parent] <= entry) break;
+      heap_[hole] = heap_[parent];
+      hole = parent;
+    }
+    heap_[hole] = entry;
+  }
+
+  std::vector<Entry> heap_;  // Kept across searches for its storage.
+};
+
 }  // namespace
 
 struct PlannerScratch {
-  struct OpenEntry {
-    float priority;
-    std::int32_t flat;
-    bool operator>(const OpenEntry& other) const {
-      return priority != other.priority ? priority > other.priority : flat > other.flat;
-    }
-  };
-  std::vector<OpenEntry> open;
+  OpenList open;
   std::uint32_t generation = 0;
   GrowableGrid<std::uint32_t> stamp{0};
   GrowableGrid<float> cost{kInfinity};
@@ -102,34 +158,27 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   last_search_left_start_ = false;
   if (!box.Contains(start)) return false;
 
-  // A binary heap over a member vector, so its storage is reused across searches.
-  std::vector<PlannerScratch::OpenEntry>& heap = scratch.open;
-  heap.clear();
-  const auto push = [&heap](const PlannerScratch::OpenEntry& entry) {
-    heap.push_back(entry);
-    std::push_heap(heap.begin(), heap.end(), std::greater<PlannerScratch::OpenEntry>());
-  };
+  OpenList& open_list = scratch.open;
+  open_list.clear();
   const int start_flat = box.Flat(start);
   stamp_[start_flat] = open;
   cost_[start_flat] = 0.0f;
   parent_step_[start_flat] = kNoStep;
   const float weight = static_cast<float>(options_.heuristic_weight);
-  push({goal ? weight * Octile(start, *goal) : 0.0f, start_flat});
+  open_list.Push(goal ? weight * Octile(start, *goal) : 0.0f, start_flat);
   const int goal_flat = goal && box.Contains(*goal) ? box.Flat(*goal) : -1;
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<PlannerScratch::OpenEntry>());
-    const PlannerScratch::OpenEntry entry = heap.back();
-    heap.pop_back();
-    const CellIndex cell = box.Unflat(entry.flat);
-    const float cell_cost = cost_[entry.flat];
+  while (!open_list.empty()) {
+    const auto [priority, flat] = open_list.Pop();
+    const CellIndex cell = box.Unflat(flat);
+    const float cell_cost = cost_[flat];
     const float heuristic = goal ? weight * Octile(cell, *goal) : 0.0f;
     // Each cell is expanded once (weighted A* without re-opening, which keeps
     // the suboptimality bound; with weight 1 the first expansion is optimal).
-    if (stamp_[entry.flat] == closed || entry.priority > cell_cost + heuristic + 1e-4f) continue;
-    stamp_[entry.flat] = closed;
+    if (stamp_[flat] == closed || priority > cell_cost + heuristic + 1e-4f) continue;
+    stamp_[flat] = closed;
     if (++last_expansion_count_ > max_expansions) return false;
-    if (entry.flat != start_flat) last_search_left_start_ = true;
-    if (entry.flat == goal_flat) return true;
+    if (flat != start_flat) last_search_left_start_ = true;
+    if (flat == goal_flat) return true;
     // Whether each 4-neighbour can be entered, asked once: each is also a
     // corner of two diagonal steps.
     std::int8_t axis_enterable[4] = {-1, -1, -1, -1};
@@ -160,7 +209,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       stamp_[next_flat] = open;
       cost_[next_flat] = next_cost;
       parent_step_[next_flat] = step_index;
-      push({next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat});
+      open_list.Push(next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat);
     }
   }
   last_search_exhausted_ = true;

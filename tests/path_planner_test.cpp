@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "agent/costmap.h"
@@ -228,6 +230,71 @@ TEST_CASE("path planner: Dijkstra costs agree with A* path costs") {
   REQUIRE(path);
   known.planner.ComputeCostsFrom(start);
   CHECK(known.planner.CostTo(known.map.CellOf(goal)) == doctest::Approx(path->cost).epsilon(1e-4));
+}
+
+// The search's open list decides which cell is settled next; any error in its
+// order leaves some Dijkstra cost above the shortest. Brute force: relax every
+// step until nothing changes, with the planner's own step rule (8-connected,
+// no corner cutting, entering a cell costs its factor per metre).
+TEST_CASE("path planner: Dijkstra costs equal shortest costs found by relaxing every step to a fixed point") {
+  const GroundTruthMap world = testing::WorldFromText({"################",
+                                                       "#......#.......#",
+                                                       "#..##..#..#....#",
+                                                       "#..##.....#..#.#",
+                                                       "#......#..#..#.#",
+                                                       "#.###..#.....#.#",
+                                                       "#......#..#....#",
+                                                       "################"},
+                                                      0.5);
+  KnownWorld known(world, {{0.75, 0.75}, {3.0, 2.0}, {4.5, 3.25}, {6.0, 0.75}, {7.25, 3.25}, {3.75, 0.75},
+                           {7.25, 0.75}});
+  const Point2 start{0.75, 0.75};
+  known.planner.ComputeCostsFrom(start);
+
+  const CellBox box = known.costmap.box();
+  std::vector<double> shortest(static_cast<size_t>(box.CellCount()), std::numeric_limits<double>::infinity());
+  shortest[static_cast<size_t>(box.Flat(known.map.CellOf(start)))] = 0.0;
+  const auto passable = [&](const CellIndex& cell) { return box.Contains(cell) && known.planner.CanPass(cell); };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int flat = 0; flat < box.CellCount(); ++flat) {
+      const CellIndex cell = box.Unflat(flat);
+      if (!std::isfinite(shortest[static_cast<size_t>(flat)])) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const CellIndex next{cell.x + dx, cell.y + dy};
+          if ((dx == 0 && dy == 0) || !passable(next)) continue;
+          if (dx != 0 && dy != 0 && (!passable({cell.x + dx, cell.y}) || !passable({cell.x, cell.y + dy}))) continue;
+          // Unseen gaps between beams cost the planner's unknown factor.
+          const double factor = known.map.IsKnown(next) ? known.costmap.CostFactor(next)
+                                                         : known.planner.options().unknown_cost_factor;
+          const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * factor * known.map.resolution();
+          double& best = shortest[static_cast<size_t>(box.Flat(next))];
+          if (shortest[static_cast<size_t>(flat)] + step < best - 1e-9) {
+            best = shortest[static_cast<size_t>(flat)] + step;
+            changed = true;
+          }
+        }
+      }
+    }
+  }
+  int reached = 0, costly = 0, free = 0;
+  for (int flat = 0; flat < box.CellCount(); ++flat) {
+    const CellIndex cell = box.Unflat(flat);
+    const double expected = shortest[static_cast<size_t>(flat)];
+    if (known.map.IsFree(cell)) ++free;
+    if (!std::isfinite(expected)) {
+      CHECK_FALSE(std::isfinite(known.planner.CostTo(cell)));
+      continue;
+    }
+    ++reached;
+    if (known.costmap.CostFactor(cell) > 1.0) ++costly;
+    INFO("cell ", cell.x, ",", cell.y, " known ", known.map.IsKnown(cell));
+    REQUIRE(known.planner.CostTo(cell) == doctest::Approx(expected).epsilon(1e-5));
+  }
+  // Most of what was seen is reached, and cells of every cost are.
+  CHECK(reached > free / 2);
+  CHECK(costly > reached / 10);
 }
 
 }  // namespace
