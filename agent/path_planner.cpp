@@ -85,8 +85,12 @@ class OpenList {
 struct PlannerScratch {
   OpenList open;
   std::uint32_t generation = 0;
-  GrowableGrid<std::uint32_t> stamp{0};
-  GrowableGrid<float> cost{kInfinity};
+  // Per cell its stamp and tentative cost, side by side: a search reads both.
+  struct Node {
+    std::uint32_t stamp;
+    float cost;
+  };
+  GrowableGrid<Node> node{Node{0, kInfinity}};
   // The step (index into kSteps) that reached each cell; kNoStep at the start.
   GrowableGrid<std::uint8_t> parent_step{kNoStep};
 };
@@ -145,11 +149,9 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   // Laid over this search's box afresh: what other searches left there is
   // stamped with earlier generations.
   PlannerScratch& scratch = this->scratch();
-  GrowableGrid<std::uint32_t>& stamp_ = scratch.stamp;
-  GrowableGrid<float>& cost_ = scratch.cost;
+  GrowableGrid<PlannerScratch::Node>& node_ = scratch.node;
   GrowableGrid<std::uint8_t>& parent_step_ = scratch.parent_step;
-  stamp_.Relay(box);
-  cost_.Relay(box);
+  node_.Relay(box);
   parent_step_.Relay(box);
   ++scratch.generation;
   const std::uint32_t open = open_stamp(), closed = closed_stamp();
@@ -161,8 +163,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   OpenList& open_list = scratch.open;
   open_list.clear();
   const int start_flat = box.Flat(start);
-  stamp_[start_flat] = open;
-  cost_[start_flat] = 0.0f;
+  node_[start_flat] = {open, 0.0f};
   parent_step_[start_flat] = kNoStep;
   const float weight = static_cast<float>(options_.heuristic_weight);
   open_list.Push(goal ? weight * Octile(start, *goal) : 0.0f, start_flat);
@@ -170,12 +171,12 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   while (!open_list.empty()) {
     const auto [priority, flat] = open_list.Pop();
     const CellIndex cell = box.Unflat(flat);
-    const float cell_cost = cost_[flat];
+    const float cell_cost = node_[flat].cost;
     const float heuristic = goal ? weight * Octile(cell, *goal) : 0.0f;
     // Each cell is expanded once (weighted A* without re-opening, which keeps
     // the suboptimality bound; with weight 1 the first expansion is optimal).
-    if (stamp_[flat] == closed || priority > cell_cost + heuristic + 1e-4f) continue;
-    stamp_[flat] = closed;
+    if (node_[flat].stamp == closed || priority > cell_cost + heuristic + 1e-4f) continue;
+    node_[flat].stamp = closed;
     if (++last_expansion_count_ > max_expansions) return false;
     if (flat != start_flat) last_search_left_start_ = true;
     if (flat == goal_flat) return true;
@@ -194,7 +195,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       const CellIndex next{cell.x + step.x, cell.y + step.y};
       if (!box.Contains(next)) continue;
       const int next_flat = box.Flat(next);
-      const std::uint32_t next_stamp = stamp_[next_flat];
+      const std::uint32_t next_stamp = node_[next_flat].stamp;
       if (next_stamp == closed) continue;
       // The goal is enterable by definition (a search from a goal back to a
       // robot pressed against a wall must still reach the robot).
@@ -205,9 +206,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
       const float next_cost =
           cell_cost + step_length * static_cast<float>(CostFactor(map_flat(next)));
-      if (next_stamp == open && cost_[next_flat] <= next_cost) continue;
-      stamp_[next_flat] = open;
-      cost_[next_flat] = next_cost;
+      if (next_stamp == open && node_[next_flat].cost <= next_cost) continue;
+      node_[next_flat] = {open, next_cost};
       parent_step_[next_flat] = step_index;
       open_list.Push(next_cost + (goal ? weight * Octile(next, *goal) : 0.0f), next_flat);
     }
@@ -234,7 +234,7 @@ std::optional<PlannedPath> PathPlanner::PlanPath(const Point2& start, const Poin
 PlannedPath PathPlanner::TracePath(const CellIndex& goal) const {
   const OccupancyMap& map = costmap_.map();
   PlannedPath path;
-  path.cost = scratch().cost.at(goal) * map.resolution();
+  path.cost = scratch().node.at(goal).cost * map.resolution();
   CellIndex cell = goal;
   for (std::uint8_t step = scratch().parent_step.at(cell);; step = scratch().parent_step.at(cell)) {
     path.points.push_back(map.CenterOf(cell));
@@ -255,10 +255,10 @@ void PathPlanner::ComputeCostsFrom(const Point2& start) {
 }
 
 double PathPlanner::CostTo(const CellIndex& cell) const {
-  if (scratch().stamp.Get(cell) < open_stamp()) {
+  if (scratch().node.Get(cell).stamp < open_stamp()) {
     return std::numeric_limits<double>::infinity();
   }
-  return scratch().cost.at(cell) * costmap_.map().resolution();
+  return scratch().node.at(cell).cost * costmap_.map().resolution();
 }
 
 }  // namespace rendezvous
