@@ -112,18 +112,27 @@ PlannerScratch& PathPlanner::scratch() const {
 std::uint32_t PathPlanner::open_stamp() const { return 2 * scratch().generation; }
 std::uint32_t PathPlanner::closed_stamp() const { return 2 * scratch().generation + 1; }
 
-bool PathPlanner::CanEnter(const CellIndex& cell, int flat) const {
+float PathPlanner::EnterFactor(const CellIndex& cell, int flat) const {
   if (flat >= 0) {
-    if (costmap_.IsTraversableAt(flat)) return true;
-    if (costmap_.map().ClassAt(flat) != CellClass::kUnknown) return false;  // Seen, so not a gap.
+    const CellClass cell_class = costmap_.map().ClassAt(flat);
+    if (cell_class == CellClass::kFree) {
+      return costmap_.IsTraversableAt(flat) ? static_cast<float>(costmap_.CostFactorAt(flat)) : 0.0f;
+    }
+    if (cell_class != CellClass::kUnknown) return 0.0f;  // Seen, so not a gap.
   }
-  if (unknown_is_free_) return costmap_.IsClearUnknown(cell);
-  return options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell);
+  return UnknownEnterFactor(cell);
+}
+
+float PathPlanner::UnknownEnterFactor(const CellIndex& cell) const {
+  if (unknown_is_free_) return costmap_.IsClearUnknown(cell) ? 1.0f : 0.0f;
+  return options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell)
+             ? static_cast<float>(options_.unknown_cost_factor)
+             : 0.0f;
 }
 
 bool PathPlanner::CanPass(const CellIndex& cell) const {
   const CellBox& box = costmap_.map().box();
-  return CanEnter(cell, box.Contains(cell) ? box.Flat(cell) : -1);
+  return EnterFactor(cell, box.Contains(cell) ? box.Flat(cell) : -1) > 0.0f;
 }
 
 bool PathPlanner::CanGoTo(const CellIndex& cell) const {
@@ -146,6 +155,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     box = CellBox{{x0, y0}, x1 - x0, y1 - y0};
   }
   const auto map_flat = [&](const CellIndex& cell) { return map_box.Contains(cell) ? map_box.Flat(cell) : -1; };
+  const bool box_is_map = box == map_box;
   // Laid over this search's box afresh: what other searches left there is
   // stamped with earlier generations.
   PlannerScratch& scratch = this->scratch();
@@ -180,15 +190,15 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     if (++last_expansion_count_ > max_expansions) return false;
     if (flat != start_flat) last_search_left_start_ = true;
     if (flat == goal_flat) return true;
-    // Whether each 4-neighbour can be entered, asked once: each is also a
-    // corner of two diagonal steps.
-    std::int8_t axis_enterable[4] = {-1, -1, -1, -1};
-    const auto can_enter_axis = [&](int index) {
-      if (axis_enterable[index] < 0) {
+    // Each 4-neighbour's factor, asked once: each is also a corner of two
+    // diagonal steps.
+    float axis_factors[4] = {-1.0f, -1.0f, -1.0f, -1.0f};
+    const auto axis_factor = [&](int index) {
+      if (axis_factors[index] < 0.0f) {
         const CellIndex next{cell.x + kSteps[index].x, cell.y + kSteps[index].y};
-        axis_enterable[index] = CanEnter(next, map_flat(next));
+        axis_factors[index] = EnterFactor(next, map_flat(next));
       }
-      return axis_enterable[index] != 0;
+      return axis_factors[index];
     };
     for (std::uint8_t step_index = 0; step_index < kNoStep; ++step_index) {
       const CellIndex& step = kSteps[step_index];
@@ -197,15 +207,21 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       const int next_flat = box.Flat(next);
       const std::uint32_t next_stamp = node_[next_flat].stamp;
       if (next_stamp == closed) continue;
+      const bool diagonal = step_index >= 4;
+      // No corner cutting.
+      if (diagonal && (axis_factor(step.x > 0 ? 0 : 1) == 0.0f || axis_factor(step.y > 0 ? 2 : 3) == 0.0f)) continue;
       // The goal is enterable by definition (a search from a goal back to a
       // robot pressed against a wall must still reach the robot).
-      const bool diagonal = step_index >= 4;
-      if (next_flat != goal_flat && !(diagonal ? CanEnter(next, map_flat(next)) : can_enter_axis(step_index))) continue;
-      // No corner cutting.
-      if (diagonal && (!can_enter_axis(step.x > 0 ? 0 : 1) || !can_enter_axis(step.y > 0 ? 2 : 3))) continue;
+      float factor;
+      const int next_map_flat = box_is_map ? next_flat : map_flat(next);
+      if (next_flat == goal_flat) {
+        factor = static_cast<float>(CostFactor(next_map_flat));
+      } else {
+        factor = diagonal ? EnterFactor(next, next_map_flat) : axis_factor(step_index);
+        if (factor == 0.0f) continue;
+      }
       const float step_length = diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f;
-      const float next_cost =
-          cell_cost + step_length * static_cast<float>(CostFactor(map_flat(next)));
+      const float next_cost = cell_cost + step_length * factor;
       if (next_stamp == open && node_[next_flat].cost <= next_cost) continue;
       node_[next_flat] = {open, next_cost};
       parent_step_[next_flat] = step_index;

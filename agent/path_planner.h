@@ -109,8 +109,10 @@ class PathPlanner {
   // (Dijkstra). After `max_expansions` it gives up (false, not exhausted).
   bool Search(const CellIndex& start, const std::optional<CellIndex>& goal,
               int max_expansions = std::numeric_limits<int>::max());
-  // `flat` indexes the map's box, -1 for a cell outside it.
-  bool CanEnter(const CellIndex& cell, int flat) const;
+  // The cost factor for entering `cell` (`flat` indexes the map's box, -1
+  // for a cell outside it), 0 when the search may not.
+  float EnterFactor(const CellIndex& cell, int flat) const;
+  float UnknownEnterFactor(const CellIndex& cell) const;
   double CostFactor(int flat) const;
   // Follows parents from `goal` (visited by the last search) to the start.
   PlannedPath TracePath(const CellIndex& goal) const;
