@@ -378,6 +378,30 @@ TEST_CASE("explorer: FBE that skips traced frontiers drives as explore-first FBR
   CHECK(fbe_traced.robots[0].finished_exploring);
 }
 
+TEST_CASE("explorer: a robot that has left the world follows without planning or commanding") {
+  const GroundTruthMap world = testing::SmallBuilding();
+  Explorer explorer(ExplorerOptions{}, MakeExplorationStrategy("fbe", 0.25));
+  const Pose2 pose{2.0, 2.0, 0.0};
+  std::mt19937_64 rng(1);
+  explorer.IntegrateScan(pose, SimulateScan(world, pose, LidarOptions{}, rng));
+  const Point2 leader{6.0, 2.0};
+  const VelocityCommand following = explorer.Follow(0.0, pose, leader, 1.0);
+  CHECK(following.linear_mps + std::abs(following.angular_rps) > 0.0);
+  REQUIRE_FALSE(explorer.path().empty());
+  CHECK(explorer.path().back().x() > 4.5);
+
+  explorer.LeaveWorld();
+  CHECK(explorer.left_world());
+  CHECK(explorer.path().empty());
+  for (double time_s = 1.0; time_s < 5.0; time_s += 0.1) {
+    const VelocityCommand command = explorer.Follow(time_s, pose, leader, 1.0);
+    CHECK(command.linear_mps == 0.0);
+    CHECK(command.angular_rps == 0.0);
+  }
+  CHECK(explorer.path().empty());
+  CHECK(explorer.state() == ExplorerState::kSelecting);
+}
+
 TEST_CASE("explorer: a robot that its recoveries do not move tries a new direction each time") {
   // Something the map does not show (on Intel: a single unknown cell of the
   // SLAM map, 0.106 m from a robot of radius 0.105 m) holds the robot where
