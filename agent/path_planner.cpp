@@ -1,8 +1,10 @@
 #include "agent/path_planner.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 namespace rendezvous {
@@ -30,6 +32,7 @@ class OpenList {
   void clear() { heap_.clear(); }
 
   void Push(float priority, std::int32_t flat) {
+    assert(priority >= 0.0f && priority <= std::numeric_limits<float>::max() && flat >= 0);
     std::uint32_t bits;
     std::memcpy(&bits, &priority, sizeof bits);
     const Entry entry = static_cast<Entry>(bits) << 32 | static_cast<std::uint32_t>(flat);
