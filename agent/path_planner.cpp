@@ -127,10 +127,9 @@ float PathPlanner::EnterFactor(const CellIndex& cell, int flat) const {
 }
 
 float PathPlanner::UnknownEnterFactor(const CellIndex& cell) const {
-  if (unknown_is_free_) return costmap_.IsClearUnknown(cell) ? 1.0f : 0.0f;
-  return options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell)
-             ? static_cast<float>(options_.unknown_cost_factor)
-             : 0.0f;
+  const bool enterable = unknown_is_free_ ? costmap_.IsClearUnknown(cell)
+                                          : options_.unknown_cost_factor > 0.0 && costmap_.IsUnseenGap(cell);
+  return enterable ? static_cast<float>(UnknownCostFactor()) : 0.0f;
 }
 
 bool PathPlanner::CanPass(const CellIndex& cell) const {
@@ -144,8 +143,10 @@ bool PathPlanner::CanGoTo(const CellIndex& cell) const {
 
 double PathPlanner::CostFactor(int flat) const {
   if (flat >= 0 && costmap_.map().ClassAt(flat) != CellClass::kUnknown) return costmap_.CostFactorAt(flat);
-  return unknown_is_free_ ? 1.0 : options_.unknown_cost_factor;
+  return UnknownCostFactor();
 }
+
+double PathPlanner::UnknownCostFactor() const { return unknown_is_free_ ? 1.0 : options_.unknown_cost_factor; }
 
 bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>& goal, int max_expansions) {
   const CellBox& map_box = costmap_.map().box();

@@ -113,7 +113,11 @@ class PathPlanner {
   // for a cell outside it), 0 when the search may not.
   float EnterFactor(const CellIndex& cell, int flat) const;
   float UnknownEnterFactor(const CellIndex& cell) const;
+  // The factor for entering `flat` (-1: outside the map) whether or not a
+  // step may: a search's goal is entered either way.
   double CostFactor(int flat) const;
+  // An unknown cell's, where a step may enter it.
+  double UnknownCostFactor() const;
   // Follows parents from `goal` (visited by the last search) to the start.
   PlannedPath TracePath(const CellIndex& goal) const;
 

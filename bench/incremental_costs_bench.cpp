@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <utility>
 
 #include "agent/costmap.h"
 #include "agent/frontier_detector.h"
@@ -68,10 +69,10 @@ struct MappedHall {
   Pose2 center;
 };
 
-MappedHall& HallOfSide(int side_m) {
-  static std::map<int, std::unique_ptr<MappedHall>> halls;
-  std::unique_ptr<MappedHall>& hall = halls[side_m];
-  if (!hall) hall = std::make_unique<MappedHall>(side_m);
+MappedHall& HallOfSide(int side_m, bool courtyard = false) {
+  static std::map<std::pair<int, bool>, std::unique_ptr<MappedHall>> halls;
+  std::unique_ptr<MappedHall>& hall = halls[{side_m, courtyard}];
+  if (!hall) hall = std::make_unique<MappedHall>(side_m, courtyard);
   return *hall;
 }
 
@@ -106,20 +107,18 @@ void PlanEightMetres(benchmark::State& state) {
 // side (the straight line crosses the courtyard), as a follower plans.
 void PlanAroundCourtyard(benchmark::State& state) {
   const double side_m = static_cast<double>(state.range(0));
-  static std::map<int, std::unique_ptr<MappedHall>> halls;
-  std::unique_ptr<MappedHall>& hall = halls[static_cast<int>(side_m)];
-  if (!hall) hall = std::make_unique<MappedHall>(side_m, /*courtyard=*/true);
+  MappedHall& hall = HallOfSide(static_cast<int>(side_m), /*courtyard=*/true);
   const Point2 start(side_m / 8, side_m / 2), goal(7 * side_m / 8, side_m / 2);
   double path_m = 0.0;
   for (auto _ : state) {
-    const std::optional<PlannedPath> path = hall->planner.PlanPath(start, goal, PathPlanner::PocketCheck::kSkip);
+    const std::optional<PlannedPath> path = hall.planner.PlanPath(start, goal, PathPlanner::PocketCheck::kSkip);
     if (!path) state.SkipWithError("no path around the courtyard");
     path_m = path ? path->cost : 0.0;
   }
-  state.counters["expansions"] = hall->planner.last_expansion_count();
+  state.counters["expansions"] = hall.planner.last_expansion_count();
   state.counters["path_cost_m"] = path_m;
   state.counters["ns_per_expansion"] = benchmark::Counter(
-      static_cast<double>(hall->planner.last_expansion_count()),
+      static_cast<double>(hall.planner.last_expansion_count()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
