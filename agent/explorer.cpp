@@ -479,7 +479,7 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
     follower_.Clear();
   }
   selection_failed_ = false;
-  if (left_world_) return {};
+  if (out_of_world_) return {};
   // Close enough, and in sight: around a corner (a door) it keeps going,
   // or the radio's line of sight breaks and the cluster splits.
   if ((target - pose.position()).norm() <= distance_m && map_.ClearLine(pose.position(), target)) {
@@ -503,9 +503,9 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
   return follower_.Command(pose);
 }
 
-void Explorer::LeaveWorld() {
-  left_world_ = true;
-  follower_.Clear();
+void Explorer::SetInWorld(bool in_world) {
+  out_of_world_ = !in_world;
+  if (out_of_world_) follower_.Clear();
 }
 
 void Explorer::Hold(double time_s, const Pose2& pose) {

@@ -159,16 +159,18 @@ class Explorer {
 
   // Follower mode, instead of Step: drive to within `distance_m` of `target`
   // (this map's frame). The explorer drops its own goal and selects a new
-  // one when Step is called again. After LeaveWorld it does only that, and
+  // one when Step is called again. Out of the world it does only that, and
   // commands nothing.
   VelocityCommand Follow(double time_s, const Pose2& pose, const Point2& target, double distance_m);
-  // The robot has left the world for good (the authors' cluster model takes
-  // a follower out of the world soon after it joins; simulator/world/
-  // live_world.h): nothing it commands would move it, so it no longer plans
-  // to follow, the search every follower repeats every second. Its path is
-  // dropped. It still maps what it is sent and talks with its team.
-  void LeaveWorld();
-  bool left_world() const { return left_world_; }
+  // Whether the robot is in the world (the authors' cluster model takes a
+  // follower out of it soon after it joins, and in the deployment a split
+  // brings it back; simulator/world/live_world.h). Out of it nothing it
+  // commands would move it, so it no longer plans to follow (the search
+  // every follower repeats every second) and its path is dropped; it still
+  // maps what it is sent and talks with its team. Back in, it plans at its
+  // next Follow.
+  void SetInWorld(bool in_world);
+  bool in_world() const { return !out_of_world_; }
 
   // The robot is stopped on purpose at `pose` (its team waits): the time
   // spent is neither lack of progress toward the goal nor being stuck.
@@ -292,7 +294,7 @@ class Explorer {
   double recovery_end_time_s_ = 0.0;
   bool follow_plan_failed_ = false;
   double next_follow_plan_time_s_ = 0.0;
-  bool left_world_ = false;
+  bool out_of_world_ = false;
   Point2 recovery_target_ = Point2::Zero();
   // Where the last recovery started, and the directions (unit vectors)
   // recoveries there have tried without getting the robot away.

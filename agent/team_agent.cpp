@@ -46,6 +46,7 @@ std::optional<MapSnapshot> TeamAgent::OnLinkState(const LinkState& state) {
     }
   }
   UpdateFrames(state);
+  explorer_->SetInWorld(!std::binary_search(state.out_of_world.begin(), state.out_of_world.end(), self_id_));
 
   // New meetings: each side's old cluster merges the other side's snapshot.
   std::optional<std::uint32_t> snapshot_epoch;

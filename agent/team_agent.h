@@ -118,8 +118,6 @@ class TeamAgent {
   AgentState state() const { return state_; }
   AgentStatus Status(double time_s, std::uint64_t bytes_sent) const;
   const Explorer& explorer() const { return *explorer_; }
-  // See Explorer::LeaveWorld.
-  void LeaveWorld() { explorer_->LeaveWorld(); }
   std::vector<Frontier> RealFrontiers() { return explorer_->RealFrontiers(); }
   std::optional<int> leader() const;  // The elected leader, nullopt while electing.
   std::uint64_t term() const;

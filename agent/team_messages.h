@@ -36,6 +36,10 @@ struct LinkState {
   std::vector<int> cluster_of;
   // Every meeting so far between robots that are now in one cluster.
   std::vector<Meeting> meetings;
+  // The robots out of the world now, in increasing order (the authors'
+  // cluster model takes a follower out soon after it joins; see
+  // simulator/world/live_world.h): the world neither moves nor scans them.
+  std::vector<int> out_of_world;
 };
 
 // A robot's pose in its own map frame (odometry, or what it tells followers).

@@ -378,7 +378,7 @@ TEST_CASE("explorer: FBE that skips traced frontiers drives as explore-first FBR
   CHECK(fbe_traced.robots[0].finished_exploring);
 }
 
-TEST_CASE("explorer: a robot that has left the world follows without planning or commanding") {
+TEST_CASE("explorer: a robot out of the world follows without planning or commanding, and plans again back in it") {
   const GroundTruthMap world = testing::SmallBuilding();
   Explorer explorer(ExplorerOptions{}, MakeExplorationStrategy("fbe", 0.25));
   const Pose2 pose{2.0, 2.0, 0.0};
@@ -390,8 +390,8 @@ TEST_CASE("explorer: a robot that has left the world follows without planning or
   REQUIRE_FALSE(explorer.path().empty());
   CHECK(explorer.path().back().x() > 4.5);
 
-  explorer.LeaveWorld();
-  CHECK(explorer.left_world());
+  explorer.SetInWorld(false);
+  CHECK_FALSE(explorer.in_world());
   CHECK(explorer.path().empty());
   for (double time_s = 1.0; time_s < 5.0; time_s += 0.1) {
     const VelocityCommand command = explorer.Follow(time_s, pose, leader, 1.0);
@@ -400,6 +400,13 @@ TEST_CASE("explorer: a robot that has left the world follows without planning or
   }
   CHECK(explorer.path().empty());
   CHECK(explorer.state() == ExplorerState::kSelecting);
+
+  explorer.SetInWorld(true);
+  CHECK(explorer.in_world());
+  const VelocityCommand back = explorer.Follow(5.0, pose, leader, 1.0);
+  CHECK(back.linear_mps + std::abs(back.angular_rps) > 0.0);
+  REQUIRE_FALSE(explorer.path().empty());
+  CHECK(explorer.path().back().x() > 4.5);
 }
 
 TEST_CASE("explorer: a robot that its recoveries do not move tries a new direction each time") {

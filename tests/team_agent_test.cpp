@@ -526,6 +526,35 @@ TEST_CASE("team agent: after the election the higher robot follows the lower one
   CHECK(distance_after > 0.5);
 }
 
+TEST_CASE("team agent: a follower the link state puts out of the world commands nothing until it is back") {
+  SettledPair pair;
+  TeamAgent& follower = pair.agents[1];
+  follower.OnPeerPose({0, pair.time_s, pair.bodies[0].Odometry()});
+  REQUIRE(follower.state() == AgentState::kFollowing);
+  LinkState out = Links(2, {0, 0}, {MeetingOf(1, 0, 1, pair.bodies)});
+  out.out_of_world = {1};
+  CHECK_FALSE(follower.OnLinkState(out));  // No new meeting: no snapshot.
+  CHECK_FALSE(follower.explorer().in_world());
+  CHECK(pair.agents[0].OnLinkState(out) == std::nullopt);
+  CHECK(pair.agents[0].explorer().in_world());
+  for (int step = 0; step < 30; ++step) {
+    pair.time_s += kStep;
+    const VelocityCommand command = StepAll(pair.agents, pair.bodies, pair.time_s)[1];
+    CHECK(command.linear_mps == 0.0);
+    CHECK(command.angular_rps == 0.0);
+  }
+  CHECK(follower.state() == AgentState::kFollowing);
+  CHECK(follower.explorer().path().empty());
+
+  // Back in the world (in the deployment, after a split), it drives again.
+  follower.OnLinkState(Links(3, {0, 0}, {MeetingOf(1, 0, 1, pair.bodies)}));
+  CHECK(follower.explorer().in_world());
+  pair.time_s += kStep;
+  const VelocityCommand back = StepAll(pair.agents, pair.bodies, pair.time_s)[1];
+  CHECK((back.linear_mps != 0.0 || back.angular_rps != 0.0));
+  CHECK_FALSE(follower.explorer().path().empty());
+}
+
 TEST_CASE("team agent: a follower whose leader finished finishes with it") {
   SettledPair pair;
   TeamAgent& follower = pair.agents[1];

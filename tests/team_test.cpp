@@ -286,6 +286,7 @@ TEST_CASE("team: with the authors' cluster model a follower stops and stops scan
   live.UpdateLinks({true, true});
   REQUIRE(live.clusters().clusters().size() == 1u);
   CHECK_FALSE(live.Vanished(1));
+  CHECK(live.UpdateLinks({true, true}).out_of_world.empty());
   const std::vector<VelocityCommand> forward(2, VelocityCommand{0.3, 0.0});
   const auto position = [&](int robot) { return live.Odometry(robot).pose.position(); };
   while (live.time_s() < 4.9) live.Step(forward, {true, true});
@@ -294,6 +295,7 @@ TEST_CASE("team: with the authors' cluster model a follower stops and stops scan
   while (live.time_s() < 7.0) live.Step(forward, {true, true});
   CHECK(live.Vanished(1));
   CHECK_FALSE(live.Vanished(0));  // The leader stays.
+  CHECK(live.UpdateLinks({true, true}).out_of_world == std::vector<int>{1});  // Its agent is told.
   CHECK((position(1) - before).norm() < 0.1 * 0.3 + 1e-9);  // At most the step before it vanished.
   CHECK(position(0).x() > 1.8);
 }

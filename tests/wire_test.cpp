@@ -267,12 +267,13 @@ TEST_CASE("wire: election messages of every kind round-trip") {
   }
 }
 
-TEST_CASE("wire: a link state round-trips links, clusters and meetings") {
+TEST_CASE("wire: a link state round-trips links, clusters, meetings and who is out of the world") {
   LinkState state;
   state.epoch = 7;
   state.time_s = 12.5;
   state.links = {{0, 1}, {1, 3}};
   state.cluster_of = {0, 0, 2, 0};
+  state.out_of_world = {1, 3};
   state.meetings = {{4, 0, 1, {1.0, 0.5, 0.25}, {2.0, -1.0, 3.0}, {-0.5, 0.75, -3.1}},
                     {6, 1, 3, {0.0, 2.0, -0.5}, {0.0, 0.0, 0.0}, {5.0, 5.0, 1.0}}};
   wire::ToWire(state, MustRun()([&](const rendezvous_msg_LinkState& sample) {
@@ -282,6 +283,7 @@ TEST_CASE("wire: a link state round-trips links, clusters and meetings") {
     CHECK(back.time_s == doctest::Approx(12.5));
     CHECK(back.links == state.links);
     CHECK(back.cluster_of == state.cluster_of);
+    CHECK(back.out_of_world == state.out_of_world);
     REQUIRE(back.meetings.size() == 2u);
     for (size_t index = 0; index < 2; ++index) {
       const Meeting& in = state.meetings[index];
@@ -308,6 +310,7 @@ TEST_CASE("wire: an empty link state round-trips") {
     CHECK(back.links.empty());
     CHECK(back.cluster_of.empty());
     CHECK(back.meetings.empty());
+    CHECK(back.out_of_world.empty());
   }));
 }
 
@@ -909,6 +912,18 @@ TEST_CASE("wire: malformed election, status and link state samples are rejected 
     bad = sample;
     bad.cluster_of = ViewOf<dds_sequence_long>(cluster_of);
     CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("cluster_of 3"), WireError);
+
+    std::vector<std::int32_t> out_of_world = {1, 3};
+    bad = sample;
+    bad.out_of_world = ViewOf<dds_sequence_long>(out_of_world);
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("out_of_world 3 is not a robot of 3"), WireError);
+    out_of_world = {1, 1};
+    bad.out_of_world = ViewOf<dds_sequence_long>(out_of_world);
+    CHECK_THROWS_WITH_AS(wire::FromWire(bad), doctest::Contains("out_of_world 1 after 1: not in increasing order"),
+                         WireError);
+    out_of_world = {0, 2};
+    bad.out_of_world = ViewOf<dds_sequence_long>(out_of_world);
+    CHECK(wire::FromWire(bad).out_of_world == std::vector<int>{0, 2});
 
     std::vector<rendezvous_msg_Meeting> meetings(sample.meetings._buffer,
                                                  sample.meetings._buffer + sample.meetings._length);

@@ -505,12 +505,14 @@ void ToWire(const LinkState& state, const std::function<void(const rendezvous_ms
     meetings.push_back({meeting.epoch, meeting.a, meeting.b, ToPose2D(meeting.b_in_a_body), ToPose2D(meeting.a_odom),
                         ToPose2D(meeting.b_odom)});
   }
+  std::vector<std::int32_t> out_of_world(state.out_of_world.begin(), state.out_of_world.end());
   rendezvous_msg_LinkState sample{};
   sample.header = Header(state.time_s, frame);
   sample.epoch = state.epoch;
   sample.links = View<dds_sequence_rendezvous_msg_Link>(links);
   sample.cluster_of = View<dds_sequence_long>(cluster_of);
   sample.meetings = View<dds_sequence_rendezvous_msg_Meeting>(meetings);
+  sample.out_of_world = View<dds_sequence_long>(out_of_world);
   send(sample);
 }
 
@@ -521,6 +523,7 @@ LinkState FromWire(const rendezvous_msg_LinkState& sample) {
   CheckLength(sample.cluster_of, kMaxRobots, "cluster_of");
   CheckLength(sample.links, kMaxRobots * kMaxRobots, "links");
   CheckLength(sample.meetings, kMaxRobots * kMaxRobots, "meetings");
+  CheckLength(sample.out_of_world, kMaxRobots, "out_of_world");
   const int robots = static_cast<int>(sample.cluster_of._length);
   const auto robot = [robots](std::int32_t id, const char* field) {
     if (id < 0 || id >= robots) throw WireError(std::string(field) + " " + Text(id) + " is not a robot of " + Text(robots));
@@ -537,6 +540,14 @@ LinkState FromWire(const rendezvous_msg_LinkState& sample) {
     state.meetings.push_back({in.epoch, robot(in.a, "meeting a"), robot(in.b, "meeting b"),
                               FromPose2D(in.b_in_a_body, "meeting b_in_a_body"), FromPose2D(in.a_odom, "meeting a_odom"),
                               FromPose2D(in.b_odom, "meeting b_odom")});
+  }
+  for (std::uint32_t index = 0; index < sample.out_of_world._length; ++index) {
+    const int id = robot(sample.out_of_world._buffer[index], "out_of_world");
+    if (!state.out_of_world.empty() && id <= state.out_of_world.back()) {
+      throw WireError("out_of_world " + Text(id) + " after " + Text(state.out_of_world.back()) +
+                      ": not in increasing order");
+    }
+    state.out_of_world.push_back(id);
   }
   return state;
 }
@@ -678,7 +689,9 @@ std::size_t PayloadBytes(const rendezvous_msg_RunStatus& sample) {
   return sizeof(sample) + (sample.end_reason ? std::strlen(sample.end_reason) : 0);
 }
 std::size_t PayloadBytes(const rendezvous_msg_LinkState& sample) {
-  return sizeof(sample) + sample.meetings._length * sizeof(rendezvous_msg_Meeting);
+  return sizeof(sample) + sample.links._length * sizeof(rendezvous_msg_Link) +
+         (sample.cluster_of._length + sample.out_of_world._length) * sizeof(std::int32_t) +
+         sample.meetings._length * sizeof(rendezvous_msg_Meeting);
 }
 std::size_t PayloadBytes(const rendezvous_msg_PoseStamped& sample) { return sizeof(sample); }
 std::size_t PayloadBytes(const rendezvous_msg_TwistStamped& sample) { return sizeof(sample); }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <stdexcept>
 #include <string>
 
 #include "common/input_error.h"
@@ -88,14 +87,6 @@ RunOutcome RunBatch(const RunConfig& config, const GroundTruthMap& map, const Ba
       const std::vector<StampedScan> scans = episode.Scans(scanning, &pool);
       if (recording) recording->OnScans(scans);
       team.OnScans(scans);
-    }
-    // A robot out of the world stays out (the authors' clusters never
-    // split in batch runs, where every robot stays present): its agent
-    // stops planning to follow.
-    for (int id = 0; id < robots; ++id) {
-      const bool left = team.agent(id).explorer().left_world();
-      if (world.Vanished(id) && !left) team.agent(id).LeaveWorld();
-      if (left && !world.Vanished(id)) throw std::logic_error("robot " + std::to_string(id) + " came back into the world");
     }
     std::vector<StampedPose> odometry;
     for (int id = 0; id < robots; ++id) odometry.push_back(world.Odometry(id));

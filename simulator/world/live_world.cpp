@@ -71,6 +71,9 @@ LinkState LiveWorld::UpdateLinks(const std::vector<bool>& present) {
       follower_since_s_[robot] = time_s();
     }
   }
+  for (int robot = 0; robot < robot_count(); ++robot) {
+    if (Vanished(robot)) state.out_of_world.push_back(robot);
+  }
   for (const auto& [a, b] : update.meetings) {
     Meeting meeting;
     meeting.epoch = epoch_;

@@ -80,10 +80,13 @@ class LiveWorld {
   // Where robot `robot` truly is (world frame): for the referee's metrics, never for agents.
   const Pose2& true_pose(int robot) const { return robots_[robot].world_pose; }
   // Recomputes links and clusters (robots with present[i] false, e.g.
-  // crashed, have no links) and measures each new meeting.
+  // crashed, have no links), measures each new meeting and lists the
+  // robots out of the world (Vanished), so that their agents know.
   LinkState UpdateLinks(const std::vector<bool>& present);
-  // ClusterModel::kAuthors: whether `robot` has left the world (a follower
-  // for follower_vanish_s): it neither moves nor scans any more.
+  // ClusterModel::kAuthors: whether `robot` is out of the world (a follower
+  // for follower_vanish_s): it neither moves nor scans. In a batch run that
+  // is for good; in the deployment a robot whose cluster splits (a teammate
+  // lost) leads its own again and comes back.
   bool Vanished(int robot) const;
   // Advances one step: robot i drives with commands[i] when moving[i] (and
   // it has not vanished).
