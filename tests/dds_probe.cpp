@@ -8,7 +8,8 @@
 //     a violation. So is a link state whose epoch does not follow the last
 //     one heard (two simulators in one partition). Samples that do not
 //     decode (a rogue's) are counted apart. Prints one JSON line: samples,
-//     link states, violations, malformed.
+//     link states, violations, malformed, and every robot a link state put
+//     out of the world.
 //     Exits 1 on a violation or when it saw no election traffic at all.
 //
 //   dds_probe rogue --domain D --prefix P --robot R --seconds S [--wait-for-clock 0]
@@ -92,6 +93,7 @@ int Listen(const Arguments& arguments) {
   for (int robot = 0; robot < robots; ++robot) together[robot][robot] = true;
   long samples = 0, states = 0, violations = 0, malformed = 0;
   std::uint32_t last_epoch = 0;
+  std::set<int> out_of_world;  // Every robot a link state put out of the world.
   const Clock::time_point end = Clock::now() + std::chrono::milliseconds(static_cast<long>(arguments.seconds * 1000));
   while (Clock::now() < end) {
     links.TakeEach([&](const rendezvous_msg_LinkState& sample) {
@@ -109,6 +111,7 @@ int Listen(const Arguments& arguments) {
                      state.epoch, last_epoch);
       }
       last_epoch = state.epoch;
+      out_of_world.insert(state.out_of_world.begin(), state.out_of_world.end());
       for (int a = 0; a < robots && a < static_cast<int>(state.cluster_of.size()); ++a) {
         for (int b = 0; b < robots && b < static_cast<int>(state.cluster_of.size()); ++b) {
           if (state.cluster_of[a] == state.cluster_of[b]) together[a][b] = true;
@@ -135,8 +138,12 @@ int Listen(const Arguments& arguments) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  std::printf("{\"election_samples\": %ld, \"link_states\": %ld, \"violations\": %ld, \"malformed\": %ld}\n", samples,
-              states, violations, malformed);
+  std::string out_of_world_list;
+  for (const int robot : out_of_world) out_of_world_list += (out_of_world_list.empty() ? "" : ", ") + std::to_string(robot);
+  std::printf(
+      "{\"election_samples\": %ld, \"link_states\": %ld, \"violations\": %ld, \"malformed\": %ld, "
+      "\"out_of_world\": [%s]}\n",
+      samples, states, violations, malformed, out_of_world_list.c_str());
   return violations == 0 && samples > 0 && states > 0 ? 0 : 1;
 }
 

@@ -173,6 +173,36 @@ TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself
   CHECK(probe.at("violations").get<int>() == 0);
 }
 
+TEST_CASE("deployment: in the authors' cluster model the link state tells a follower it is out of the world") {
+  // Robots 0 and 1 start linked: 1 follows 0 and leaves the world 5 s on
+  // (team.follower_vanish_s); robot 2, far away, stays alone and in.
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("vanish");
+  const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 3 --seconds 10") + " > " +
+                                 ShellQuote(dir.File("probe.json")) + ") & " +
+                                 Launch(Config("dds_three.json"), out, prefix,
+                                        "--insecure --rtf 20 --set team.cluster_model=authors --set time_limit_s=40") +
+                                 "; code=$?; wait; exit $code");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  const json result = ReadJson(out + "/result.json");
+  CheckProcessesOk(result);
+  const json probe = ReadJson(dir.File("probe.json"));
+  CHECK(probe.at("violations").get<int>() == 0);
+  CHECK(probe.at("out_of_world") == json::array({1}));
+  // The world holds it: robot 1 moves no more after its first 6 s.
+  const json& trajectory = result.at("robot_results").at(1).at("trajectory");
+  std::optional<json> held;
+  for (const json& sample : trajectory) {
+    if (sample.at(0).get<double>() < 6.0) continue;
+    if (!held) held = sample;
+    CHECK(sample.at(1) == held->at(1));
+    CHECK(sample.at(2) == held->at(2));
+  }
+  CHECK(held.has_value());
+}
+
 TEST_CASE("deployment: kill -9 of the launcher while its children start leaves no process behind") {
   // The children once bound themselves to the launcher only after loading
   // config, map and world: a kill in the first second left them running.
