@@ -1,16 +1,19 @@
 #include "agent/path_planner.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <new>
+#include <type_traits>
 #include <utility>
 
 namespace rendezvous {
 namespace {
 
-constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr CellIndex kSteps[] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
 constexpr std::uint8_t kNoStep = 8;
 
@@ -83,19 +86,67 @@ class OpenList {
   std::vector<Entry> heap_;  // Kept across searches for its storage.
 };
 
+// Scratch values over a box of cells, zero bytes until written, in storage
+// the system maps page by page at the first write (anonymous mmap): a search
+// writes the cells near its path, so scratch laid over a whole map holds
+// memory for those alone. Laid over a box larger than its storage, it grows
+// by at least an eighth, keeping the pages written (mremap), so a thread's
+// scratch laid over one robot's map and then a larger one's is not written
+// afresh; the searches' stamps say what a search wrote.
+template <typename T>
+class ScratchGrid {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  ScratchGrid() = default;
+  ScratchGrid(const ScratchGrid&) = delete;
+  ScratchGrid& operator=(const ScratchGrid&) = delete;
+  ~ScratchGrid() {
+    if (cells_) munmap(cells_, capacity_ * sizeof(T));
+  }
+
+  const CellBox& box() const { return box_; }
+  void Relay(const CellBox& box) {
+    box_ = box;
+    const std::size_t cells = static_cast<std::size_t>(box.CellCount());
+    if (cells <= capacity_) return;
+    const std::size_t capacity = std::max(cells, capacity_ + capacity_ / 8);
+    void* memory = cells_ ? mremap(cells_, capacity_ * sizeof(T), capacity * sizeof(T), MREMAP_MAYMOVE)
+                          : mmap(nullptr, capacity * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
+                                 -1, 0);
+    if (memory == MAP_FAILED) throw std::bad_alloc();
+    cells_ = static_cast<T*>(memory);
+    capacity_ = capacity;
+  }
+  T& operator[](int flat) { return cells_[flat]; }
+  const T& at(const CellIndex& cell) const {
+    assert(box_.Contains(cell));
+    return cells_[box_.Flat(cell)];
+  }
+  // The value at `cell`, zero bytes outside the box.
+  T Get(const CellIndex& cell) const { return box_.Contains(cell) ? at(cell) : T{}; }
+
+ private:
+  CellBox box_;
+  T* cells_ = nullptr;
+  std::size_t capacity_ = 0;
+};
+
 }  // namespace
 
 struct PlannerScratch {
   OpenList open;
   std::uint32_t generation = 0;
   // Per cell its stamp and tentative cost, side by side: a search reads both.
+  // A stamp of 0 is no search's.
   struct Node {
     std::uint32_t stamp;
     float cost;
   };
-  GrowableGrid<Node> node{Node{0, kInfinity}};
-  // The step (index into kSteps) that reached each cell; kNoStep at the start.
-  GrowableGrid<std::uint8_t> parent_step{kNoStep};
+  ScratchGrid<Node> node;
+  // The step (index into kSteps) that reached each cell; kNoStep at the
+  // start. Read only where this search wrote it.
+  ScratchGrid<std::uint8_t> parent_step;
 };
 
 PathPlanner::PathPlanner(const Costmap& costmap, const PathPlannerOptions& options)
@@ -163,8 +214,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
   // Laid over this search's box afresh: what other searches left there is
   // stamped with earlier generations.
   PlannerScratch& scratch = this->scratch();
-  GrowableGrid<PlannerScratch::Node>& node_ = scratch.node;
-  GrowableGrid<std::uint8_t>& parent_step_ = scratch.parent_step;
+  ScratchGrid<PlannerScratch::Node>& node_ = scratch.node;
+  ScratchGrid<std::uint8_t>& parent_step_ = scratch.parent_step;
   node_.Relay(box);
   parent_step_.Relay(box);
   ++scratch.generation;
