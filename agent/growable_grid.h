@@ -72,14 +72,6 @@ class GrowableGrid {
   T& operator[](int flat) { return cells_[flat]; }
   const T& operator[](int flat) const { return cells_[flat]; }
 
-  // Lays the grid over `box` without keeping any value: cells the storage
-  // had hold whatever they held (for scratch whose contents a generation
-  // stamp invalidates), cells beyond it the fill value. Storage only grows.
-  void Relay(const CellBox& box) {
-    box_ = box;
-    if (cells_.size() < static_cast<size_t>(box.CellCount())) cells_.resize(box.CellCount(), fill_);
-  }
-
   // Re-lays the grid over `box`, keeping the values inside both boxes.
   void Reshape(const CellBox& box) {
     if (box == box_) return;

@@ -20,7 +20,8 @@ namespace rendezvous {
 // invalidates them), so planners that never search at the same time may
 // share one: batch mode's team, whose robots each plan within one step of
 // their own on some thread, keeps one scratch per thread instead of one per
-// robot.
+// robot. Its grids span the searched map's box but hold memory only for the
+// pages searches have written (agent/path_planner.cpp, ScratchGrid).
 struct PlannerScratch;
 
 struct PathPlannerOptions {
