@@ -479,7 +479,7 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
     follower_.Clear();
   }
   selection_failed_ = false;
-  if (out_of_world_) return {};
+  if (!in_world_) return {};
   // Close enough, and in sight: around a corner (a door) it keeps going,
   // or the radio's line of sight breaks and the cluster splits.
   if ((target - pose.position()).norm() <= distance_m && map_.ClearLine(pose.position(), target)) {
@@ -504,8 +504,8 @@ VelocityCommand Explorer::Follow(double time_s, const Pose2& pose, const Point2&
 }
 
 void Explorer::SetInWorld(bool in_world) {
-  out_of_world_ = !in_world;
-  if (out_of_world_) follower_.Clear();
+  in_world_ = in_world;
+  if (!in_world_) follower_.Clear();
 }
 
 void Explorer::Hold(double time_s, const Pose2& pose) {

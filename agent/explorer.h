@@ -170,7 +170,7 @@ class Explorer {
   // maps what it is sent and talks with its team. Back in, it plans at its
   // next Follow.
   void SetInWorld(bool in_world);
-  bool in_world() const { return !out_of_world_; }
+  bool in_world() const { return in_world_; }
 
   // The robot is stopped on purpose at `pose` (its team waits): the time
   // spent is neither lack of progress toward the goal nor being stuck.
@@ -294,7 +294,7 @@ class Explorer {
   double recovery_end_time_s_ = 0.0;
   bool follow_plan_failed_ = false;
   double next_follow_plan_time_s_ = 0.0;
-  bool out_of_world_ = false;
+  bool in_world_ = true;
   Point2 recovery_target_ = Point2::Zero();
   // Where the last recovery started, and the directions (unit vectors)
   // recoveries there have tried without getting the robot away.

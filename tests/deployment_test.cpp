@@ -44,6 +44,15 @@ std::string Probe(const std::string& mode, const std::string& prefix, const std:
   return ShellQuote(RENDEZVOUS_DDS_PROBE) + " " + mode + " --prefix " + ShellQuote(prefix) + " " + options;
 }
 
+// Runs `launch` (a Launch command line) with `dds_probe listen` beside it
+// (`listen_options`), the probe's JSON line into `probe_json`: the launch's
+// exit code and output, once both have ended.
+CliResult LaunchBesideListener(const std::string& launch, const std::string& prefix, const std::string& listen_options,
+                               const std::string& probe_json) {
+  return RunShell("(" + Probe("listen", prefix, listen_options) + " > " + ShellQuote(probe_json) + ") & " + launch +
+                  "; code=$?; wait; exit $code");
+}
+
 json ReadJson(const std::string& path) {
   const json parsed = json::parse(ReadFile(path), nullptr, false);
   REQUIRE_FALSE(parsed.is_discarded());
@@ -133,10 +142,8 @@ TEST_CASE("deployment: after kill -9 of the leader the survivor re-elects itself
   TempDir dir;
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("crash");
-  const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 3 --seconds 10") + " > " +
-                                 ShellQuote(dir.File("probe.json")) + ") & " +
-                                 Launch(Config("dds_three.json"), out, prefix, "--insecure --rtf 20 --kill 0@3") +
-                                 "; code=$?; wait; exit $code");
+  const CliResult run = LaunchBesideListener(Launch(Config("dds_three.json"), out, prefix, "--insecure --rtf 20 --kill 0@3"),
+                                            prefix, "--robots 3 --seconds 10", dir.File("probe.json"));
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);  // A kill asked for is not a failure.
   const json result = ReadJson(out + "/result.json");
@@ -179,11 +186,10 @@ TEST_CASE("deployment: in the authors' cluster model the link state tells a foll
   TempDir dir;
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("vanish");
-  const CliResult run = RunShell("(" + Probe("listen", prefix, "--robots 3 --seconds 10") + " > " +
-                                 ShellQuote(dir.File("probe.json")) + ") & " +
-                                 Launch(Config("dds_three.json"), out, prefix,
-                                        "--insecure --rtf 20 --set team.cluster_model=authors --set time_limit_s=40") +
-                                 "; code=$?; wait; exit $code");
+  const CliResult run = LaunchBesideListener(
+      Launch(Config("dds_three.json"), out, prefix,
+             "--insecure --rtf 20 --set team.cluster_model=authors --set time_limit_s=40"),
+      prefix, "--robots 3 --seconds 10", dir.File("probe.json"));
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
   const json result = ReadJson(out + "/result.json");

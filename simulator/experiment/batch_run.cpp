@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <string>
 
 #include "common/input_error.h"
 #include "simulator/experiment/episode.h"
