@@ -14,19 +14,20 @@ Costmap::Zone::Zone(std::vector<DiscRow> disc) : disc_(std::move(disc)) {
   wide_ = cells > std::numeric_limits<std::uint8_t>::max();
 }
 
-void Costmap::Zone::Reshape(const CellBox& box) {
+void Costmap::Zone::Grow(const CellBox& box, const TileLayout& layout) {
   if (wide_) {
-    wide_count_.Reshape(box);
+    wide_count_.Grow(box, layout);
   } else {
-    narrow_count_.Reshape(box);
+    narrow_count_.Grow(box, layout);
   }
 }
 
 void Costmap::Zone::AddToRow(int y, int x0, int x1, int delta) {
   const auto add = [&](auto& grid) {
-    auto* cells = &grid.at({x0, y});
-    using Count = std::remove_reference_t<decltype(*cells)>;
-    for (int i = 0; i <= x1 - x0; ++i) cells[i] = static_cast<Count>(cells[i] + delta);
+    grid.ForEachRun(y, x0, x1, [delta](auto* cells, int count) {
+      using Count = std::remove_reference_t<decltype(*cells)>;
+      for (int i = 0; i < count; ++i) cells[i] = static_cast<Count>(cells[i] + delta);
+    });
   };
   if (wide_) {
     add(wide_count_);
@@ -71,7 +72,7 @@ void Costmap::Update(const std::vector<CellClassChange>& changes) {
     // The map grew; the counts inside the old box carry over. Cells occupied
     // before this update near the old border stamped only the part of their
     // disc inside the old box: add the rest.
-    for (Zone* zone : {&inscribed_, &margin_, &caution_}) zone->Reshape(map_.box());
+    for (Zone* zone : {&inscribed_, &margin_, &caution_}) zone->Grow(map_.box(), map_.layout());
     // What each cell was before this update: its change's `before`, else its class.
     std::vector<CellClassChange> sorted = changes;
     std::sort(sorted.begin(), sorted.end(), [](const CellClassChange& a, const CellClassChange& b) {

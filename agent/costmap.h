@@ -36,11 +36,11 @@ class Costmap {
 
   // Free and outside the inscribed zone: the robot fits here.
   bool IsTraversable(const CellIndex& cell) const {
-    return box().Contains(cell) && IsTraversableAt(box().Flat(cell));
+    return box().Contains(cell) && IsTraversableAt(map_.FlatOf(cell));
   }
   // Traversable and outside the safety margin too: a good place for a goal.
   bool IsComfortable(const CellIndex& cell) const {
-    return IsTraversable(cell) && !margin_.CoversAt(box().Flat(cell));
+    return IsTraversable(cell) && !margin_.CoversAt(map_.FlatOf(cell));
   }
   // Not yet seen, outside the inscribed zone of what has been seen, and next
   // to a seen free cell: the gaps that beams leave between them, not the
@@ -52,14 +52,15 @@ class Costmap {
   }
   // Cost multiplier (>= 1) for moving through a traversable cell.
   double CostFactor(const CellIndex& cell) const {
-    return box().Contains(cell) ? CostFactorAt(box().Flat(cell)) : 1.0;
+    return box().Contains(cell) ? CostFactorAt(map_.FlatOf(cell)) : 1.0;
   }
 
   // The cells the costmap holds: after each Update, the map's box(). The
-  // same queries by flat index into it, for loops that already hold the index.
+  // same queries by the map's index of a cell (OccupancyMap::FlatOf), for
+  // loops that already hold the index.
   const CellBox& box() const { return inscribed_.box(); }
   bool IsTraversableAt(int flat) const {
-    assert(box() == map_.box());
+    assert(box() == map_.box() && inscribed_.layout() == map_.layout());
     return map_.ClassAt(flat) == CellClass::kFree && !inscribed_.CoversAt(flat);
   }
   double CostFactorAt(int flat) const {
@@ -80,17 +81,22 @@ class Costmap {
     explicit Zone(std::vector<DiscRow> disc);
     const std::vector<DiscRow>& disc() const { return disc_; }
     const CellBox& box() const { return wide_ ? wide_count_.box() : narrow_count_.box(); }
+    const TileLayout& layout() const { return wide_ ? wide_count_.layout() : narrow_count_.layout(); }
     bool CoversAt(int flat) const { return wide_ ? wide_count_[flat] != 0 : narrow_count_[flat] != 0; }
-    bool Covers(const CellIndex& cell) const { return box().Contains(cell) && CoversAt(box().Flat(cell)); }
-    void Reshape(const CellBox& box);
+    bool Covers(const CellIndex& cell) const {
+      return box().Contains(cell) && CoversAt(wide_ ? wide_count_.Flat(cell) : narrow_count_.Flat(cell));
+    }
+    // Grows over `box` in tiles `layout`, the map's, so that the map's
+    // index of a cell is the zone's too.
+    void Grow(const CellBox& box, const TileLayout& layout);
     // Adds `delta` to the counts of cells [x0, x1] of row y, all inside box().
     void AddToRow(int y, int x0, int x1, int delta);
 
    private:
     std::vector<DiscRow> disc_;
     bool wide_;
-    GrowableGrid<std::uint8_t> narrow_count_{0};
-    GrowableGrid<std::uint16_t> wide_count_{0};
+    GrowableGrid<std::uint8_t> narrow_count_;
+    GrowableGrid<std::uint16_t> wide_count_;
   };
   void Stamp(const CellIndex& center, int delta);
 

@@ -34,8 +34,7 @@ bool Overlap(const CellBox& a, const CellBox& b) {
 ExplorationTrace::ExplorationTrace(double resolution_m, const ExplorationTraceOptions& options)
     : resolution_m_(resolution_m),
       options_(options),
-      disc_(DiscRows(options.footprint_radius_m, resolution_m)),
-      coverage_count_(0) {}
+      disc_(DiscRows(options.footprint_radius_m, resolution_m)) {}
 
 SharedTrace ExplorationTrace::Shared() const {
   return {{remembered_.begin(), remembered_.end()}, virtual_frontiers_};
@@ -56,11 +55,13 @@ void ExplorationTrace::Stamp(const Point2& center, int delta) {
   const CellIndex cell = CellOf(center);
   const CellBox needed = DiscBox(center);
   if (!coverage_count_.box().Contains(needed)) {
-    coverage_count_.Reshape(GrownToContain(coverage_count_.box(), needed));
+    coverage_count_.Grow(GrownToContain(coverage_count_.box(), needed));
   }
   for (const DiscRow& row : disc_) {
-    std::uint16_t* const run = &coverage_count_.at({cell.x - row.half_width, cell.y + row.dy});
-    for (int i = 0; i <= 2 * row.half_width; ++i) run[i] += delta;
+    coverage_count_.ForEachRun(cell.y + row.dy, cell.x - row.half_width, cell.x + row.half_width,
+                               [delta](std::uint16_t* run, int count) {
+                                 for (int i = 0; i < count; ++i) run[i] = static_cast<std::uint16_t>(run[i] + delta);
+                               });
   }
 }
 

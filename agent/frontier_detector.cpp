@@ -60,8 +60,10 @@ void FrontierDetector::Refresh(const CellIndex& cell) {
 std::vector<Frontier> FrontiersOf(const OccupancyMap& map, double min_length_m, FrontierLength length) {
   std::vector<CellClassChange> free_cells;
   const CellBox& box = map.box();
-  for (int flat = 0; flat < box.CellCount(); ++flat) {
-    if (map.ClassAt(flat) == CellClass::kFree) free_cells.push_back({box.Unflat(flat), CellClass::kUnknown, CellClass::kFree});
+  for (int y = box.min.y; y < box.min.y + box.height; ++y) {
+    for (int x = box.min.x; x < box.min.x + box.width; ++x) {
+      if (map.IsFree({x, y})) free_cells.push_back({{x, y}, CellClass::kUnknown, CellClass::kFree});
+    }
   }
   FrontierDetector detector(map);
   detector.Update(free_cells);
@@ -69,7 +71,7 @@ std::vector<Frontier> FrontiersOf(const OccupancyMap& map, double min_length_m, 
 }
 
 void FrontierDetector::Update(const std::vector<CellClassChange>& changes) {
-  flags_.Reshape(map_.box());
+  flags_.Grow(map_.box());
   // A cell's status depends on its own class and its 4-neighbours' classes.
   for (const CellClassChange& change : changes) {
     Refresh(change.cell);

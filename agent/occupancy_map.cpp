@@ -11,7 +11,7 @@
 namespace rendezvous {
 
 OccupancyMap::OccupancyMap(const OccupancyMapOptions& options)
-    : options_(options), log_odds_(0.0f), cells_(static_cast<std::uint8_t>(CellClass::kUnknown)) {}
+    : options_(options) {}
 
 CellIndex OccupancyMap::CellOf(const Point2& point) const {
   return {static_cast<int>(std::floor(point.x() / options_.resolution_m)),
@@ -25,8 +25,8 @@ Point2 OccupancyMap::CenterOf(const CellIndex& cell) const {
 void OccupancyMap::EnsureContains(const CellBox& box) {
   if (cells_.box().Contains(box)) return;
   const CellBox grown = GrownToContain(cells_.box(), box);
-  log_odds_.Reshape(grown);
-  cells_.Reshape(grown);
+  cells_.Grow(grown);
+  log_odds_.Grow(grown, cells_.layout());
 }
 
 void OccupancyMap::Set(int flat, float log_odds, CellClass cell_class) {
@@ -67,8 +67,12 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
   // The beam loop makes no call: it lists the cells a miss changes (those
   // not saturated free), and they are updated after the beam. A beam crosses
   // each cell once, so this is the order of updates cell by cell.
-  const CellBox box = cells_.box();
-  const std::uint8_t* const cells = &cells_[0];
+  const TileLayout& layout = cells_.layout();
+  const std::uint8_t* const cells = cells_.data();
+  // The storage index of a cell of the reach box, in two parts (see TraverseRayFlat).
+  std::vector<int> row_parts(reach_box.height), column_parts(reach_box.width);
+  for (int i = 0; i < reach_box.height; ++i) row_parts[i] = layout.RowPart(reach_box.min.y + i);
+  for (int i = 0; i < reach_box.width; ++i) column_parts[i] = layout.ColumnPart(reach_box.min.x + i);
   const float miss = options_.log_odds_miss;
   const std::uint8_t skipped = miss < 0.0f ? kSaturatedFree : std::uint8_t{0xff};  // No cell holds 0xff.
   // A beam of `reach` cells crosses at most 2 * reach + 2 cells.
@@ -79,19 +83,19 @@ std::vector<CellClassChange> OccupancyMap::IntegrateScan(const Pose2& sensor_pos
     const double direction_x = std::cos(angle), direction_y = std::sin(angle);
     const Point2 end = sensor_pose.position() + range * Point2(direction_x, direction_y);
     const CellIndex end_cell = CellOf(end);
-    const int end_flat = box.Flat(end_cell);
+    const int end_flat = FlatOf(end_cell);
     // Every cell the beam crosses before its end cell gets a miss. Crossed
     // cells share edges, so even far out, where beams are further apart than
     // a cell, each beam leaves a 4-connected free line the planner can follow.
     int* next = missed.data();
-    TraverseRayFlat(frame, box.min, box.width, sensor_pose.position(), direction_x, direction_y, range,
-                    [&](const int flat) {
+    TraverseRayFlat(frame, reach_box.min, row_parts.data(), column_parts.data(), sensor_pose.position(),
+                    direction_x, direction_y, range, [&](const int flat) {
                       if (flat == end_flat) return false;
                       *next = flat;
                       next += cells[flat] != skipped;
                       return true;
                     });
-    for (const int* flat = missed.data(); flat != next; ++flat) Apply(box.Unflat(*flat), *flat, miss, &changes);
+    for (const int* flat = missed.data(); flat != next; ++flat) Apply(layout.Unflat(*flat), *flat, miss, &changes);
     if (scan.IsReturn(beam)) Update(end_cell, options_.log_odds_hit, &changes);
   }
   // A cell flipped twice in one scan appears twice; keep its first `before`
@@ -135,12 +139,8 @@ CellBox OccupancyMap::KnownBox() const {
 OccupancyMap OccupancyMap::Cropped() const {
   OccupancyMap copy(options_);
   const CellBox known = KnownBox();
-  copy.EnsureContains(known);
-  for (int y = known.min.y; y < known.min.y + known.height; ++y) {
-    const int from = box().Flat({known.min.x, y}), to = known.Flat({known.min.x, y});
-    std::copy_n(&log_odds_[from], known.width, &copy.log_odds_[to]);
-    std::copy_n(&cells_[from], known.width, &copy.cells_[to]);
-  }
+  copy.log_odds_ = log_odds_.Over(known);
+  copy.cells_ = cells_.Over(known);
   copy.known_cell_count_ = known_cell_count_;
   copy.known_min_ = known_min_;
   copy.known_max_ = known_max_;
@@ -154,7 +154,7 @@ OccupancyMap OccupancyMap::FromCells(const OccupancyMapOptions& options, const C
   for (int flat = 0; flat < box.CellCount(); ++flat) {
     const CellIndex cell = box.Unflat(flat);
     if (classes[flat] == CellClass::kUnknown) continue;
-    map.Set(map.box().Flat(cell), std::clamp(log_odds[flat], options.log_odds_min, options.log_odds_max),
+    map.Set(map.FlatOf(cell), std::clamp(log_odds[flat], options.log_odds_min, options.log_odds_max),
             classes[flat]);
     map.BecameKnown(cell);
   }
@@ -168,7 +168,6 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
 
   // Other's storage box carries growth margins that hold nothing: bound its
   // known cells so this map grows no more than the evidence needs.
-  const CellBox& source = other.box();
   const CellBox known = other.KnownBox();
   if (known.CellCount() == 0) return {};
   const int min_x = known.min.x, min_y = known.min.y;
@@ -198,7 +197,7 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
     const int source_x = static_cast<int>(std::floor(sample.x() / source_resolution));
     const int source_y = static_cast<int>(std::floor(sample.y() / source_resolution));
     if (source_x < min_x || source_x > max_x || source_y < min_y || source_y > max_y) return -1;
-    const int source_flat = source.Flat({source_x, source_y});
+    const int source_flat = other.FlatOf({source_x, source_y});
     return other.ClassAt(source_flat) == CellClass::kUnknown ? -1 : source_flat;
   };
   // The samples of a row inside other's known box form one run of i. Its

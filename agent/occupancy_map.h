@@ -84,8 +84,8 @@ class OccupancyMap {
   void ReserveForScans(const Point2& low, const Point2& high, double range_max);
   // The smallest box holding every known cell (empty when none is known).
   CellBox KnownBox() const;
-  // A copy with storage over KnownBox() only (growth leaves margins that
-  // hold nothing): the same cells, for a snapshot a teammate holds.
+  // A copy over KnownBox() only (growth leaves margins that hold nothing):
+  // the same cells, for a snapshot a teammate holds.
   OccupancyMap Cropped() const;
   // The cell's log-odds; 0 (the prior) for a cell never touched.
   float LogOddsOf(const CellIndex& cell) const { return log_odds_.Get(cell); }
@@ -93,7 +93,11 @@ class OccupancyMap {
   CellClass ClassOf(const CellIndex& cell) const { return ClassIn(cells_.Get(cell)); }
   bool IsFree(const CellIndex& cell) const { return ClassOf(cell) == CellClass::kFree; }
   bool IsKnown(const CellIndex& cell) const { return ClassOf(cell) != CellClass::kUnknown; }
-  // The class by flat index into box(), for loops that already hold the index.
+  // The index of a cell inside box() in the map's storage, and the class by
+  // that index, for loops that already hold the index.
+  int FlatOf(const CellIndex& cell) const { return cells_.Flat(cell); }
+  // The tiles of the map's storage (see GrowableGrid), which FlatOf follows.
+  const TileLayout& layout() const { return cells_.layout(); }
   CellClass ClassAt(int flat) const { return ClassIn(cells_[flat]); }
   // Whether no cell this map holds occupied lies on the segment (unknown
   // cells do not block): what the robot would expect to see from `from`.
@@ -130,7 +134,7 @@ class OccupancyMap {
   // Adds `delta` to the cell's log-odds and records a class change, unless
   // it is a miss on a saturated free cell (which changes nothing).
   void Update(const CellIndex& cell, float delta, std::vector<CellClassChange>* changes) {
-    const int flat = cells_.box().Flat(cell);
+    const int flat = FlatOf(cell);
     // Saturated free cells stay free: skip the write to keep re-traced space cheap.
     if (delta < 0.0f && cells_[flat] == kSaturatedFree) return;
     Apply(cell, flat, delta, changes);

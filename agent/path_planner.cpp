@@ -1,13 +1,10 @@
 #include "agent/path_planner.h"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <new>
 #include <type_traits>
 #include <utility>
 
@@ -87,7 +84,7 @@ class OpenList {
 };
 
 // Scratch values over a box of cells, zero bytes until written, in storage
-// the system maps page by page at the first write (anonymous mmap): a search
+// the system maps page by page at the first write (ZeroPages): a search
 // writes the cells near its path, so scratch laid over a whole map holds
 // memory for those alone. Laid over a box larger than its storage, it grows
 // by at least an eighth, keeping the pages written (mremap), so a thread's
@@ -98,38 +95,25 @@ class ScratchGrid {
   static_assert(std::is_trivially_copyable_v<T>);
 
  public:
-  ScratchGrid() = default;
-  ScratchGrid(const ScratchGrid&) = delete;
-  ScratchGrid& operator=(const ScratchGrid&) = delete;
-  ~ScratchGrid() {
-    if (cells_) munmap(cells_, capacity_ * sizeof(T));
-  }
-
   const CellBox& box() const { return box_; }
   void Relay(const CellBox& box) {
     box_ = box;
-    const std::size_t cells = static_cast<std::size_t>(box.CellCount());
-    if (cells <= capacity_) return;
-    const std::size_t capacity = std::max(cells, capacity_ + capacity_ / 8);
-    void* memory = cells_ ? mremap(cells_, capacity_ * sizeof(T), capacity * sizeof(T), MREMAP_MAYMOVE)
-                          : mmap(nullptr, capacity * sizeof(T), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
-                                 -1, 0);
-    if (memory == MAP_FAILED) throw std::bad_alloc();
-    cells_ = static_cast<T*>(memory);
-    capacity_ = capacity;
+    const std::size_t bytes = static_cast<std::size_t>(box.CellCount()) * sizeof(T);
+    if (bytes > storage_.bytes()) storage_.Resize(std::max(bytes, storage_.bytes() + storage_.bytes() / 8));
   }
-  T& operator[](int flat) { return cells_[flat]; }
+  T& operator[](int flat) { return cells()[flat]; }
   const T& at(const CellIndex& cell) const {
     assert(box_.Contains(cell));
-    return cells_[box_.Flat(cell)];
+    return cells()[box_.Flat(cell)];
   }
   // The value at `cell`, zero bytes outside the box.
   T Get(const CellIndex& cell) const { return box_.Contains(cell) ? at(cell) : T{}; }
 
  private:
+  T* cells() const { return static_cast<T*>(storage_.data()); }
+
   CellBox box_;
-  T* cells_ = nullptr;
-  std::size_t capacity_ = 0;
+  ZeroPages storage_;
 };
 
 }  // namespace
@@ -184,8 +168,8 @@ float PathPlanner::UnknownEnterFactor(const CellIndex& cell) const {
 }
 
 bool PathPlanner::CanPass(const CellIndex& cell) const {
-  const CellBox& box = costmap_.map().box();
-  return EnterFactor(cell, box.Contains(cell) ? box.Flat(cell) : -1) > 0.0f;
+  const OccupancyMap& map = costmap_.map();
+  return EnterFactor(cell, map.box().Contains(cell) ? map.FlatOf(cell) : -1) > 0.0f;
 }
 
 bool PathPlanner::CanGoTo(const CellIndex& cell) const {
@@ -209,8 +193,8 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
     const int y1 = std::max(map_box.min.y + map_box.height, goal->y + 2);
     box = CellBox{{x0, y0}, x1 - x0, y1 - y0};
   }
-  const auto map_flat = [&](const CellIndex& cell) { return map_box.Contains(cell) ? map_box.Flat(cell) : -1; };
-  const bool box_is_map = box == map_box;
+  const OccupancyMap& map = costmap_.map();
+  const auto map_flat = [&](const CellIndex& cell) { return map_box.Contains(cell) ? map.FlatOf(cell) : -1; };
   // Laid over this search's box afresh: what other searches left there is
   // stamped with earlier generations.
   PlannerScratch& scratch = this->scratch();
@@ -268,7 +252,7 @@ bool PathPlanner::Search(const CellIndex& start, const std::optional<CellIndex>&
       // The goal is enterable by definition (a search from a goal back to a
       // robot pressed against a wall must still reach the robot).
       float factor;
-      const int next_map_flat = box_is_map ? next_flat : map_flat(next);
+      const int next_map_flat = map_flat(next);
       if (next_flat == goal_flat) {
         factor = static_cast<float>(CostFactor(next_map_flat));
       } else {

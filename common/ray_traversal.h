@@ -62,28 +62,31 @@ double TraverseRay(const GridLimits& limits, const Point2& origin, double direct
   return max_range;
 }
 
-// TraverseRay's cells, in the same order, as flat indices into a row-major
-// grid `width` cells wide whose first cell is `first` (it must hold every
-// cell within `max_range` of `origin`): `visit(flat)` instead of
-// `visit(cell)`, with no bounds tests, for the map update's beam loop.
+// TraverseRay's cells, in the same order, as indices into a grid whose
+// index of a cell is a part from its row plus a part from its column (a
+// row-major grid, or the tiled storage of agent/growable_grid.h):
+// `visit(row_parts[y - first.y] + column_parts[x - first.x])` instead of
+// `visit(cell)`, with no bounds tests, for the map update's beam loop. The
+// tables must cover every cell within `max_range` of `origin`.
 template <typename Visit>
-void TraverseRayFlat(const GridLimits& limits, const CellIndex& first, int width, const Point2& origin,
-                     double direction_x, double direction_y, double max_range, Visit&& visit) {
+void TraverseRayFlat(const GridLimits& limits, const CellIndex& first, const int* row_parts,
+                     const int* column_parts, const Point2& origin, double direction_x, double direction_y,
+                     double max_range, Visit&& visit) {
   RayWalk ray(limits, origin, direction_x, direction_y);
   const double max_cells = max_range / limits.resolution;
-  int flat = (ray.cell.y - first.y) * width + (ray.cell.x - first.x);
-  const int row_step = ray.step_y * width;
+  const int* row = row_parts + (ray.cell.y - first.y);
+  const int* column = column_parts + (ray.cell.x - first.x);
   double travelled = 0.0;
   while (travelled < max_cells) {
-    if (!visit(flat)) return;
+    if (!visit(*row + *column)) return;
     if (ray.next_x < ray.next_y) {
       travelled = ray.next_x;
       ray.next_x += ray.delta_x;
-      flat += ray.step_x;
+      column += ray.step_x;
     } else {
       travelled = ray.next_y;
       ray.next_y += ray.delta_y;
-      flat += row_step;
+      row += ray.step_y;
     }
   }
 }

@@ -27,9 +27,8 @@ OccupancyGrid MapMessage(const OccupancyMap& map, double time_s, const std::stri
   grid.data.resize(box.CellCount());
   std::int8_t* out = grid.data.data();
   for (int y = box.min.y; y < box.min.y + box.height; ++y) {  // Row-major from the box's corner.
-    const int row = map.box().Flat({box.min.x, y});
-    for (int x = 0; x < box.width; ++x) {
-      const CellClass cell = map.ClassAt(row + x);
+    for (int x = box.min.x; x < box.min.x + box.width; ++x) {
+      const CellClass cell = map.ClassOf({x, y});
       *out++ = cell == CellClass::kFree ? kFreeValue : cell == CellClass::kOccupied ? kOccupiedValue : kUnknownValue;
     }
   }

@@ -56,7 +56,7 @@ TEST_CASE("costmap: zones around a wall: forbidden within the radius, costly in 
   Costmap wide(map, wide_caution);
   std::vector<CellClassChange> all;
   for (int flat = 0; flat < map.box().CellCount(); ++flat) {
-    if (map.ClassAt(flat) == CellClass::kOccupied) all.push_back({map.box().Unflat(flat), CellClass::kUnknown, CellClass::kOccupied});
+    if (map.ClassOf(map.box().Unflat(flat)) == CellClass::kOccupied) all.push_back({map.box().Unflat(flat), CellClass::kUnknown, CellClass::kOccupied});
   }
   wide.Update(all);
   CHECK_FALSE(wide.IsTraversable(map.CellOf({0.6, 3.0})));

@@ -81,8 +81,8 @@ TEST_CASE("occupancy map: grows to negative cell coordinates and keeps what it k
 CellBox KnownBoxByScan(const OccupancyMap& map) {
   int min_x = 1 << 30, min_y = 1 << 30, max_x = -(1 << 30), max_y = -(1 << 30);
   for (int flat = 0; flat < map.box().CellCount(); ++flat) {
-    if (map.ClassAt(flat) == CellClass::kUnknown) continue;
     const CellIndex cell = map.box().Unflat(flat);
+    if (map.ClassOf(cell) == CellClass::kUnknown) continue;
     min_x = std::min(min_x, cell.x), max_x = std::max(max_x, cell.x);
     min_y = std::min(min_y, cell.y), max_y = std::max(max_y, cell.y);
   }
@@ -106,7 +106,7 @@ TEST_CASE("occupancy map: the known box follows every scan, merge and copy") {
   std::vector<CellClass> classes(map.box().CellCount());
   for (int flat = 0; flat < map.box().CellCount(); ++flat) {
     log_odds[flat] = map.LogOddsOf(map.box().Unflat(flat));
-    classes[flat] = map.ClassAt(flat);
+    classes[flat] = map.ClassOf(map.box().Unflat(flat));
   }
   CHECK(OccupancyMap::FromCells(OccupancyMapOptions{}, map.box(), log_odds, classes).KnownBox() == map.KnownBox());
 }
