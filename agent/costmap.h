@@ -83,9 +83,7 @@ class Costmap {
     const CellBox& box() const { return wide_ ? wide_count_.box() : narrow_count_.box(); }
     const TileLayout& layout() const { return wide_ ? wide_count_.layout() : narrow_count_.layout(); }
     bool CoversAt(int flat) const { return wide_ ? wide_count_[flat] != 0 : narrow_count_[flat] != 0; }
-    bool Covers(const CellIndex& cell) const {
-      return box().Contains(cell) && CoversAt(wide_ ? wide_count_.Flat(cell) : narrow_count_.Flat(cell));
-    }
+    bool Covers(const CellIndex& cell) const { return box().Contains(cell) && CoversAt(layout().Flat(cell)); }
     // Grows over `box` in tiles `layout`, the map's, so that the map's
     // index of a cell is the zone's too.
     void Grow(const CellBox& box, const TileLayout& layout);
