@@ -62,6 +62,7 @@ Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_chang
       on_map_changes_(std::move(on_map_changes)),
       scan_changes_(config.robots),
       bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL),
+      bus_latency_s_(config.team.bus.latency_s),
       commands_(config.robots) {
   TeamAgentOptions options = TeamAgentOptionsFor(config);
   // Each robot plans within its own control step, on whichever thread runs
@@ -85,6 +86,9 @@ void Team::ForEachHeld(const std::vector<int>& robots, const std::function<void(
   for (const int robot : robots) radios_[robot].Hold();
   ForEachOn(pool_, static_cast<int>(robots.size()), body);
   for (const int robot : robots) radios_[robot].Release();
+}
+
+void Team::ReportMapChanges(const std::vector<int>& robots) {
   if (!on_map_changes_) return;
   for (const int robot : robots) {  // Own scans handled (now or queued behind a merge).
     if (scan_changes_[robot].empty()) continue;
@@ -95,13 +99,16 @@ void Team::ForEachHeld(const std::vector<int>& robots, const std::function<void(
 
 void Team::OnLinkState(const LinkState& state) {
   bus_.SetClusters(state.cluster_of);
-  for (AgentNode& node : nodes_) node.OnLinkState(state);
+  // Each node answers alone (snapshots to send, merges due); what they send
+  // goes on the bus in robot order.
+  ForEachHeld(AllRobots(), [&](int robot) { nodes_[robot].OnLinkState(state); });
 }
 
 void Team::OnScans(const std::vector<StampedScan>& scans) {
   std::vector<int> robots;
   for (const StampedScan& scan : scans) robots.push_back(scan.robot_id);
   ForEachHeld(robots, [&](int index) { nodes_[robots[index]].OnScan(scans[index]); });
+  ReportMapChanges(robots);
 }
 
 void Team::Deliver(int robot, double time_s) {
@@ -116,15 +123,34 @@ void Team::Deliver(int robot, double time_s) {
 }
 
 const std::vector<VelocityCommand>& Team::Step(double time_s, const std::vector<StampedPose>& odometry) {
-  for (int robot = 0; robot < size(); ++robot) {
-    Deliver(robot, time_s);
-    for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
+  const std::vector<int> robots = AllRobots();  // robots[i] == i: the index is the robot.
+  if (bus_latency_s_ > 0.0) {
+    // What is sent this step arrives after the latency, so no robot's
+    // delivery (and the merges it starts) depends on another's: deliver on
+    // the pool, radios held, then put on the bus what each sent and tick its
+    // election, robot after robot, as the loop below does.
+    for (const int robot : robots) radios_[robot].Hold();
+    ForEachOn(pool_, size(), [&](int robot) { Deliver(robot, time_s); });
+    for (const int robot : robots) {
+      radios_[robot].Release();
+      for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
+    }
+  } else {
+    // A message sent this step arrives this step, at later robots only.
+    for (const int robot : robots) {
+      Deliver(robot, time_s);
+      for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
+    }
   }
+  ForEachHeld(robots, [&](int robot) { commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose); });
+  ReportMapChanges(robots);
+  return commands_;
+}
+
+std::vector<int> Team::AllRobots() const {
   std::vector<int> robots(size());
   for (int robot = 0; robot < size(); ++robot) robots[robot] = robot;
-  // robots[i] == i: the index is the robot.
-  ForEachHeld(robots, [&](int robot) { commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose); });
-  return commands_;
+  return robots;
 }
 
 }  // namespace rendezvous

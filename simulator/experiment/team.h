@@ -9,9 +9,12 @@
 // election is ticked every simulation step, as the deployment's election
 // thread runs beside the control loop; a merge takes team.merge_compute_s
 // (ModelledMerges). Deterministic for a seed, whatever the threads: with a
-// worker pool, the robots integrate their scans and run their control steps
-// at once, each on its own robot, and what they send is put on the bus
-// afterwards in robot order, as one thread would have sent it.
+// worker pool, the robots answer a link state, integrate their scans, take
+// their messages (merging the snapshots among them) and run their control
+// steps at once, each on its own robot, and what they send is put on the bus
+// afterwards in robot order, as one thread would have sent it. (Messages
+// are taken one robot after another when the bus has no latency: then a
+// message sent in a step reaches the later robots in that step.)
 #pragma once
 
 #include <cstdint>
@@ -93,14 +96,18 @@ class Team {
   };
   void Deliver(int robot, double time_s);
   // body(i) for robots[i], each i, on the pool, their radios held; then the
-  // radios release and the map changes are reported, in the list's order.
+  // radios release, in the list's order.
   void ForEachHeld(const std::vector<int>& robots, const std::function<void(int index)>& body);
+  // Reports the robots' own scans' map changes, in the list's order.
+  void ReportMapChanges(const std::vector<int>& robots);
+  std::vector<int> AllRobots() const;
 
   WorkerPool* const pool_;
   const MapChanges on_map_changes_;
-  // Per robot: the changes its own scans made, until ForEachHeld reports them.
+  // Per robot: the changes its own scans made, until ReportMapChanges.
   std::vector<std::vector<CellClassChange>> scan_changes_;
   Bus bus_;
+  const double bus_latency_s_;
   // Built in place, never moved: nodes hold their radio and merge runner.
   std::deque<BusRadio> radios_;
   std::deque<ModelledMerges> merges_;
