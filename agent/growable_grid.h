@@ -19,7 +19,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <new>
+#include <stdexcept>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -70,12 +72,11 @@ inline CellBox GrownToContain(const CellBox& current, const CellBox& wanted) {
 }
 
 // Anonymous memory that reads as zero bytes until written; the system gives
-// it a page at the first write to that page. Huge pages are declined, so a
-// lone write costs one small page.
+// it a page when a page is first touched. Huge pages are declined, so a lone
+// write costs one small page.
 class ZeroPages {
  public:
   ZeroPages() = default;
-  explicit ZeroPages(std::size_t bytes) { Resize(bytes); }
   ZeroPages(const ZeroPages&) = delete;
   ZeroPages& operator=(const ZeroPages&) = delete;
   ZeroPages(ZeroPages&& other) noexcept { swap(other); }
@@ -297,6 +298,10 @@ class GrowableGrid {
     box_ = box;
     layout_ = layout;
     storage_ = ZeroPages();
+    // Indices are ints: 2^31 cells (a square of 46,000 cells a side) at most.
+    if (layout_.tile_count() > std::numeric_limits<int>::max() / TileLayout::kTileCells) {
+      throw std::length_error("a grid of more than 2^31 cells");
+    }
     written_.assign(static_cast<std::size_t>(layout_.tile_count()), 0);
     if (layout_.tile_count() == 0) return;
     storage_.Resize(static_cast<std::size_t>(layout_.tile_count()) * TileLayout::kTileCells * sizeof(T));
