@@ -59,12 +59,7 @@ void FrontierDetector::Refresh(const CellIndex& cell) {
 
 std::vector<Frontier> FrontiersOf(const OccupancyMap& map, double min_length_m, FrontierLength length) {
   std::vector<CellClassChange> free_cells;
-  const CellBox& box = map.box();
-  for (int y = box.min.y; y < box.min.y + box.height; ++y) {
-    for (int x = box.min.x; x < box.min.x + box.width; ++x) {
-      if (map.IsFree({x, y})) free_cells.push_back({{x, y}, CellClass::kUnknown, CellClass::kFree});
-    }
-  }
+  for (const CellIndex& cell : map.FreeCells()) free_cells.push_back({cell, CellClass::kUnknown, CellClass::kFree});
   FrontierDetector detector(map);
   detector.Update(free_cells);
   return detector.ExtractFrontiers(min_length_m, length);

@@ -240,6 +240,9 @@ class GrowableGrid {
   }
   // The value at `cell`, or zero outside the box.
   T Get(const CellIndex& cell) const { return box_.Contains(cell) ? at(cell) : T{}; }
+  // Whether the tile of `cell` (inside the box) may hold a value; when not,
+  // every cell of the tile is zero, and a loop may skip it unread.
+  bool TileWritten(const CellIndex& cell) const { return written_[layout_.Flat(cell) >> (2 * TileLayout::kTileShift)]; }
   T& operator[](int flat) {
     written_[flat >> (2 * TileLayout::kTileShift)] = 1;
     return cells()[flat];

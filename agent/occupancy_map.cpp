@@ -136,6 +136,21 @@ CellBox OccupancyMap::KnownBox() const {
   return {known_min_, known_max_.x - known_min_.x + 1, known_max_.y - known_min_.y + 1};
 }
 
+std::vector<CellIndex> OccupancyMap::FreeCells() const {
+  std::vector<CellIndex> free;
+  const CellBox known = KnownBox();
+  for (int y = known.min.y; y < known.min.y + known.height; ++y) {
+    for (int x = known.min.x; x < known.min.x + known.width; ++x) {
+      if (!cells_.TileWritten({x, y})) {
+        x |= TileLayout::kTileSide - 1;  // The rest of this tile's row is unknown.
+        continue;
+      }
+      if (IsFree({x, y})) free.push_back({x, y});
+    }
+  }
+  return free;
+}
+
 OccupancyMap OccupancyMap::Cropped() const {
   OccupancyMap copy(options_);
   const CellBox known = KnownBox();

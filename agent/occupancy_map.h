@@ -84,6 +84,9 @@ class OccupancyMap {
   void ReserveForScans(const Point2& low, const Point2& high, double range_max);
   // The smallest box holding every known cell (empty when none is known).
   CellBox KnownBox() const;
+  // The free cells, row by row (by y, then x). Tiles of the storage that
+  // were never written are skipped unread.
+  std::vector<CellIndex> FreeCells() const;
   // A copy over KnownBox() only (growth leaves margins that hold nothing):
   // the same cells, for a snapshot a teammate holds.
   OccupancyMap Cropped() const;

@@ -111,6 +111,22 @@ TEST_CASE("occupancy map: the known box follows every scan, merge and copy") {
   CHECK(OccupancyMap::FromCells(OccupancyMapOptions{}, map.box(), log_odds, classes).KnownBox() == map.KnownBox());
 }
 
+TEST_CASE("occupancy map: the free cells, row by row, are those a look at every cell finds, with tiles far apart") {
+  OccupancyMap map(OccupancyMapOptions{});
+  // Scans 30 m apart: the known box spans tiles nothing was written to.
+  map.IntegrateScan({0.0, 0.0, 0.0}, SingleBeam(0.3, 2.0f));
+  map.IntegrateScan({30.0, 25.0, 0.0}, SingleBeam(-2.0, 3.0f));
+  std::vector<CellIndex> expected;
+  const CellBox box = map.box();
+  for (int y = box.min.y; y < box.min.y + box.height; ++y) {
+    for (int x = box.min.x; x < box.min.x + box.width; ++x) {
+      if (map.IsFree({x, y})) expected.push_back({x, y});
+    }
+  }
+  CHECK(expected.size() > 80u);
+  CHECK(map.FreeCells() == expected);
+}
+
 TEST_CASE("occupancy map: a cropped copy holds the same cells over the known box only") {
   OccupancyMap map(OccupancyMapOptions{});
   for (int i = 0; i < 12; ++i) map.IntegrateScan({0.025, 0.025, 0.0}, SingleBeam(0.0, 1.0f));  // Saturated free.

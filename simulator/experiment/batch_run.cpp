@@ -23,11 +23,7 @@ LayerSnapshot TakeLayers(double time_s, const RunConfig& config, const LiveWorld
     const OccupancyMap& map = agent.explorer().map();
     ClusterLayer layer;
     layer.leader = id;
-    const CellBox box = map.KnownBox();
-    for (int flat = 0; flat < box.CellCount(); ++flat) {
-      const CellIndex cell = box.Unflat(flat);
-      if (map.IsFree(cell)) layer.known_free_cells.push_back(frame * map.CenterOf(cell));
-    }
+    for (const CellIndex& cell : map.FreeCells()) layer.known_free_cells.push_back(frame * map.CenterOf(cell));
     for (const Frontier& frontier : agent.RealFrontiers()) {
       for (const CellIndex& cell : frontier.cells) layer.frontier_cells.push_back(frame * map.CenterOf(cell));
     }

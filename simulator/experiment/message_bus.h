@@ -26,6 +26,7 @@ class InProcessBus {
     for (int robot = 0; robot < robot_count; ++robot) cluster_of_[robot] = robot;
   }
 
+  double latency_s() const { return options_.latency_s; }
   // Cluster label per robot; robots with equal labels can talk.
   void SetClusters(std::vector<int> cluster_of) { cluster_of_ = std::move(cluster_of); }
   bool SameCluster(int a, int b) const { return cluster_of_[a] == cluster_of_[b]; }

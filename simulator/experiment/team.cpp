@@ -62,7 +62,6 @@ Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_chang
       on_map_changes_(std::move(on_map_changes)),
       scan_changes_(config.robots),
       bus_(config.robots, config.team.bus, config.seed ^ 0x5bd1e995ULL),
-      bus_latency_s_(config.team.bus.latency_s),
       commands_(config.robots) {
   TeamAgentOptions options = TeamAgentOptionsFor(config);
   // Each robot plans within its own control step, on whichever thread runs
@@ -70,6 +69,7 @@ Team::Team(const RunConfig& config, TimingStats* timing, MapChanges on_map_chang
   options.exploration.planner.thread_scratch = true;
   const std::vector<LoopSchedule> schedules = AgentSchedules(config);
   for (int robot = 0; robot < config.robots; ++robot) {
+    all_robots_.push_back(robot);
     radios_.emplace_back(bus_, robot, config.robots == 1);
     merges_.emplace_back(config.team.merge_compute_s);
     AgentNode::MapChanges changes;
@@ -101,7 +101,7 @@ void Team::OnLinkState(const LinkState& state) {
   bus_.SetClusters(state.cluster_of);
   // Each node answers alone (snapshots to send, merges due); what they send
   // goes on the bus in robot order.
-  ForEachHeld(AllRobots(), [&](int robot) { nodes_[robot].OnLinkState(state); });
+  ForEachHeld(all_robots_, [&](int robot) { nodes_[robot].OnLinkState(state); });
 }
 
 void Team::OnScans(const std::vector<StampedScan>& scans) {
@@ -123,34 +123,29 @@ void Team::Deliver(int robot, double time_s) {
 }
 
 const std::vector<VelocityCommand>& Team::Step(double time_s, const std::vector<StampedPose>& odometry) {
-  const std::vector<int> robots = AllRobots();  // robots[i] == i: the index is the robot.
-  if (bus_latency_s_ > 0.0) {
-    // What is sent this step arrives after the latency, so no robot's
-    // delivery (and the merges it starts) depends on another's: deliver on
-    // the pool, radios held, then put on the bus what each sent and tick its
-    // election, robot after robot, as the loop below does.
-    for (const int robot : robots) radios_[robot].Hold();
+  // With a latency, what is sent this step arrives later, so no robot's
+  // delivery (and the merges it starts) depends on another's: all deliver at
+  // once on the pool, radios held, and then each robot's sends go on the bus
+  // before its election is ticked, robot after robot, as one thread would
+  // have interleaved them. Without one, a message sent this step reaches the
+  // later robots in this step: they deliver one after another.
+  const bool at_once = bus_.latency_s() > 0.0;
+  if (at_once) {
+    for (const int robot : all_robots_) radios_[robot].Hold();
     ForEachOn(pool_, size(), [&](int robot) { Deliver(robot, time_s); });
-    for (const int robot : robots) {
-      radios_[robot].Release();
-      for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
-    }
-  } else {
-    // A message sent this step arrives this step, at later robots only.
-    for (const int robot : robots) {
-      Deliver(robot, time_s);
-      for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
-    }
   }
-  ForEachHeld(robots, [&](int robot) { commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose); });
-  ReportMapChanges(robots);
+  for (const int robot : all_robots_) {
+    if (at_once) {
+      radios_[robot].Release();
+    } else {
+      Deliver(robot, time_s);
+    }
+    for (const ElectionMessage& message : agent(robot).TickElection(time_s)) bus_.Broadcast(robot, time_s, message);
+  }
+  // all_robots_[i] == i: the index is the robot.
+  ForEachHeld(all_robots_, [&](int robot) { commands_[robot] = nodes_[robot].Tick(time_s, odometry[robot].pose); });
+  ReportMapChanges(all_robots_);
   return commands_;
-}
-
-std::vector<int> Team::AllRobots() const {
-  std::vector<int> robots(size());
-  for (int robot = 0; robot < size(); ++robot) robots[robot] = robot;
-  return robots;
 }
 
 }  // namespace rendezvous

@@ -100,14 +100,13 @@ class Team {
   void ForEachHeld(const std::vector<int>& robots, const std::function<void(int index)>& body);
   // Reports the robots' own scans' map changes, in the list's order.
   void ReportMapChanges(const std::vector<int>& robots);
-  std::vector<int> AllRobots() const;
 
   WorkerPool* const pool_;
   const MapChanges on_map_changes_;
   // Per robot: the changes its own scans made, until ReportMapChanges.
   std::vector<std::vector<CellClassChange>> scan_changes_;
   Bus bus_;
-  const double bus_latency_s_;
+  std::vector<int> all_robots_;  // 0, 1, ..., size() - 1.
   // Built in place, never moved: nodes hold their radio and merge runner.
   std::deque<BusRadio> radios_;
   std::deque<ModelledMerges> merges_;
