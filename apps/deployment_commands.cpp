@@ -62,6 +62,10 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.agent_command->add_option("--id", p.agent.id, "Robot id, 0 .. robots-1")->required();
   add_address(p.agent_command, p.agent.address);
   p.agent_command->add_flag("--views", p.agent.views, "Also send its map for tools (the view process)");
+  p.agent_command->add_option("--join-timeout", p.agent.join_timeout_s,
+                              "Wall seconds without DDS joining it to one more of the simulator and its "
+                              "teammates before it exits with code 75 (default 15)")
+      ->check(CLI::PositiveNumber);
 
   p.view_command = app.add_subcommand(
       "view", "Deployment: the view process, records or publishes the run to ROS 2 (started by `launch`)");

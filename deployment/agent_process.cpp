@@ -113,6 +113,13 @@ int RunAgentProcess(const AgentOptions& options) {
   TeamAgent& agent = node.agent();  // Election side only, from the election thread.
   dds::RejectionLog rejections(name);
   ClusterReaders mates(participant, prefix, decoding, rejections);
+  // Until the run starts: the agent says it is there only once DDS has
+  // joined it to the simulator and every teammate.
+  auto roll_call = std::make_unique<RollCall>(participant, prefix, self, config.robots, run_status->get());
+  const Clock::time_point roll_call_start = Clock::now();
+  Clock::time_point last_joined = roll_call_start;  // When the last participant joined it.
+  size_t unjoined = config.robots;
+  bool joined = false;
 
   dds::Entity waitset(dds::Check(dds_create_waitset(participant.get()), "create waitset"));
   dds::Check(dds_set_status_mask(odometry->get(), DDS_DATA_AVAILABLE_STATUS), "status mask");
@@ -190,6 +197,7 @@ int RunAgentProcess(const AgentOptions& options) {
       ended |= sample.state == rendezvous_msg_ENDED;
     });
     if (ended) return 0;
+    if (running) roll_call.reset();
     if (election_thread.failed || map_thread.failed || view_thread.failed) return 1;
     if (getppid() != parent) {
       std::fprintf(stderr, "%s: the launcher is gone; stopping\n", name.c_str());
@@ -225,8 +233,22 @@ int RunAgentProcess(const AgentOptions& options) {
       if (received.robot_id == self && received.time_s >= time_s) pose = received;
     });
     if (!pose) {
+      if (running) continue;
+      if (!joined) {
+        const std::vector<std::string> unheard = roll_call->Unheard();
+        joined = unheard.empty();
+        if (unheard.size() < unjoined) last_joined = Clock::now();
+        unjoined = unheard.size();
+        if (!joined && Clock::now() - last_joined > std::chrono::duration<double>(options.join_timeout_s)) {
+          std::string names;
+          for (const std::string& who : unheard) names += (names.empty() ? "" : ", ") + who;
+          std::fprintf(stderr, "%s: DDS joined it to no one in %.0f s and not yet to %s; exiting to be started again\n",
+                       name.c_str(), options.join_timeout_s, names.c_str());
+          return kExitNotJoined;
+        }
+      }
       // Until the run starts, say that this agent is there.
-      if (!running && Clock::now() >= next_starting_status) {
+      if (joined && Clock::now() >= next_starting_status) {
         next_starting_status = Clock::now() + std::chrono::milliseconds(250);
         radio.Send(node.Status(time_s));
       }

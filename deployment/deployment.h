@@ -28,7 +28,9 @@ struct SimOptions {
   DeploymentAddress address;
   double real_time_factor = 10.0;
   double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
-  double startup_timeout_s = 60.0; // Wall seconds to wait for every agent.
+  // Wall seconds to wait for every agent (16 join in about 5 s, 32 in 30;
+  // one DDS does not join is started again after 15 s without progress).
+  double startup_timeout_s = 120.0;
   int ready_fd = -1;  // >= 0: write one byte to this descriptor when the run starts.
   // Each step waits for every agent's command answering its odometry, as
   // batch mode steps: the real-time factor becomes a cap, and a slow agent
@@ -46,7 +48,13 @@ struct AgentOptions {
   int id = 0;
   DeploymentAddress address;
   bool views = false;  // Also send its map for tools (topics::kMapView).
+  // Wall seconds in which DDS joins it to no one more (RollCall,
+  // deployment/team_radio.h) before it gives up with kExitNotJoined.
+  double join_timeout_s = 15.0;
 };
+// An agent's exit code when DDS did not join it to its deployment in time
+// (EX_TEMPFAIL): the launcher starts it again, with a new participant.
+inline constexpr int kExitNotJoined = 75;
 // One robot's process: the agent loop (agent/agent_node.h) over DDS.
 int RunAgentProcess(const AgentOptions& options);
 

@@ -1,7 +1,8 @@
 // The launcher: a whole deployment from one config. It starts the
 // simulator and one agent per robot as separate processes
 // (deployment/process_group.h), with the loopback Cyclone DDS config in their environment and a
-// partition prefix of their own. It watches them, forwards Ctrl-C, kills
+// partition prefix of their own. It watches them, starts again an agent
+// that DDS did not join to the deployment before the run, forwards Ctrl-C, kills
 // what is left when the run ends or fails (children also stop by themselves
 // when the launcher disappears), adds the processes' fates to result.json
 // and renders trajectories.png from it.
@@ -40,6 +41,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+constexpr int kJoinRestarts = 2;  // Per agent.
 
 volatile std::sig_atomic_t interrupted = 0;
 void OnSignal(int) { interrupted = 1; }
@@ -178,6 +181,14 @@ int Launch(const LaunchOptions& options) {
     }
     if (run_start) children.InjectKills(std::chrono::duration<double>(Clock::now() - *run_start).count());
     if (!children.children().front().running) break;  // The simulator ended the run (or failed).
+    // Before the start, an agent that DDS did not join to the deployment
+    // is started again, with a new participant; any other end stops the launch.
+    if (!run_start && !children.RestartEndedWith(kExitNotJoined, kJoinRestarts,
+                                                          "DDS had not joined it to the deployment")) {
+      children.ShutDown();
+      if (created && !fs::exists(result_path)) fs::remove_all(options.output_directory, ignored);
+      return 1;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   close(ready[0]);

@@ -17,8 +17,9 @@ extern char** environ;
 
 namespace rendezvous {
 
-ProcessGroup::Child& ProcessGroup::Start(const std::string& name, const std::vector<std::string>& arguments,
-                                         int pass_fd) {
+namespace {
+
+pid_t Spawn(const std::vector<std::string>& arguments, int pass_fd) {
   std::vector<char*> argv;
   for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
   argv.push_back(nullptr);
@@ -29,12 +30,45 @@ ProcessGroup::Child& ProcessGroup::Start(const std::string& name, const std::vec
   const int status = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (status != 0) throw InputError("launch: cannot start " + arguments[0] + ": " + std::strerror(status));
+  return pid;
+}
+
+}  // namespace
+
+ProcessGroup::Child& ProcessGroup::Start(const std::string& name, const std::vector<std::string>& arguments,
+                                         int pass_fd) {
   Child child;
   child.name = name;
-  child.pid = pid;
+  child.pid = Spawn(arguments, pass_fd);
   child.running = true;
+  child.arguments = arguments;
   children_.push_back(child);
   return children_.back();
+}
+
+void ProcessGroup::Restart(Child& child) {
+  child.pid = Spawn(child.arguments, -1);
+  child.running = true;
+  child.exit_code = 0;
+  child.signal_number = 0;
+  ++child.restarts;
+}
+
+bool ProcessGroup::RestartEndedWith(int code, int times, const std::string& why) {
+  for (Child& child : children_) {
+    if (child.running) continue;
+    if (child.signal_number == 0 && child.exit_code == code && child.restarts < times) {
+      std::fprintf(stderr, "launch: starting %s again (%d of %d): %s\n", child.name.c_str(), child.restarts + 1, times,
+                   why.c_str());
+      Restart(child);
+      continue;
+    }
+    std::fprintf(stderr, "launch: %s (pid %d) %s %d before the run started; stopping\n", child.name.c_str(), child.pid,
+                 child.signal_number ? "was ended by signal" : "exited with code",
+                 child.signal_number ? child.signal_number : child.exit_code);
+    return false;
+  }
+  return true;
 }
 
 void ProcessGroup::Reap() {
@@ -99,7 +133,8 @@ bool ProcessGroup::Fates(nlohmann::json* processes) const {
                    child.signal_number ? child.signal_number : child.exit_code);
     }
     processes->push_back({{"name", child.name}, {"pid", child.pid}, {"exit_code", child.exit_code},
-                          {"signal", child.signal_number}, {"killed_by_launch", child.killed_on_purpose}});
+                          {"signal", child.signal_number}, {"killed_by_launch", child.killed_on_purpose},
+                          {"restarts", child.restarts}});
   }
   return ok;
 }

@@ -22,6 +22,8 @@ class ProcessGroup {
     int signal_number = 0;  // When a signal ended it.
     bool killed_on_purpose = false;
     std::optional<double> kill_after_s;  // Fault injection, from the run's start.
+    std::vector<std::string> arguments;  // As started.
+    int restarts = 0;
   };
 
   ProcessGroup() = default;
@@ -34,6 +36,14 @@ class ProcessGroup {
   // `pass_fd` >= 0 the child gets that descriptor as its fd 3. Throws
   // InputError when it cannot start.
   Child& Start(const std::string& name, const std::vector<std::string>& arguments, int pass_fd = -1);
+  // Starts an ended child again with its arguments, without a descriptor
+  // to pass, and counts it in `restarts`.
+  void Restart(Child& child);
+  // For the time when every child should run (before a run starts): each
+  // child that has ended with exit code `code` is started again, at most
+  // `times` times, with `why` on stderr. False, with the child's fate on
+  // stderr, when one has ended otherwise or `times` times already.
+  bool RestartEndedWith(int code, int times, const std::string& why);
   // Records the children that have ended.
   void Reap();
   bool AnyRunning() const;

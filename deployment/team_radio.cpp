@@ -65,6 +65,23 @@ std::uint64_t DdsTeamRadio::bytes_sent() const {
   return streamed_.bytes() + map_->bytes() + trace_->bytes() + (other_bytes ? other_bytes() : 0);
 }
 
+RollCall::RollCall(dds::Participant& participant, const std::string& prefix, int self, int robots,
+                   dds_entity_t run_status_reader)
+    : run_status_reader_(run_status_reader) {
+  for (int peer = 0; peer < robots; ++peer) {
+    if (peer != self) mates_.emplace_back(peer, dds::OpenReader(participant, dds::topics::kElection, prefix, peer));
+  }
+}
+
+std::vector<std::string> RollCall::Unheard() const {
+  std::vector<std::string> unheard;
+  if (dds::MatchedWriters(run_status_reader_) == 0) unheard.push_back("the simulator");
+  for (const auto& [peer, reader] : mates_) {
+    if (dds::MatchedWriters(reader->get()) == 0) unheard.push_back("agent " + std::to_string(peer));
+  }
+  return unheard;
+}
+
 ClusterReaders::Mate::Mate(dds::Participant& participant, const std::string& prefix, int peer)
     : streamed(participant, prefix, peer),
       election(dds::OpenReader(participant, dds::topics::kElection, prefix, peer)),

@@ -70,6 +70,29 @@ class DdsTeamRadio final : public AgentRadio {
   std::unique_ptr<dds::Writer<rendezvous_msg_ExplorationTrace>> trace_;
 };
 
+// Before the run: whether DDS has joined this agent to the simulator and
+// to every teammate. It reads each mate's election topic (whose writer the
+// mate makes as it starts) and the simulator's run status: a reader matched
+// with its writer means the two participants found each other and, under
+// DDS Security, completed their handshake and allowed the endpoints. Each
+// agent checks what reaches it, so once every agent has reported, the team
+// is joined both ways. Cyclone DDS 0.10 can leave a pair of participants
+// unjoined for good (a demo run whose third robot never heard a mate in
+// 7200 s); an agent whose roll call does not complete exits with
+// kExitNotJoined and the launcher starts it again.
+class RollCall {
+ public:
+  RollCall(dds::Participant& participant, const std::string& prefix, int self, int robots,
+           dds_entity_t run_status_reader);
+  // Who this agent does not hear yet ("the simulator", "agent N"); empty
+  // when it hears all.
+  std::vector<std::string> Unheard() const;
+
+ private:
+  dds_entity_t run_status_reader_;
+  std::vector<std::pair<int, std::unique_ptr<dds::Reader<rendezvous_msg_Election>>>> mates_;
+};
+
 // What a teammate's samples must satisfy, and how they decode.
 struct TeamDecoding {
   wire::TeamBounds bounds;

@@ -11,6 +11,8 @@
 #include <optional>
 #include <string>
 
+#include "deployment/deployment.h"
+#include "deployment/process_group.h"
 #include "tests/cli_runner.h"
 #include "tests/temp_dir.h"
 
@@ -371,6 +373,80 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
     }
     CHECK(lines <= 5u * 4u);  // Three agents and the simulator.
   }
+}
+
+TEST_CASE("deployment: an agent DDS joins to no one exits with code 75, naming whom it does not hear") {
+  // Alone on its prefix: no simulator, no teammate (plain DDS).
+  const CliResult alone = RunShell(ShellQuote(RENDEZVOUS_BINARY) + " agent --config " + ShellQuote(Config("dds_room.json")) +
+                                   " --id 0 --join-timeout 1 --prefix " + ShellQuote(UniquePrefix("alone")));
+  CHECK(alone.exit_code == kExitNotJoined);
+  CHECK(Contains(alone.err, "agent 0: DDS joined it to no one in 1 s and not yet to the simulator, agent 1"));
+}
+
+TEST_CASE("deployment: an agent that DDS cannot join to a frozen teammate is started again and hears it") {
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("frozen");
+  // Agent 1 is stopped as it starts, for longer than agent 0 waits for DDS
+  // to join it to anyone more (15 s): agent 0 exits with code 75 and the
+  // launcher starts it again; once agent 1 goes on, the run starts. The two
+  // start linked (robot 2 far away): they merge maps and agree on a leader.
+  const std::string agent_1 = "'agent --id 1 --config .* --prefix " + prefix + "( |$)'";
+  const CliResult run = RunShell(Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=60") +
+                                 " & launch=$!; " +
+                                 "until pid=$(pgrep -f " + agent_1 + "); do sleep 0.005; done; kill -STOP $pid; " +
+                                 "sleep 17; kill -CONT $pid; wait $launch");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(Contains(run.err, "agent 0: DDS joined it to no one in 15 s and not yet to agent 1"));
+  CHECK(Contains(run.err, "launch: starting agent 0 again (1 of 2)"));
+  const json result = ReadJson(out + "/result.json");
+  CheckProcessesOk(result);  // Exit code 0 at the end, after its restart.
+  CHECK(result.at("deployment").at("processes").at(1).at("restarts") == 1);
+  const json& deployment = result.at("deployment");
+  CHECK(deployment.at("agents").at(0).at("merges").get<int>() >= 1);
+  CHECK(deployment.at("agents").at(1).at("merges").get<int>() >= 1);
+  bool one_follows_zero = false;
+  for (const json& event : deployment.at("leader_events")) one_follows_zero |= event.at("robot") == 1 && event.at("leader") == 0;
+  CHECK(one_follows_zero);
+}
+
+TEST_CASE("deployment: before a run the launcher starts again a child that ended with the restart code, twice at most") {
+  TempDir dir;
+  const std::string count = dir.File("starts");
+  ProcessGroup children;
+  children.Start("steady", {"/bin/sh", "-c", "sleep 30"});
+  children.Start("unjoined", {"/bin/sh", "-c", "echo x >> " + ShellQuote(count) + "; exit 75"});
+  int restarted = 0;
+  bool going = true;
+  for (int attempt = 0; attempt < 500 && going; ++attempt) {
+    usleep(10000);
+    children.Reap();
+    going = children.RestartEndedWith(75, 2, "test");
+    restarted = children.children()[1].restarts;
+  }
+  CHECK_FALSE(going);  // Its third end is its last.
+  CHECK(restarted == 2);
+  CHECK(ReadFile(count) == "x\nx\nx\n");
+  CHECK(children.children()[0].running);
+  nlohmann::json fates;
+  CHECK_FALSE(children.Fates(&fates));
+  CHECK(fates[1].at("restarts") == 2);
+  CHECK(fates[1].at("exit_code") == 75);
+  children.ShutDown();
+  CHECK_FALSE(children.AnyRunning());
+
+  // Any other end before the run stops it at once.
+  ProcessGroup other;
+  other.Start("failed", {"/bin/sh", "-c", "exit 3"});
+  bool fine = true;
+  for (int attempt = 0; attempt < 500 && fine; ++attempt) {
+    usleep(10000);
+    other.Reap();
+    fine = other.RestartEndedWith(75, 2, "test");
+  }
+  CHECK_FALSE(fine);
+  CHECK(other.children()[0].restarts == 0);
 }
 
 TEST_CASE("deployment: bad input gives one error line and a non-zero exit") {

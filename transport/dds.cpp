@@ -208,6 +208,18 @@ bool SomeoneWrites(const Participant& participant, const std::string& topic, con
   }
 }
 
+int MatchedWriters(dds_entity_t reader) {
+  dds_subscription_matched_status_t status{};
+  Check(dds_get_subscription_matched_status(reader, &status), "subscription matched status");
+  return static_cast<int>(status.current_count);
+}
+
+int MatchedReaders(dds_entity_t writer) {
+  dds_publication_matched_status_t status{};
+  Check(dds_get_publication_matched_status(writer, &status), "publication matched status");
+  return static_cast<int>(status.current_count);
+}
+
 dds_qos_t* MakePartitionQos(const std::string& partition) {
   dds_qos_t* qos = dds_create_qos();
   const char* names[] = {partition.c_str()};

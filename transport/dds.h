@@ -94,6 +94,12 @@ class Participant {
 bool SomeoneWrites(const Participant& participant, const std::string& topic, const std::string& partition,
                    std::chrono::milliseconds wait);
 
+// How many writers `reader` is matched with, and readers `writer` is: the
+// current count of endpoints discovered and, under DDS Security, of
+// participants authenticated and allowed to talk to it.
+int MatchedWriters(dds_entity_t reader);
+int MatchedReaders(dds_entity_t writer);
+
 // QoS of a publisher or subscriber in `partition`, and of a reader or
 // writer with `qos`; the caller deletes them.
 dds_qos_t* MakePartitionQos(const std::string& partition);
