@@ -66,6 +66,9 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
                               "Wall seconds without DDS joining it to one more of the simulator and its "
                               "teammates before it exits with code 75 (default 15)")
       ->check(CLI::PositiveNumber);
+  p.agent_command->add_option("--nice", p.agent.nice,
+                              "Run this many nice levels below its starter (launch gives 5, keeping the simulator's pace)")
+      ->check(CLI::Range(0, 19));
 
   p.view_command = app.add_subcommand(
       "view", "Deployment: the view process, records or publishes the run to ROS 2 (started by `launch`)");

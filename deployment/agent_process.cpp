@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -73,6 +74,11 @@ void PublishPlan(TeamAgent& agent, int self, double time_s, dds::Writer<rendezvo
 
 int RunAgentProcess(const AgentOptions& options) {
   EndWithParent();
+  if (options.nice > 0) {  // This thread's, and so that of every thread it starts.
+    errno = 0;
+    const int niceness = getpriority(PRIO_PROCESS, 0);
+    if (errno == 0) setpriority(PRIO_PROCESS, 0, niceness + options.nice);
+  }
   const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
   if (options.id < 0 || options.id >= config.robots) {
     throw InputError("--id: value " + std::to_string(options.id) + " is not a robot of " + options.config_path +

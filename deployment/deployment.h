@@ -51,7 +51,15 @@ struct AgentOptions {
   // Wall seconds in which DDS joins it to no one more (RollCall,
   // deployment/team_radio.h) before it gives up with kExitNotJoined.
   double join_timeout_s = 15.0;
+  // Nice levels below its starter's: the launcher gives kAgentNice.
+  int nice = 0;
 };
+// How far below the simulator the launcher runs its agents: the simulator
+// stands for the world, which keeps its pace however busy the robots'
+// computers are; on a machine shared by the whole team an agent that
+// cannot keep up stalls (its control stall) instead of holding the world
+// back (the simulator's lag).
+inline constexpr int kAgentNice = 5;
 // An agent's exit code when DDS did not join it to its deployment in time
 // (EX_TEMPFAIL): the launcher starts it again, with a new participant.
 inline constexpr int kExitNotJoined = 75;

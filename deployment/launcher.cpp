@@ -148,7 +148,8 @@ int Launch(const LaunchOptions& options) {
   close(ready[1]);
   const bool view = options.ros2 || !options.record_path.empty();
   for (int id = 0; id < config.robots; ++id) {
-    std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id)};
+    std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id), "--nice",
+                                      std::to_string(kAgentNice)};
     agent.insert(agent.end(), common.begin(), common.end());
     if (view) agent.push_back("--views");
     children.Start("agent " + std::to_string(id), agent).kill_after_s =

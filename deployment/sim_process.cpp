@@ -156,7 +156,7 @@ int RunSimulatorProcess(const SimOptions& options) {
 
   const double step_s = config.simulation.step_s;
   const double wall_per_step = step_s / options.real_time_factor;
-  const Clock::time_point start = Clock::now();
+  Clock::time_point start = Clock::now();
   for (AgentView& agent : agents) agent.last_heard = start;
   EndReason end_reason = EndReason::kTimeLimit;
   double max_lag_s = 0.0;
@@ -204,6 +204,10 @@ int RunSimulatorProcess(const SimOptions& options) {
         agents[id].odometry->Write(sample, wire::PayloadBytes(sample));
       });
     }
+    // The clock starts once the first step's sensors are out: that step's
+    // lidars and the coverage map's first growth (20-40 ms of wall time
+    // with 8 robots) are set-up, not lag.
+    if (world.step() == 0) start = Clock::now();
     const double elapsed = Seconds(Clock::now() - start);
     {
       rendezvous_msg_Clock sample{};

@@ -391,7 +391,7 @@ TEST_CASE("deployment: an agent that DDS cannot join to a frozen teammate is sta
   // to join it to anyone more (15 s): agent 0 exits with code 75 and the
   // launcher starts it again; once agent 1 goes on, the run starts. The two
   // start linked (robot 2 far away): they merge maps and agree on a leader.
-  const std::string agent_1 = "'agent --id 1 --config .* --prefix " + prefix + "( |$)'";
+  const std::string agent_1 = "'agent --id 1 .* --prefix " + prefix + "( |$)'";
   const CliResult run = RunShell(Launch(Config("dds_three.json"), out, prefix, "--rtf 20 --set time_limit_s=60") +
                                  " & launch=$!; " +
                                  "until pid=$(pgrep -f " + agent_1 + "); do sleep 0.005; done; kill -STOP $pid; " +
