@@ -32,6 +32,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Wall seconds a cluster mate's writers may stay unmatched before the agent says so.
+constexpr double kDeafAfter_s = 10.0;
+
 // Runs `body` on a thread until the guard goes, at `niceness` above the
 // process's; an exception it throws is reported and sets `failed`.
 struct Worker {
@@ -221,6 +224,10 @@ int RunAgentProcess(const AgentOptions& options) {
       node.OnLinkState(state);
     });
     mates.Follow(node.cluster_mates());
+    for (const int peer : mates.NewlyDeaf(kDeafAfter_s)) {
+      std::fprintf(stderr, "%s: robot %d is in its cluster but DDS has not matched robot %d's writers in %.0f s\n",
+                   name.c_str(), peer, peer, kDeafAfter_s);
+    }
     mates.TakeMessages([&](TeamMessage message) { node.OnPeerMessage(std::move(message)); });
     std::vector<std::shared_ptr<const MapSnapshot>> arrived;
     {

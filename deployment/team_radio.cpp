@@ -139,6 +139,18 @@ void ClusterReaders::TakeElections(const std::function<void(const ElectionMessag
   }
 }
 
+std::vector<int> ClusterReaders::NewlyDeaf(double after_s) {
+  std::vector<int> deaf;
+  const auto now = std::chrono::steady_clock::now();
+  for (auto& [peer, mate] : Current()) {
+    if (mate->reported_deaf || now - mate->followed < std::chrono::duration<double>(after_s)) continue;
+    if (dds::MatchedWriters(mate->election->get()) > 0) continue;
+    mate->reported_deaf = true;
+    deaf.push_back(peer);
+  }
+  return deaf;
+}
+
 template <typename Sample, typename Received, typename Decode>
 void ClusterReaders::TakeLatest(dds::Reader<Sample>& reader, int peer, std::optional<Received>* latest,
                                 const Decode& decode) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -152,10 +153,17 @@ class ClusterReaders {
   void TakeElections(const std::function<void(const ElectionMessage&)>& handle);
   // Map thread: the snapshots that are whole (map and trace of one epoch).
   std::vector<std::shared_ptr<const MapSnapshot>> TakeSnapshots();
+  // Control thread: the mates followed for `after_s` wall seconds whose
+  // writers DDS has still not matched (their election writer, made as they
+  // start): a pair the transport keeps deaf while the radio model links
+  // them. Each mate once per time it is followed.
+  std::vector<int> NewlyDeaf(double after_s);
 
  private:
   struct Mate {
     Mate(dds::Participant& participant, const std::string& prefix, int peer);
+    std::chrono::steady_clock::time_point followed = std::chrono::steady_clock::now();
+    bool reported_deaf = false;  // Control thread only.
     dds::TeamReaders<dds::StreamedMessages> streamed;
     std::unique_ptr<dds::Reader<rendezvous_msg_Election>> election;
     std::unique_ptr<dds::Reader<rendezvous_msg_OccupancyGrid>> map;

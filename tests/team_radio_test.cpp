@@ -69,6 +69,31 @@ TEST_CASE("team radio: a robot hears a teammate's streamed messages while they a
   CHECK(rejections.Counts().empty());
 }
 
+TEST_CASE("team radio: the roll call names whom DDS has not joined it to, and a followed mate without writers is deaf once") {
+  const std::string prefix = UniquePrefix("roll-call");
+  dds::Participant robot0(kDomain), robot1(kDomain), sim(kDomain);
+  auto run_status = dds::OpenReader(robot0, dds::topics::kRunStatus, prefix);
+  RollCall roll_call(robot0, prefix, 0, 3, run_status->get());
+  CHECK(roll_call.Unheard() == std::vector<std::string>{"the simulator", "agent 1", "agent 2"});
+  auto sim_run_status = dds::OpenWriter(sim, dds::topics::kRunStatus, prefix);
+  auto election1 = dds::OpenWriter(robot1, dds::topics::kElection, prefix, 1);
+  std::vector<std::string> unheard;
+  PollFor(5.0, [&]() { unheard = roll_call.Unheard(); }, [&]() { return unheard.size() == 1; });
+  CHECK(unheard == std::vector<std::string>{"agent 2"});  // It has no writer.
+
+  dds::RejectionLog rejections("test");
+  ClusterReaders readers(robot0, prefix, ThreeRobots(), rejections);
+  readers.Follow({1, 2});
+  CHECK(readers.NewlyDeaf(0.5).empty());  // Too soon to say.
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  CHECK(readers.NewlyDeaf(0.5) == std::vector<int>{2});
+  CHECK(readers.NewlyDeaf(0.5).empty());  // Said once.
+  readers.Follow({1});
+  readers.Follow({1, 2});  // Followed again: said again, in time.
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  CHECK(readers.NewlyDeaf(0.5) == std::vector<int>{2});
+}
+
 TEST_CASE("team radio: a sample on a mate's topic that names another robot, or a robot outside the team, is dropped and counted") {
   const std::string prefix = UniquePrefix("forged");
   dds::Participant robot0(kDomain), rogue(kDomain);
