@@ -28,8 +28,9 @@ struct SimOptions {
   DeploymentAddress address;
   double real_time_factor = 10.0;
   double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
-  // Wall seconds to wait for every agent (16 join in about 5 s, 32 in 30;
-  // one DDS does not join is started again after 15 s without progress).
+  // Wall seconds to wait for every agent (16 are joined in about 5 s, 32
+  // in 30; an agent DDS does not join is started again after 15 s in which
+  // it joined no one more).
   double startup_timeout_s = 120.0;
   int ready_fd = -1;  // >= 0: write one byte to this descriptor when the run starts.
   // Each step waits for every agent's command answering its odometry, as

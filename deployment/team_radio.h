@@ -1,9 +1,10 @@
 // An agent process's team over DDS: the node's radio (its own partition's
-// writers), the readers of its cluster mates (made and deleted as the link
-// state changes: partitions cannot change in place in Cyclone 0.10, so
-// nothing is heard from a robot outside the cluster), and the lane to the
-// map thread, which encodes this robot's snapshots, decodes teammates' and
-// runs the node's merges (ThreadedMerges).
+// writers), the roll call that holds the run until DDS has joined the
+// agent to its whole team, the readers of its cluster mates (made and
+// deleted as the link state changes: partitions cannot change in place in
+// Cyclone 0.10, so nothing is heard from a robot outside the cluster), and
+// the lane to the map thread, which encodes this robot's snapshots, decodes
+// teammates' and runs the node's merges (ThreadedMerges).
 //
 // Threads: the control thread calls the radio's Send, Follow and
 // TakeMessages; the election thread TakeElections; the map thread
@@ -77,9 +78,10 @@ class DdsTeamRadio final : public AgentRadio {
 // with its writer means the two participants found each other and, under
 // DDS Security, completed their handshake and allowed the endpoints. Each
 // agent checks what reaches it, so once every agent has reported, the team
-// is joined both ways. Cyclone DDS 0.10 can leave a pair of participants
-// unjoined for good (a demo run whose third robot never heard a mate in
-// 7200 s); an agent whose roll call does not complete exits with
+// is joined both ways. Cyclone DDS 0.10 never begins a failed handshake
+// again while the peer stays known, so a pair can stay unjoined for good
+// (inferred to be why one demo run's third robot never merged a map in
+// 7200 s); an agent whose roll call stops making progress exits with
 // kExitNotJoined and the launcher starts it again.
 class RollCall {
  public:
