@@ -398,7 +398,8 @@ TEST_CASE("deployment: an agent that DDS cannot join to a frozen teammate is sta
                                  "sleep 17; kill -CONT $pid; wait $launch");
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
-  CHECK(Contains(run.err, "agent 0: DDS joined it to no one in 15 s and not yet to agent 1"));
+  CHECK(Contains(run.err, "agent 0: DDS joined it to no one in 15 s and not yet to "));
+  CHECK(Contains(run.err, "agent 1; exiting to be started again"));
   CHECK(Contains(run.err, "launch: starting agent 0 again (1 of 2)"));
   const json result = ReadJson(out + "/result.json");
   CheckProcessesOk(result);  // Exit code 0 at the end, after its restart.

@@ -83,15 +83,31 @@ TEST_CASE("team radio: the roll call names whom DDS has not joined it to, and a 
 
   dds::RejectionLog rejections("test");
   ClusterReaders readers(robot0, prefix, ThreeRobots(), rejections);
+  // Robot 1's writer matched once one of its heartbeats is heard.
+  const auto hear_robot_1 = [&]() {
+    ElectionMessage heartbeat;
+    heartbeat.sender = 1;
+    bool heard = false;
+    PollFor(
+        5.0,
+        [&]() {
+          wire::ToWire(heartbeat, 1.0, [&](const rendezvous_msg_Election& sample) { election1->Write(sample, 0); });
+          readers.TakeElections([&](const ElectionMessage& message) { heard |= message.sender == 1; });
+        },
+        [&]() { return heard; });
+    REQUIRE(heard);
+  };
   readers.Follow({1, 2});
-  CHECK(readers.NewlyDeaf(0.5).empty());  // Too soon to say.
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  CHECK(readers.NewlyDeaf(0.5) == std::vector<int>{2});
-  CHECK(readers.NewlyDeaf(0.5).empty());  // Said once.
+  CHECK(readers.NewlyDeaf(60.0).empty());  // Too soon to say.
+  hear_robot_1();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CHECK(readers.NewlyDeaf(0.2) == std::vector<int>{2});
+  CHECK(readers.NewlyDeaf(0.2).empty());  // Said once.
   readers.Follow({1});
   readers.Follow({1, 2});  // Followed again: said again, in time.
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  CHECK(readers.NewlyDeaf(0.5) == std::vector<int>{2});
+  hear_robot_1();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CHECK(readers.NewlyDeaf(0.2) == std::vector<int>{2});
 }
 
 TEST_CASE("team radio: a sample on a mate's topic that names another robot, or a robot outside the team, is dropped and counted") {
