@@ -375,12 +375,16 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   }
 }
 
-TEST_CASE("deployment: an agent DDS joins to no one exits with code 75, naming whom it does not hear") {
-  // Alone on its prefix: no simulator, no teammate (plain DDS).
+TEST_CASE("deployment: an agent DDS joins to no one exits with code 75, naming whom it does not hear, at its nice level") {
+  // Alone on its prefix: no simulator, no teammate (plain DDS); 3 nice
+  // levels below the shell that started it, as the launcher asks for 5.
   const CliResult alone = RunShell(ShellQuote(RENDEZVOUS_BINARY) + " agent --config " + ShellQuote(Config("dds_room.json")) +
-                                   " --id 0 --join-timeout 1 --prefix " + ShellQuote(UniquePrefix("alone")));
+                                   " --id 0 --join-timeout 1 --nice 3 --prefix " + ShellQuote(UniquePrefix("alone")) +
+                                   " & pid=$!; sleep 0.5; echo nice $(($(ps -o ni= -p $pid) - $(ps -o ni= -p $$))); " +
+                                   "wait $pid");
   CHECK(alone.exit_code == kExitNotJoined);
   CHECK(Contains(alone.err, "agent 0: DDS joined it to no one in 1 s and not yet to the simulator, agent 1"));
+  CHECK(Contains(alone.out, "nice 3"));
 }
 
 TEST_CASE("deployment: an agent that DDS cannot join to a frozen teammate is started again and hears it") {
