@@ -125,10 +125,8 @@ int RunAgentProcess(const AgentOptions& options) {
   // Until the run starts: the agent says it is there only once DDS has
   // joined it to the simulator and every teammate.
   auto roll_call = std::make_unique<RollCall>(participant, prefix, self, config.robots, run_status->get());
-  const Clock::time_point roll_call_start = Clock::now();
-  Clock::time_point last_joined = roll_call_start;  // When the last participant joined it.
-  size_t unjoined = config.robots;
-  bool joined = false;
+  Clock::time_point last_joined = Clock::now();  // When DDS last joined it to someone.
+  size_t unjoined = config.robots;                // The simulator and the mates, until heard.
 
   dds::Entity waitset(dds::Check(dds_create_waitset(participant.get()), "create waitset"));
   dds::Check(dds_set_status_mask(odometry->get(), DDS_DATA_AVAILABLE_STATUS), "status mask");
@@ -247,12 +245,11 @@ int RunAgentProcess(const AgentOptions& options) {
     });
     if (!pose) {
       if (running) continue;
-      if (!joined) {
+      if (unjoined > 0) {
         const std::vector<std::string> unheard = roll_call->Unheard();
-        joined = unheard.empty();
         if (unheard.size() < unjoined) last_joined = Clock::now();
         unjoined = unheard.size();
-        if (!joined && Clock::now() - last_joined > std::chrono::duration<double>(options.join_timeout_s)) {
+        if (unjoined > 0 && Clock::now() - last_joined > std::chrono::duration<double>(options.join_timeout_s)) {
           std::string names;
           for (const std::string& who : unheard) names += (names.empty() ? "" : ", ") + who;
           std::fprintf(stderr, "%s: DDS joined it to no one in %.0f s and not yet to %s; exiting to be started again\n",
@@ -261,7 +258,7 @@ int RunAgentProcess(const AgentOptions& options) {
         }
       }
       // Until the run starts, say that this agent is there.
-      if (joined && Clock::now() >= next_starting_status) {
+      if (unjoined == 0 && Clock::now() >= next_starting_status) {
         next_starting_status = Clock::now() + std::chrono::milliseconds(250);
         radio.Send(node.Status(time_s));
       }

@@ -33,6 +33,13 @@ pid_t Spawn(const std::vector<std::string>& arguments, int pass_fd) {
   return pid;
 }
 
+// "launch: NAME (pid P) exited with code C" or "... was ended by signal S".
+void PrintFate(const ProcessGroup::Child& child, const char* tail) {
+  std::fprintf(stderr, "launch: %s (pid %d) %s %d%s\n", child.name.c_str(), child.pid,
+               child.signal_number ? "was ended by signal" : "exited with code",
+               child.signal_number ? child.signal_number : child.exit_code, tail);
+}
+
 }  // namespace
 
 ProcessGroup::Child& ProcessGroup::Start(const std::string& name, const std::vector<std::string>& arguments,
@@ -63,9 +70,7 @@ bool ProcessGroup::RestartEndedWith(int code, int times, const std::string& why)
       Restart(child);
       continue;
     }
-    std::fprintf(stderr, "launch: %s (pid %d) %s %d before the run started; stopping\n", child.name.c_str(), child.pid,
-                 child.signal_number ? "was ended by signal" : "exited with code",
-                 child.signal_number ? child.signal_number : child.exit_code);
+    PrintFate(child, " before the run started; stopping");
     return false;
   }
   return true;
@@ -128,9 +133,7 @@ bool ProcessGroup::Fates(nlohmann::json* processes) const {
   for (const Child& child : children_) {
     if (!child.killed_on_purpose && (child.signal_number != 0 || child.exit_code != 0)) {
       ok = false;
-      std::fprintf(stderr, "launch: %s (pid %d) %s %d\n", child.name.c_str(), child.pid,
-                   child.signal_number ? "was ended by signal" : "exited with code",
-                   child.signal_number ? child.signal_number : child.exit_code);
+      PrintFate(child, "");
     }
     processes->push_back({{"name", child.name}, {"pid", child.pid}, {"exit_code", child.exit_code},
                           {"signal", child.signal_number}, {"killed_by_launch", child.killed_on_purpose},

@@ -36,9 +36,6 @@ class ProcessGroup {
   // `pass_fd` >= 0 the child gets that descriptor as its fd 3. Throws
   // InputError when it cannot start.
   Child& Start(const std::string& name, const std::vector<std::string>& arguments, int pass_fd = -1);
-  // Starts an ended child again with its arguments, without a descriptor
-  // to pass, and counts it in `restarts`.
-  void Restart(Child& child);
   // For the time when every child should run (before a run starts): each
   // child that has ended with exit code `code` is started again, at most
   // `times` times, with `why` on stderr. False, with the child's fate on
@@ -61,6 +58,10 @@ class ProcessGroup {
   bool Fates(nlohmann::json* processes) const;
 
  private:
+  // Starts an ended child again with its arguments, without a descriptor
+  // to pass, and counts it in `restarts`.
+  void Restart(Child& child);
+
   std::vector<Child> children_;
 };
 

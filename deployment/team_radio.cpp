@@ -143,10 +143,9 @@ std::vector<int> ClusterReaders::NewlyDeaf(double after_s) {
   std::vector<int> deaf;
   const auto now = std::chrono::steady_clock::now();
   for (auto& [peer, mate] : Current()) {
-    if (mate->reported_deaf || now - mate->followed < std::chrono::duration<double>(after_s)) continue;
-    if (dds::MatchedWriters(mate->election->get()) > 0) continue;
-    mate->reported_deaf = true;
-    deaf.push_back(peer);
+    if (mate->looked_at || now - mate->followed < std::chrono::duration<double>(after_s)) continue;
+    mate->looked_at = true;
+    if (dds::MatchedWriters(mate->election->get()) == 0) deaf.push_back(peer);
   }
   return deaf;
 }

@@ -158,14 +158,15 @@ class ClusterReaders {
   // Control thread: the mates followed for `after_s` wall seconds whose
   // writers DDS has still not matched (their election writer, made as they
   // start): a pair the transport keeps deaf while the radio model links
-  // them. Each mate once per time it is followed.
+  // them. Each mate is looked at once per time it is followed, when its
+  // `after_s` have passed.
   std::vector<int> NewlyDeaf(double after_s);
 
  private:
   struct Mate {
     Mate(dds::Participant& participant, const std::string& prefix, int peer);
     std::chrono::steady_clock::time_point followed = std::chrono::steady_clock::now();
-    bool reported_deaf = false;  // Control thread only.
+    bool looked_at = false;  // By NewlyDeaf; control thread only.
     dds::TeamReaders<dds::StreamedMessages> streamed;
     std::unique_ptr<dds::Reader<rendezvous_msg_Election>> election;
     std::unique_ptr<dds::Reader<rendezvous_msg_OccupancyGrid>> map;
