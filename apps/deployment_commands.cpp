@@ -64,8 +64,12 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.agent_command->add_flag("--views", p.agent.views, "Also send its map for tools (the view process)");
   p.agent_command->add_option("--join-timeout", p.agent.join_timeout_s,
                               "Wall seconds without DDS joining it to one more of the simulator and its "
-                              "teammates before it exits with code 75 (default 15)")
+                              "teammates before it exits with code 75 (default: 15 up to 16 agents, growing with the team's pairs, "
+                              "at most 100)")
       ->check(CLI::PositiveNumber);
+  p.agent_command->add_option("--joined-fd", p.agent.joined_fd,
+                              "Write the robot's id (one byte) to this file descriptor once DDS has joined it to "
+                              "the simulator and every agent with a lower id");
   p.agent_command->add_option("--nice", p.agent.nice,
                               "Run this many nice levels below its starter (launch gives 5, keeping the simulator's pace)")
       ->check(CLI::Range(0, 19));
@@ -90,6 +94,10 @@ DeploymentCommands AddDeploymentCommands(CLI::App& app) {
   p.launch_command->add_option("--domain", p.launch.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")->check(kDomainIds);
   p.launch_command->add_option("--prefix", p.launch.prefix, "Partition prefix (default: unique per launch)")
       ->check(kPrefixes);
+  p.launch_command->add_option("--start-wave", p.launch.start_wave,
+                               "Agents started at once; a larger team starts in waves, each once DDS has joined "
+                               "the one before (default 16)")
+      ->check(CLI::PositiveNumber);
   p.launch_command->add_option("--kill", p.launch.kills, "Fault injection: ID@S sends SIGKILL to agent ID S wall seconds after the run starts");
   p.launch_command->add_option("--render-backend", p.launch_backend, "OpenGL backend for the PNG: auto, osmesa or egl");
   p.launch_command->add_flag("--lockstep", p.launch.lockstep,

@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -75,6 +76,13 @@ void PublishPlan(TeamAgent& agent, int self, double time_s, dds::Writer<rendezvo
 
 }  // namespace
 
+double JoinTimeout_s(int robots) {
+  constexpr double kSmallTeam_s = 15.0, kHandshakeTimeout_s = 100.0;
+  constexpr int kSmallTeam = 16;
+  const auto pairs = [](int agents) { return agents * (agents + 1) / 2.0; };  // With the simulator.
+  return std::clamp(kSmallTeam_s * pairs(robots) / pairs(kSmallTeam), kSmallTeam_s, kHandshakeTimeout_s);
+}
+
 int RunAgentProcess(const AgentOptions& options) {
   EndWithParent();
   if (options.nice > 0) {  // This thread's, and so that of every thread it starts.
@@ -88,6 +96,7 @@ int RunAgentProcess(const AgentOptions& options) {
                      " (robots = " + std::to_string(config.robots) + ")");
   }
   const int self = options.id;
+  const double join_timeout_s = options.join_timeout_s.value_or(JoinTimeout_s(config.robots));
   const std::string& prefix = options.address.prefix;
   const pid_t parent = getppid();
   const std::string name = "agent " + std::to_string(self);
@@ -127,6 +136,7 @@ int RunAgentProcess(const AgentOptions& options) {
   auto roll_call = std::make_unique<RollCall>(participant, prefix, self, config.robots, run_status->get());
   Clock::time_point last_joined = Clock::now();  // When DDS last joined it to someone.
   size_t unjoined = config.robots;                // The simulator and the mates, until heard.
+  bool said_joined = false;                       // On --joined-fd.
 
   dds::Entity waitset(dds::Check(dds_create_waitset(participant.get()), "create waitset"));
   dds::Check(dds_set_status_mask(odometry->get(), DDS_DATA_AVAILABLE_STATUS), "status mask");
@@ -249,11 +259,17 @@ int RunAgentProcess(const AgentOptions& options) {
         const std::vector<std::string> unheard = roll_call->Unheard();
         if (unheard.size() < unjoined) last_joined = Clock::now();
         unjoined = unheard.size();
-        if (unjoined > 0 && Clock::now() - last_joined > std::chrono::duration<double>(options.join_timeout_s)) {
+        if (options.joined_fd >= 0 && !said_joined && roll_call->HearsAllBefore()) {
+          const char id = static_cast<char>(self);
+          said_joined = true;
+          if (write(options.joined_fd, &id, 1) != 1) std::fprintf(stderr, "%s: could not write --joined-fd\n", name.c_str());
+          close(options.joined_fd);
+        }
+        if (unjoined > 0 && Clock::now() - last_joined > std::chrono::duration<double>(join_timeout_s)) {
           std::string names;
           for (const std::string& who : unheard) names += (names.empty() ? "" : ", ") + who;
           std::fprintf(stderr, "%s: DDS joined it to no one in %.0f s and not yet to %s; exiting to be started again\n",
-                       name.c_str(), options.join_timeout_s, names.c_str());
+                       name.c_str(), join_timeout_s, names.c_str());
           return kExitNotJoined;
         }
       }

@@ -4,6 +4,7 @@
 // process exit code and throws InputError for bad input.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,11 +28,11 @@ struct SimOptions {
   std::string output_directory;
   DeploymentAddress address;
   double real_time_factor = 10.0;
-  double agent_timeout_s = 3.0;    // Wall seconds without an agent's status: lost.
-  // Wall seconds to wait for every agent (16 are joined in about 5 s, 32
-  // in 30; an agent DDS does not join is started again after 15 s in which
-  // it joined no one more).
-  double startup_timeout_s = 120.0;
+  // An agent whose status has not come for this many wall seconds is lost
+  // (AgentLost).
+  double agent_timeout_s = 3.0;
+  // Wall seconds to wait for every agent; unset: StartupTimeout_s.
+  std::optional<double> startup_timeout_s;
   int ready_fd = -1;  // >= 0: write one byte to this descriptor when the run starts.
   // Each step waits for every agent's command answering its odometry, as
   // batch mode steps: the real-time factor becomes a cap, and a slow agent
@@ -43,6 +44,15 @@ struct SimOptions {
 // sensors and the link state, applies the agents' commands, writes result.json.
 int RunSimulatorProcess(const SimOptions& options);
 
+// Whether an agent silent for `wall_s` wall seconds and `simulated_s`
+// simulated seconds is lost: both must exceed the timeout, the simulated
+// one at the requested pace (agent_timeout_s * real_time_factor), so that
+// a machine too busy to keep the simulator's own pace (a team's start on a
+// few cores) does not lose agents that are only waiting for a core, while
+// a dead one is lost once the world has gone on without it. In lockstep
+// the world waits for its agents, so wall time alone counts.
+bool AgentLost(double wall_s, double simulated_s, const SimOptions& options);
+
 struct AgentOptions {
   std::string config_path;
   std::vector<std::string> overrides;
@@ -50,10 +60,15 @@ struct AgentOptions {
   DeploymentAddress address;
   bool views = false;  // Also send its map for tools (topics::kMapView).
   // Wall seconds in which DDS joins it to no one more (RollCall,
-  // deployment/team_radio.h) before it gives up with kExitNotJoined.
-  double join_timeout_s = 15.0;
+  // deployment/team_radio.h) before it gives up with kExitNotJoined; unset:
+  // JoinTimeout_s of its team.
+  std::optional<double> join_timeout_s;
   // Nice levels below its starter's: the launcher gives kAgentNice.
   int nice = 0;
+  // >= 0: write the robot's id (one byte) to this descriptor once DDS has
+  // joined it to the simulator and every mate with a lower id
+  // (RollCall::HearsAllBefore): the launcher starts a large team in waves.
+  int joined_fd = -1;
 };
 // How far below the simulator the launcher runs its agents: the simulator
 // stands for the world, which keeps its pace however busy the robots'
@@ -62,8 +77,21 @@ struct AgentOptions {
 // back (the simulator's lag).
 inline constexpr int kAgentNice = 5;
 // An agent's exit code when DDS did not join it to its deployment in time
-// (EX_TEMPFAIL): the launcher starts it again, with a new participant.
+// (EX_TEMPFAIL): the launcher starts it again, with a new participant, up
+// to kJoinRestarts times before the run.
 inline constexpr int kExitNotJoined = 75;
+inline constexpr int kJoinRestarts = 2;
+// How long an agent of a team of `robots` waits for DDS to join it to one
+// more of the simulator and its mates. Under DDS Security every pair
+// handshakes, so joining grows with the pairs: on 2 cores 16 agents are
+// joined in about 5 s, 32 in 25-30 s, and with 40 some agents waited 60 s
+// for their first join while others went on joining. 15 s up to 16
+// agents, growing with the pairs beyond, at most Cyclone's own 100 s for a
+// handshake (ddsi_handshake.c:143): past that no pending one can succeed.
+double JoinTimeout_s(int robots);
+// How long the simulator waits for every agent: long enough for each to
+// give up and be started again kJoinRestarts times, and at least 120 s.
+double StartupTimeout_s(int robots);
 // One robot's process: the agent loop (agent/agent_node.h) over DDS.
 int RunAgentProcess(const AgentOptions& options);
 
@@ -101,6 +129,16 @@ struct LaunchOptions {
   std::string record_path;
   bool ros2 = false;
   int ros_domain = 0;
+  // Agents started at once: a larger team starts in waves, each once DDS
+  // has joined the one before (AgentOptions::joined_fd) or after
+  // JoinTimeout_s. Under DDS Security every pair of participants
+  // handshakes, and Cyclone DDS 0.10.2 resends a handshake message after
+  // 1 s without an answer (ddsi_handshake.c:141): on 2 cores a team of 40
+  // started at once answered slower than that, handshakes failed
+  // ("challenge1 does not match future_challenge") or timed out, and agents
+  // crashed in the handshake timer (a race fixed after 0.10:
+  // eclipse-cyclonedds/cyclonedds#1548). 16 at once join in about 5 s.
+  int start_wave = 16;
 };
 // Starts the simulator and one agent per robot, watches them, forwards
 // Ctrl-C, renders the trajectory PNG from result.json.

@@ -1,7 +1,8 @@
 // The launcher: a whole deployment from one config. It starts the
 // simulator and one agent per robot as separate processes
 // (deployment/process_group.h), with the loopback Cyclone DDS config in their environment and a
-// partition prefix of their own. It watches them, starts again an agent
+// partition prefix of their own; a team larger than LaunchOptions::start_wave
+// starts in waves. It watches them, starts again an agent
 // that DDS did not join to the deployment before the run, forwards Ctrl-C, kills
 // what is left when the run ends or fails (children also stop by themselves
 // when the launcher disappears), adds the processes' fates to result.json
@@ -12,6 +13,7 @@
 
 #include <fcntl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -41,8 +43,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-constexpr int kJoinRestarts = 2;  // Per agent.
 
 volatile std::sig_atomic_t interrupted = 0;
 void OnSignal(int) { interrupted = 1; }
@@ -146,15 +146,26 @@ int Launch(const LaunchOptions& options) {
   if (options.lockstep) sim.push_back("--lockstep");
   children.Start("sim", sim, ready[1]);
   close(ready[1]);
+  // Each agent writes its id here once DDS has joined it to everyone
+  // started before it; kept open for agents started again.
+  int joined[2] = {-1, -1};
+  if (pipe2(joined, O_CLOEXEC | O_NONBLOCK) != 0) throw InputError(std::string("launch: pipe: ") + std::strerror(errno));
   const bool view = options.ros2 || !options.record_path.empty();
-  for (int id = 0; id < config.robots; ++id) {
-    std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id), "--nice",
-                                      std::to_string(kAgentNice)};
-    agent.insert(agent.end(), common.begin(), common.end());
-    if (view) agent.push_back("--views");
-    children.Start("agent " + std::to_string(id), agent).kill_after_s =
-        kills.count(id) ? std::optional<double>(kills[id]) : std::nullopt;
-  }
+  int started = 0;
+  std::vector<bool> said_joined(config.robots, false);
+  Clock::time_point wave_start;
+  const auto start_wave = [&]() {
+    for (const int end = std::min(config.robots, started + options.start_wave); started < end; ++started) {
+      std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(started), "--nice",
+                                        std::to_string(kAgentNice), "--joined-fd", "3"};
+      agent.insert(agent.end(), common.begin(), common.end());
+      if (view) agent.push_back("--views");
+      children.Start("agent " + std::to_string(started), agent, joined[1]).kill_after_s =
+          kills.count(started) ? std::optional<double>(kills[started]) : std::nullopt;
+    }
+    wave_start = Clock::now();
+  };
+  start_wave();
   if (view) {
     std::vector<std::string> viewer = {executable, "view"};
     viewer.insert(viewer.end(), common.begin(), common.end());
@@ -164,9 +175,14 @@ int Launch(const LaunchOptions& options) {
     children.Start("view", viewer);
   }
   if (!options.quiet) {
-    std::fprintf(stderr, "launch: simulator and %d agents started (domain %d, partitions %s/*, %s)%s\n", config.robots,
+    const std::string waves = started == config.robots ? ""
+                              : "; the other " + std::to_string(config.robots - started) + " in waves of " +
+                                    std::to_string(options.start_wave) + " as DDS joins them";
+    std::fprintf(stderr, "launch: simulator and %d agent%s started (domain %d, partitions %s/*, %s)%s%s\n", started,
+                 started == 1 ? "" : "s",
                  options.domain, prefix.c_str(), credentials ? "DDS Security" : "plain DDS: --insecure",
-                 options.ros2 ? (", ROS 2 view on domain " + std::to_string(options.ros_domain)).c_str() : "");
+                 options.ros2 ? (", ROS 2 view on domain " + std::to_string(options.ros_domain)).c_str() : "",
+                 waves.c_str());
   }
 
   std::optional<Clock::time_point> run_start;
@@ -174,6 +190,23 @@ int Launch(const LaunchOptions& options) {
     children.Reap();
     char byte = 0;
     if (!run_start && read(ready[0], &byte, 1) == 1) run_start = Clock::now();
+    for (char id = 0; read(joined[0], &id, 1) == 1;) {
+      if (id >= 0 && id < config.robots) said_joined[id] = true;
+    }
+    // The next wave once this one is joined (or has had an agent's join timeout).
+    if (started < config.robots) {
+      const bool all_joined =
+          std::all_of(said_joined.begin(), said_joined.begin() + started, [](bool said) { return said; });
+      const double waited_s = std::chrono::duration<double>(Clock::now() - wave_start).count();
+      if (all_joined || waited_s > JoinTimeout_s(config.robots)) {
+        const int first = started;
+        start_wave();
+        if (!options.quiet) {
+          std::fprintf(stderr, "launch: agents %d to %d started (DDS had %s the %d before them in %.0f s)\n", first,
+                       started - 1, all_joined ? "joined" : "not yet joined all of", first, waited_s);
+        }
+      }
+    }
     if (interrupted) {
       std::fprintf(stderr, "launch: interrupted; stopping the deployment\n");
       children.ShutDown();
@@ -193,6 +226,8 @@ int Launch(const LaunchOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   close(ready[0]);
+  close(joined[0]);
+  close(joined[1]);
   // Agents leave by themselves once they see the run end.
   children.WaitAll(10.0);
   children.ShutDown();

@@ -49,12 +49,13 @@ ProcessGroup::Child& ProcessGroup::Start(const std::string& name, const std::vec
   child.pid = Spawn(arguments, pass_fd);
   child.running = true;
   child.arguments = arguments;
+  child.pass_fd = pass_fd;
   children_.push_back(child);
   return children_.back();
 }
 
 void ProcessGroup::Restart(Child& child) {
-  child.pid = Spawn(child.arguments, -1);
+  child.pid = Spawn(child.arguments, child.pass_fd);
   child.running = true;
   child.exit_code = 0;
   child.signal_number = 0;

@@ -23,6 +23,7 @@ class ProcessGroup {
     bool killed_on_purpose = false;
     std::optional<double> kill_after_s;  // Fault injection, from the run's start.
     std::vector<std::string> arguments;  // As started.
+    int pass_fd = -1;                    // Given again as its fd 3 when it is started again.
     int restarts = 0;
   };
 
@@ -33,8 +34,9 @@ class ProcessGroup {
   ~ProcessGroup() { ShutDown(); }
 
   // Starts `arguments` (argv[0] a path) with this process's environment; with
-  // `pass_fd` >= 0 the child gets that descriptor as its fd 3. Throws
-  // InputError when it cannot start.
+  // `pass_fd` >= 0 the child gets that descriptor as its fd 3 (kept open by
+  // the caller while the child may be started again). Throws InputError
+  // when it cannot start.
   Child& Start(const std::string& name, const std::vector<std::string>& arguments, int pass_fd = -1);
   // For the time when every child should run (before a run starts): each
   // child that has ended with exit code `code` is started again, at most
@@ -58,8 +60,8 @@ class ProcessGroup {
   bool Fates(nlohmann::json* processes) const;
 
  private:
-  // Starts an ended child again with its arguments, without a descriptor
-  // to pass, and counts it in `restarts`.
+  // Starts an ended child again with its arguments and descriptor, and
+  // counts it in `restarts`.
   void Restart(Child& child);
 
   std::vector<Child> children_;

@@ -2,8 +2,9 @@
 // true map and poses; it steps the world at the requested real-time factor,
 // publishes each robot's odometry and scans and the link state in the "sim"
 // partition, applies the agents' cmd_vel, watches their status (an agent
-// silent for agent_timeout_s wall seconds is lost: its robot stops and gets
-// no links), and writes result.json when the run ends.
+// silent for agent_timeout_s, in wall time and at the requested pace, is
+// lost: its robot stops and gets no links; AgentLost), and writes
+// result.json when the run ends.
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,6 +41,7 @@ struct AgentView {
   VelocityCommand last_command;
   double answered_s = -1.0;  // The latest odometry time a command answered.
   Clock::time_point last_heard;
+  double last_heard_s = 0.0;  // The simulated time then.
 };
 
 void ValidateSimOptions(const SimOptions& options) {
@@ -55,6 +57,13 @@ void ValidateSimOptions(const SimOptions& options) {
 }
 
 }  // namespace
+
+bool AgentLost(double wall_s, double simulated_s, const SimOptions& options) {
+  return wall_s > options.agent_timeout_s &&
+         (options.lockstep || simulated_s > options.agent_timeout_s * options.real_time_factor);
+}
+
+double StartupTimeout_s(int robots) { return std::max(120.0, (kJoinRestarts + 1) * JoinTimeout_s(robots) + 30.0); }
 
 int RunSimulatorProcess(const SimOptions& options) {
   EndWithParent();
@@ -123,6 +132,7 @@ int RunSimulatorProcess(const SimOptions& options) {
           if (status.robot_id != id || !episode.present(id)) return;
           episode.OnStatus(id, status);
           agent.last_heard = now;
+          agent.last_heard_s = world.time_s();
         } catch (const std::exception& error) {  // WireError, or a sample too large to hold.
           rejections.Drop(agent.status->topic(), error.what());
         }
@@ -133,14 +143,15 @@ int RunSimulatorProcess(const SimOptions& options) {
   // Wait for every agent to say it is there.
   publish_run(rendezvous_msg_WAITING, "");
   const Clock::time_point wait_start = Clock::now();
+  const double startup_timeout_s = options.startup_timeout_s.value_or(StartupTimeout_s(robots));
   for (;;) {
     take_inputs(Clock::now());
     int ready = 0;
     for (int id = 0; id < robots; ++id) ready += episode.status(id).has_value();
     if (ready == robots) break;
-    if (Seconds(Clock::now() - wait_start) > options.startup_timeout_s) {
+    if (Seconds(Clock::now() - wait_start) > startup_timeout_s) {
       std::fprintf(stderr, "rendezvous sim: %d of %d agents reported within %.0f s; giving up\n", ready, robots,
-                   options.startup_timeout_s);
+                   startup_timeout_s);
       return 1;
     }
     if (getppid() != parent) return 1;
@@ -157,7 +168,10 @@ int RunSimulatorProcess(const SimOptions& options) {
   const double step_s = config.simulation.step_s;
   const double wall_per_step = step_s / options.real_time_factor;
   Clock::time_point start = Clock::now();
-  for (AgentView& agent : agents) agent.last_heard = start;
+  for (AgentView& agent : agents) {
+    agent.last_heard = start;
+    agent.last_heard_s = world.time_s();
+  }
   EndReason end_reason = EndReason::kTimeLimit;
   double max_lag_s = 0.0;
   Clock::time_point next_progress = start + std::chrono::seconds(10);
@@ -165,10 +179,12 @@ int RunSimulatorProcess(const SimOptions& options) {
     const Clock::time_point now = Clock::now();
     take_inputs(now);
     for (int id = 0; id < robots; ++id) {
-      if (episode.present(id) && Seconds(now - agents[id].last_heard) > options.agent_timeout_s) {
+      const AgentView& agent = agents[id];
+      if (episode.present(id) &&
+          AgentLost(Seconds(now - agent.last_heard), world.time_s() - agent.last_heard_s, options)) {
         episode.MarkLost(id);
-        std::fprintf(stderr, "sim: agent %d silent for %.1f s at t = %.1f s: lost\n", id, options.agent_timeout_s,
-                     world.time_s());
+        std::fprintf(stderr, "sim: agent %d silent for %.1f s (%.1f s simulated) at t = %.1f s: lost\n", id,
+                     Seconds(now - agent.last_heard), world.time_s() - agent.last_heard_s, world.time_s());
       }
     }
     if (const std::optional<LinkState> links = episode.BeginStep()) {

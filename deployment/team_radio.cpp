@@ -67,7 +67,7 @@ std::uint64_t DdsTeamRadio::bytes_sent() const {
 
 RollCall::RollCall(dds::Participant& participant, const std::string& prefix, int self, int robots,
                    dds_entity_t run_status_reader)
-    : run_status_reader_(run_status_reader) {
+    : self_(self), run_status_reader_(run_status_reader) {
   for (int peer = 0; peer < robots; ++peer) {
     if (peer != self) mates_.emplace_back(peer, dds::OpenReader(participant, dds::topics::kElection, prefix, peer));
   }
@@ -80,6 +80,13 @@ std::vector<std::string> RollCall::Unheard() const {
     if (dds::MatchedWriters(reader->get()) == 0) unheard.push_back("agent " + std::to_string(peer));
   }
   return unheard;
+}
+
+bool RollCall::HearsAllBefore() const {
+  if (dds::MatchedWriters(run_status_reader_) == 0) return false;
+  return std::all_of(mates_.begin(), mates_.end(), [this](const auto& mate) {
+    return mate.first > self_ || dds::MatchedWriters(mate.second->get()) > 0;
+  });
 }
 
 ClusterReaders::Mate::Mate(dds::Participant& participant, const std::string& prefix, int peer)

@@ -90,8 +90,12 @@ class RollCall {
   // Who this agent does not hear yet ("the simulator", "agent N"); empty
   // when it hears all.
   std::vector<std::string> Unheard() const;
+  // Whether it hears the simulator and every mate with a lower id: those
+  // the launcher started before it or with it.
+  bool HearsAllBefore() const;
 
  private:
+  int self_;
   dds_entity_t run_status_reader_;
   std::vector<std::pair<int, std::unique_ptr<dds::Reader<rendezvous_msg_Election>>>> mates_;
 };

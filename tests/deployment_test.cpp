@@ -375,6 +375,49 @@ TEST_CASE("deployment: malformed samples from a rogue writer are dropped without
   }
 }
 
+TEST_CASE("deployment: an agent is lost when silent in wall time and, free-running, at the requested pace") {
+  SimOptions options;
+  options.agent_timeout_s = 3.0;
+  options.real_time_factor = 50.0;
+  CHECK_FALSE(AgentLost(2.9, 145.0, options));
+  CHECK(AgentLost(3.1, 151.0, options));
+  // A simulator held back itself (a team's start on 2 cores): 3.1 wall s
+  // brought 1.4 simulated s, not the 150 s asked for.
+  CHECK_FALSE(AgentLost(3.1, 1.4, options));
+  CHECK(AgentLost(30.0, 151.0, options));
+  options.lockstep = true;  // The world waits for its agents: wall time alone.
+  CHECK(AgentLost(3.1, 0.1, options));
+  CHECK_FALSE(AgentLost(2.9, 0.1, options));
+}
+
+TEST_CASE("deployment: the join timeout is 15 s up to 16 agents, grows with the pairs, and stops at Cyclone's 100 s") {
+  CHECK(JoinTimeout_s(2) == 15.0);
+  CHECK(JoinTimeout_s(16) == 15.0);
+  CHECK(JoinTimeout_s(32) == doctest::Approx(15.0 * 32 * 33 / (16 * 17)));
+  CHECK(JoinTimeout_s(40) > JoinTimeout_s(32));
+  CHECK(JoinTimeout_s(64) == 100.0);
+  // The simulator waits for every agent's restarts.
+  CHECK(StartupTimeout_s(3) == 120.0);
+  CHECK(StartupTimeout_s(40) >= (kJoinRestarts + 1) * JoinTimeout_s(40));
+}
+
+TEST_CASE("deployment: with waves of one agent each starts once DDS has joined the ones before it") {
+  TempDir dir;
+  const std::string out = dir.File("run");
+  const std::string prefix = UniquePrefix("waves");
+  // Not --quiet: the launcher says when each wave starts.
+  const CliResult run = RunShell(ShellQuote(RENDEZVOUS_BINARY) + " launch --config " +
+                                 ShellQuote(Config("dds_three.json")) + " --out " + ShellQuote(out) + " --prefix " +
+                                 ShellQuote(prefix) + " --rtf 20 --set time_limit_s=5 --set write_png=false --start-wave 1");
+  INFO("stderr: " << run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(Contains(run.err, "launch: simulator and 1 agent started"));
+  CHECK(Contains(run.err, "the other 2 in waves of 1 as DDS joins them"));
+  CHECK(Contains(run.err, "launch: agents 1 to 1 started (DDS had joined the 1 before them in "));
+  CHECK(Contains(run.err, "launch: agents 2 to 2 started (DDS had joined the 2 before them in "));
+  CheckProcessesOk(ReadJson(out + "/result.json"));
+}
+
 TEST_CASE("deployment: an agent DDS joins to no one exits with code 75, naming whom it does not hear, at its nice level") {
   // Alone on its prefix: no simulator, no teammate (plain DDS); 3 nice
   // levels below the shell that started it, as the launcher asks for 5.

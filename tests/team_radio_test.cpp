@@ -75,11 +75,23 @@ TEST_CASE("team radio: the roll call names whom DDS has not joined it to, and a 
   auto run_status = dds::OpenReader(robot0, dds::topics::kRunStatus, prefix);
   RollCall roll_call(robot0, prefix, 0, 3, run_status->get());
   CHECK(roll_call.Unheard() == std::vector<std::string>{"the simulator", "agent 1", "agent 2"});
+  CHECK_FALSE(roll_call.HearsAllBefore());  // Not the simulator.
+  // Robot 1's roll call: the simulator and robot 0 come before it, robot 2 after.
+  auto run_status1 = dds::OpenReader(robot1, dds::topics::kRunStatus, prefix);
+  RollCall roll_call1(robot1, prefix, 1, 3, run_status1->get());
   auto sim_run_status = dds::OpenWriter(sim, dds::topics::kRunStatus, prefix);
   auto election1 = dds::OpenWriter(robot1, dds::topics::kElection, prefix, 1);
   std::vector<std::string> unheard;
   PollFor(5.0, [&]() { unheard = roll_call.Unheard(); }, [&]() { return unheard.size() == 1; });
   CHECK(unheard == std::vector<std::string>{"agent 2"});  // It has no writer.
+  CHECK(roll_call.HearsAllBefore());  // Robot 2 comes after robot 0.
+  PollFor(5.0, [&]() {}, [&]() { return roll_call1.Unheard().size() == 2; });
+  CHECK(roll_call1.Unheard() == std::vector<std::string>{"agent 0", "agent 2"});
+  CHECK_FALSE(roll_call1.HearsAllBefore());  // Robot 0 has no election writer yet.
+  auto election0 = dds::OpenWriter(robot0, dds::topics::kElection, prefix, 0);
+  PollFor(5.0, [&]() {}, [&]() { return roll_call1.HearsAllBefore(); });
+  CHECK(roll_call1.HearsAllBefore());
+  CHECK(roll_call1.Unheard() == std::vector<std::string>{"agent 2"});
 
   dds::RejectionLog rejections("test");
   ClusterReaders readers(robot0, prefix, ThreeRobots(), rejections);
