@@ -14,8 +14,11 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
-      <!-- Above processes + 1 (0.10.2 is off by one): a simulator, up to 16
-           agents and tools, twice over for two deployments side by side. -->
+      <!-- The participants a host may have on a domain: 48 took a simulator
+           and 47 agents, the 49th found no free index. Two deployments of
+           16 agents side by side, with their tools; the launcher refuses a
+           team that could not fit alone (kShippedConfigParticipants in
+           transport/dds.h). -->
       <MaxAutoParticipantIndex>48</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="127.0.0.1" />

@@ -80,6 +80,16 @@ int Launch(const LaunchOptions& options) {
   }
   std::map<int, double> kills;
   for (const std::string& kill : options.kills) kills.insert(ParseKill(kill, config.robots));
+  const bool view = options.ros2 || !options.record_path.empty();
+  // Sets CYCLONEDDS_URI for the children.
+  if (dds::IsShippedLoopbackConfig(dds::RequireLoopbackConfig()) &&
+      config.robots + 1 + view > dds::kShippedConfigParticipants) {
+    throw InputError(config.source + ": key 'robots': value " + std::to_string(config.robots) +
+                     " is more agents than a deployment can have on this host: with the simulator" +
+                     (view ? " and the view" : "") + " that is " + std::to_string(config.robots + 1 + view) +
+                     " DDS participants, and config/cyclonedds-loopback.xml gives a host " +
+                     std::to_string(dds::kShippedConfigParticipants) + " (MaxAutoParticipantIndex)");
+  }
   const bool created = PrepareOutputDirectory(options.output_directory);
   if (!options.record_path.empty()) {  // The view process writes it (maybe inside --out): checked before anything starts.
     const fs::path directory = fs::path(options.record_path).parent_path();
@@ -108,7 +118,6 @@ int Launch(const LaunchOptions& options) {
   } earlier{result_path, fs::path(options.output_directory) / ".result.json.earlier"};
   if (fs::exists(result_path, ignored)) fs::rename(result_path, earlier.aside, ignored);
 
-  dds::RequireLoopbackConfig();  // Sets CYCLONEDDS_URI for the children.
   // Each child checks that its parent is still this process once it has
   // asked to die with it (EndWithParent).
   setenv(kLauncherPidVariable, std::to_string(getpid()).c_str(), 1);
@@ -150,7 +159,6 @@ int Launch(const LaunchOptions& options) {
   // started before it; kept open for agents started again.
   int joined[2] = {-1, -1};
   if (pipe2(joined, O_CLOEXEC | O_NONBLOCK) != 0) throw InputError(std::string("launch: pipe: ") + std::strerror(errno));
-  const bool view = options.ros2 || !options.record_path.empty();
   int started = 0;
   std::vector<bool> said_joined(config.robots, false);
   Clock::time_point wave_start;

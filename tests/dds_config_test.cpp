@@ -18,6 +18,10 @@ const char* const kLoopback = R"(<CycloneDDS><Domain Id="any"><General><Interfac
 TEST_CASE("dds config: loopback-only configurations pass, anything that could leave the host is named") {
   CHECK(dds::LoopbackProblem(testing::ReadFile(RENDEZVOUS_SOURCE_DIR "/config/cyclonedds-loopback.xml")) == "");
   CHECK(dds::LoopbackProblem(kLoopback) == "");
+  // The launcher's limit on a team is the shipped config's.
+  CHECK(testing::Contains(testing::ReadFile(RENDEZVOUS_SOURCE_DIR "/config/cyclonedds-loopback.xml"),
+                          "<MaxAutoParticipantIndex>" + std::to_string(dds::kShippedConfigParticipants) +
+                              "</MaxAutoParticipantIndex>"));
   CHECK(dds::LoopbackProblem(R"(<Domain><General><Interfaces><NetworkInterface address="127.0.0.1"/>)"
                              R"(</Interfaces></General></Domain>)") == "");
   CHECK(dds::LoopbackProblem("<Domain><General><NetworkInterfaceAddress>127.0.0.1</NetworkInterfaceAddress>"
@@ -57,6 +61,8 @@ TEST_CASE("dds config: a user's loopback CYCLONEDDS_URI is kept, another refused
   CHECK(dds::RequireLoopbackConfig() == kLoopback);
   unsetenv("CYCLONEDDS_URI");
   CHECK(dds::RequireLoopbackConfig().find("config/cyclonedds-loopback.xml") != std::string::npos);
+  CHECK(dds::IsShippedLoopbackConfig(dds::RequireLoopbackConfig()));
+  CHECK_FALSE(dds::IsShippedLoopbackConfig(kLoopback));
   if (!previous.empty()) setenv("CYCLONEDDS_URI", previous.c_str(), 1);
 }
 

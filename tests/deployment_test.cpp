@@ -507,6 +507,11 @@ TEST_CASE("deployment: bad input gives one error line and a non-zero exit") {
       {"--kill", "5@1"});
   testing::CheckInputError(testing::RunCli({"agent", "--config", Config("dds_room.json"), "--id", "9"}),
                            {"--id", "9"});
+  // More agents than the loopback config gives a host participants for.
+  testing::CheckInputError(testing::RunCli({"launch", "--config", Config("dds_room.json"), "--out", dir.File("x"),
+                                            "--set", "robots=48", "--set", "starts.poses=[]"}),
+                           {"dds_room.json", "'robots'", "48", "49 DDS participants", "MaxAutoParticipantIndex"});
+  CHECK_FALSE(fs::exists(dir.File("x")));
   testing::CheckInputError(
       testing::RunCli({"sim", "--config", Config("dds_room.json"), "--out", dir.File("y"), "--rtf", "0"}),
       {"--rtf"});

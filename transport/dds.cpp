@@ -115,8 +115,14 @@ std::string LoopbackProblem(const std::string& config) {
   return "";
 }
 
+namespace {
+const char* const kShippedConfig = "file://" RENDEZVOUS_SOURCE_DIR "/config/cyclonedds-loopback.xml";
+}  // namespace
+
+bool IsShippedLoopbackConfig(const std::string& uri) { return uri == kShippedConfig; }
+
 std::string RequireLoopbackConfig() {
-  const std::string shipped = std::string("file://") + RENDEZVOUS_SOURCE_DIR "/config/cyclonedds-loopback.xml";
+  const std::string shipped = kShippedConfig;
   const char* current = std::getenv("CYCLONEDDS_URI");
   if (!current || !*current || shipped == current) {
     setenv("CYCLONEDDS_URI", shipped.c_str(), 1);

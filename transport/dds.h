@@ -65,6 +65,11 @@ struct QosSettings {
 // otherwise it is refused with DdsError naming the reason: the project never
 // runs DDS off loopback. Returns the URI in force.
 std::string RequireLoopbackConfig();
+// Whether `uri` (as RequireLoopbackConfig returns it) is the shipped config.
+bool IsShippedLoopbackConfig(const std::string& uri);
+// The participants the shipped config lets one host have on a domain (its
+// MaxAutoParticipantIndex): the next one fails to find a participant index.
+inline constexpr int kShippedConfigParticipants = 48;
 
 // Why the Cyclone DDS configuration `xml` might send off this host, or ""
 // when it binds loopback only: every <Domain> lists network interfaces and
