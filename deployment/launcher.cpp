@@ -161,6 +161,7 @@ int Launch(const LaunchOptions& options) {
   if (pipe2(joined, O_CLOEXEC | O_NONBLOCK) != 0) throw InputError(std::string("launch: pipe: ") + std::strerror(errno));
   int started = 0;
   std::vector<bool> said_joined(config.robots, false);
+  const double wave_timeout_s = JoinTimeout_s(config.robots);
   Clock::time_point wave_start;
   const auto start_wave = [&]() {
     for (const int end = std::min(config.robots, started + options.start_wave); started < end; ++started) {
@@ -206,7 +207,7 @@ int Launch(const LaunchOptions& options) {
       const bool all_joined =
           std::all_of(said_joined.begin(), said_joined.begin() + started, [](bool said) { return said; });
       const double waited_s = std::chrono::duration<double>(Clock::now() - wave_start).count();
-      if (all_joined || waited_s > JoinTimeout_s(config.robots)) {
+      if (all_joined || waited_s > wave_timeout_s) {
         const int first = started;
         start_wave();
         if (!options.quiet) {

@@ -37,9 +37,9 @@ std::string Config(const std::string& name) { return std::string(RENDEZVOUS_SOUR
 std::string UniquePrefix(const std::string& name) { return "test-" + name + "-" + std::to_string(getpid()); }
 
 std::string Launch(const std::string& config, const std::string& out, const std::string& prefix,
-                   const std::string& extra = "") {
-  return ShellQuote(RENDEZVOUS_BINARY) + " launch --quiet --config " + ShellQuote(config) + " --out " +
-         ShellQuote(out) + " --prefix " + ShellQuote(prefix) + " " + extra;
+                   const std::string& extra = "", bool quiet = true) {
+  return ShellQuote(RENDEZVOUS_BINARY) + " launch" + (quiet ? " --quiet" : "") + " --config " + ShellQuote(config) +
+         " --out " + ShellQuote(out) + " --prefix " + ShellQuote(prefix) + " " + extra;
 }
 
 std::string Probe(const std::string& mode, const std::string& prefix, const std::string& options) {
@@ -406,9 +406,9 @@ TEST_CASE("deployment: with waves of one agent each starts once DDS has joined t
   const std::string out = dir.File("run");
   const std::string prefix = UniquePrefix("waves");
   // Not --quiet: the launcher says when each wave starts.
-  const CliResult run = RunShell(ShellQuote(RENDEZVOUS_BINARY) + " launch --config " +
-                                 ShellQuote(Config("dds_three.json")) + " --out " + ShellQuote(out) + " --prefix " +
-                                 ShellQuote(prefix) + " --rtf 20 --set time_limit_s=5 --set write_png=false --start-wave 1");
+  const CliResult run = RunShell(Launch(Config("dds_three.json"), out, prefix,
+                                        "--rtf 20 --set time_limit_s=5 --set write_png=false --start-wave 1",
+                                        /*quiet=*/false));
   INFO("stderr: " << run.err);
   REQUIRE(run.exit_code == 0);
   CHECK(Contains(run.err, "launch: simulator and 1 agent started"));
