@@ -144,6 +144,34 @@ struct LaunchOptions {
 // Ctrl-C, renders the trajectory PNG from result.json.
 int Launch(const LaunchOptions& options);
 
+// When the launcher starts each wave of a team (LaunchOptions::start_wave):
+// the first at once, each next one once every agent started so far has said
+// that DDS joined it (AgentOptions::joined_fd) or the wave has waited
+// `timeout_s`. An agent started again has a new participant, which DDS has
+// to join anew: what it said before no longer counts.
+class StartWaves {
+ public:
+  StartWaves(int robots, int wave, double timeout_s);
+  struct Wave {
+    int first = 0, end = 0;  // The agents to start: ids [first, end); none when equal.
+    bool all_joined = false;  // Whether DDS had joined every agent before it.
+    double waited_s = 0.0;    // Since the wave before was started.
+  };
+  // The wave due at `now_s` (seconds on any clock that does not go back),
+  // counted as started; an empty one when none is due.
+  Wave Due(double now_s);
+  void Joined(int id);
+  void Restarted(int id);
+  int started() const { return started_; }
+
+ private:
+  const int robots_, wave_;
+  const double timeout_s_;
+  int started_ = 0;
+  double wave_start_s_ = 0.0;
+  std::vector<bool> joined_;
+};
+
 // A deployment process ends with the process that started it (the
 // launcher): SIGKILL arrives when it dies, set first thing, before the
 // config, map and world are loaded. The launcher names itself in this

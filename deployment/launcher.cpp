@@ -71,6 +71,28 @@ std::string DefaultPrefix() {
 
 }  // namespace
 
+StartWaves::StartWaves(int robots, int wave, double timeout_s)
+    : robots_(robots), wave_(std::max(1, wave)), timeout_s_(timeout_s), joined_(robots, false) {}
+
+StartWaves::Wave StartWaves::Due(double now_s) {
+  Wave due{started_, started_};
+  if (started_ == robots_) return due;
+  due.all_joined = std::all_of(joined_.begin(), joined_.begin() + started_, [](bool joined) { return joined; });
+  due.waited_s = now_s - wave_start_s_;
+  if (started_ > 0 && !due.all_joined && due.waited_s <= timeout_s_) return due;
+  due.end = started_ = std::min(robots_, started_ + wave_);
+  wave_start_s_ = now_s;
+  return due;
+}
+
+void StartWaves::Joined(int id) {
+  if (id >= 0 && id < started_) joined_[id] = true;
+}
+
+void StartWaves::Restarted(int id) {
+  if (id >= 0 && id < robots_) joined_[id] = false;
+}
+
 int Launch(const LaunchOptions& options) {
   const RunConfig config = LoadRunConfig(options.config_path, options.overrides);
   const std::string map_path = ResolveMapPath(config);
@@ -159,22 +181,24 @@ int Launch(const LaunchOptions& options) {
   // started before it; kept open for agents started again.
   int joined[2] = {-1, -1};
   if (pipe2(joined, O_CLOEXEC | O_NONBLOCK) != 0) throw InputError(std::string("launch: pipe: ") + std::strerror(errno));
-  int started = 0;
-  std::vector<bool> said_joined(config.robots, false);
-  const double wave_timeout_s = JoinTimeout_s(config.robots);
-  Clock::time_point wave_start;
-  const auto start_wave = [&]() {
-    for (const int end = std::min(config.robots, started + options.start_wave); started < end; ++started) {
-      std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(started), "--nice",
+  const Clock::time_point launched = Clock::now();
+  const auto seconds_since_launch = [launched] { return std::chrono::duration<double>(Clock::now() - launched).count(); };
+  StartWaves waves(config.robots, options.start_wave, JoinTimeout_s(config.robots));
+  std::vector<size_t> agent_child(config.robots);  // Each agent's index in children.children().
+  std::vector<int> agent_restarts(config.robots, 0);
+  const auto start_wave = [&](const StartWaves::Wave& wave) {
+    for (int id = wave.first; id < wave.end; ++id) {
+      std::vector<std::string> agent = {executable, "agent", "--id", std::to_string(id), "--nice",
                                         std::to_string(kAgentNice), "--joined-fd", "3"};
       agent.insert(agent.end(), common.begin(), common.end());
       if (view) agent.push_back("--views");
-      children.Start("agent " + std::to_string(started), agent, joined[1]).kill_after_s =
-          kills.count(started) ? std::optional<double>(kills[started]) : std::nullopt;
+      children.Start("agent " + std::to_string(id), agent, joined[1]).kill_after_s =
+          kills.count(id) ? std::optional<double>(kills[id]) : std::nullopt;
+      agent_child[id] = children.children().size() - 1;
     }
-    wave_start = Clock::now();
   };
-  start_wave();
+  start_wave(waves.Due(seconds_since_launch()));
+  const int first_wave = waves.started();
   if (view) {
     std::vector<std::string> viewer = {executable, "view"};
     viewer.insert(viewer.end(), common.begin(), common.end());
@@ -184,14 +208,14 @@ int Launch(const LaunchOptions& options) {
     children.Start("view", viewer);
   }
   if (!options.quiet) {
-    const std::string waves = started == config.robots ? ""
-                              : "; the other " + std::to_string(config.robots - started) + " in waves of " +
+    const std::string later = first_wave == config.robots ? ""
+                              : "; the other " + std::to_string(config.robots - first_wave) + " in waves of " +
                                     std::to_string(options.start_wave) + " as DDS joins them";
-    std::fprintf(stderr, "launch: simulator and %d agent%s started (domain %d, partitions %s/*, %s)%s%s\n", started,
-                 started == 1 ? "" : "s",
+    std::fprintf(stderr, "launch: simulator and %d agent%s started (domain %d, partitions %s/*, %s)%s%s\n", first_wave,
+                 first_wave == 1 ? "" : "s",
                  options.domain, prefix.c_str(), credentials ? "DDS Security" : "plain DDS: --insecure",
                  options.ros2 ? (", ROS 2 view on domain " + std::to_string(options.ros_domain)).c_str() : "",
-                 waves.c_str());
+                 later.c_str());
   }
 
   std::optional<Clock::time_point> run_start;
@@ -199,21 +223,13 @@ int Launch(const LaunchOptions& options) {
     children.Reap();
     char byte = 0;
     if (!run_start && read(ready[0], &byte, 1) == 1) run_start = Clock::now();
-    for (char id = 0; read(joined[0], &id, 1) == 1;) {
-      if (id >= 0 && id < config.robots) said_joined[id] = true;
-    }
-    // The next wave once this one is joined (or has had an agent's join timeout).
-    if (started < config.robots) {
-      const bool all_joined =
-          std::all_of(said_joined.begin(), said_joined.begin() + started, [](bool said) { return said; });
-      const double waited_s = std::chrono::duration<double>(Clock::now() - wave_start).count();
-      if (all_joined || waited_s > wave_timeout_s) {
-        const int first = started;
-        start_wave();
-        if (!options.quiet) {
-          std::fprintf(stderr, "launch: agents %d to %d started (DDS had %s the %d before them in %.0f s)\n", first,
-                       started - 1, all_joined ? "joined" : "not yet joined all of", first, waited_s);
-        }
+    for (char id = 0; read(joined[0], &id, 1) == 1;) waves.Joined(id);
+    if (const StartWaves::Wave wave = waves.Due(seconds_since_launch()); wave.end > wave.first) {
+      start_wave(wave);
+      if (!options.quiet) {
+        std::fprintf(stderr, "launch: agents %d to %d started (DDS had %s the %d before them in %.0f s)\n",
+                     wave.first, wave.end - 1, wave.all_joined ? "joined" : "not yet joined all of", wave.first,
+                     wave.waited_s);
       }
     }
     if (interrupted) {
@@ -231,6 +247,12 @@ int Launch(const LaunchOptions& options) {
       children.ShutDown();
       if (created && !fs::exists(result_path)) fs::remove_all(options.output_directory, ignored);
       return 1;
+    }
+    for (int id = 0; id < waves.started(); ++id) {
+      if (children.children()[agent_child[id]].restarts != agent_restarts[id]) {
+        agent_restarts[id] = children.children()[agent_child[id]].restarts;
+        waves.Restarted(id);
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

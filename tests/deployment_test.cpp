@@ -401,6 +401,37 @@ TEST_CASE("deployment: the join timeout is 15 s up to 16 agents, grows with the 
   CHECK(StartupTimeout_s(40) >= (kJoinRestarts + 1) * JoinTimeout_s(40));
 }
 
+TEST_CASE("deployment: a wave starts once DDS has joined every agent before it, or after the timeout") {
+  StartWaves waves(5, 2, 10.0);
+  const StartWaves::Wave first = waves.Due(0.0);
+  CHECK(first.first == 0);
+  CHECK(first.end == 2);
+  CHECK(waves.Due(1.0).end == 2);  // Nothing due: nobody has said it is joined.
+  waves.Joined(1);
+  CHECK(waves.Due(2.0).end == 2);  // Agent 0 has not.
+  waves.Joined(0);
+  const StartWaves::Wave second = waves.Due(3.0);
+  CHECK(second.first == 2);
+  CHECK(second.end == 4);
+  CHECK(second.all_joined);
+  CHECK(second.waited_s == 3.0);
+  // Agent 0 was started again: its new participant has to be joined anew.
+  waves.Joined(2);
+  waves.Joined(3);
+  waves.Restarted(0);
+  CHECK(waves.Due(4.0).end == 4);
+  // Without word from it, the last wave (one agent) starts after the timeout.
+  CHECK(waves.Due(13.0).end == 4);
+  const StartWaves::Wave last = waves.Due(13.5);
+  CHECK(last.first == 4);
+  CHECK(last.end == 5);
+  CHECK_FALSE(last.all_joined);
+  CHECK(last.waited_s == 10.5);
+  CHECK(waves.started() == 5);
+  CHECK(waves.Due(100.0).end == 5);  // Every agent is started.
+  CHECK(waves.Due(100.0).first == 5);
+}
+
 TEST_CASE("deployment: with waves of one agent each starts once DDS has joined the ones before it") {
   TempDir dir;
   const std::string out = dir.File("run");
