@@ -280,7 +280,8 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
 
   // The same samples again (same arithmetic, so the same cells), now written:
   // a row's source cells first, in a loop of arithmetic alone, then their
-  // reads and the updates (9-11% faster than one loop doing both).
+  // reads and the updates (a tenth faster than one loop doing both; see
+  // docs/benchmarks.md).
   std::vector<CellClassChange> changes;
   std::vector<int> source_x(bound.width), source_y(bound.width);
   for (int row = 0; row < bound.height; ++row) {
