@@ -197,8 +197,8 @@ int Launch(const LaunchOptions& options) {
       agent_child[id] = children.children().size() - 1;
     }
   };
-  start_wave(waves.Due(seconds_since_launch()));
-  const int first_wave = waves.started();
+  // The view before the agents: result.json lists the simulator, the view,
+  // then the agents by id, however many waves they start in.
   if (view) {
     std::vector<std::string> viewer = {executable, "view"};
     viewer.insert(viewer.end(), common.begin(), common.end());
@@ -207,6 +207,8 @@ int Launch(const LaunchOptions& options) {
     if (options.quiet) viewer.push_back("--quiet");
     children.Start("view", viewer);
   }
+  start_wave(waves.Due(seconds_since_launch()));
+  const int first_wave = waves.started();
   if (!options.quiet) {
     const std::string later = first_wave == config.robots ? ""
                               : "; the other " + std::to_string(config.robots - first_wave) + " in waves of " +

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "tests/cli_runner.h"
 #include "tests/temp_dir.h"
@@ -53,10 +54,14 @@ TEST_CASE("ros2 view: a deployment on rt/ topics and in MCAP, both decoded by Fo
   CHECK(testing::Contains(run.err, "ROS 2 view on domain " + std::to_string(ros_domain)));
   const json result = json::parse(testing::ReadFile(dir.File("run/result.json")));
   bool view_ran = false;
+  std::vector<std::string> names;
   for (const json& process : result["deployment"]["processes"]) {
     if (process["name"] == "view") view_ran = process["exit_code"] == 0;
+    names.push_back(process["name"]);
   }
   CHECK(view_ran);
+  // The simulator, the view, then the agents by id.
+  CHECK(names == std::vector<std::string>{"sim", "view", "agent 0", "agent 1"});
   const double end_s = result["sim_time_s"];
 
   const json topics = Decoded("decode_samples.mjs", samples);
