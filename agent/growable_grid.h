@@ -251,6 +251,15 @@ class GrowableGrid {
   // The storage, for loops that only read: cell `cell` is data()[Flat(cell)].
   const T* data() const { return cells(); }
 
+  // Calls `visit(tile_box, values)` for each tile that may hold a value (see
+  // TileWritten), with the tile's kTileCells values row by row.
+  template <typename Visit>
+  void ForEachWrittenTile(Visit&& visit) const {
+    for (int tile = 0; tile < layout_.tile_count(); ++tile) {
+      if (written_[tile]) visit(layout_.TileBox(tile), cells() + static_cast<std::size_t>(tile) * TileLayout::kTileCells);
+    }
+  }
+
   // Calls `visit(run, count)` for the runs of consecutive storage, one per
   // tile, that make up cells [x0, x1] of row y (all inside the box), in
   // order of x.

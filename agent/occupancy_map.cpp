@@ -278,12 +278,42 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
   if (high_x < low_x) return {};
   EnsureContains({{low_x - 1, low_y - 1}, high_x - low_x + 3, high_y - low_y + 3});
 
+  // Most of a merge adds free evidence to cells saturated free, which
+  // changes nothing (see Update; evidence of 0 changes nothing either). A
+  // sample can change such a cell only where other holds a log-odds above 0
+  // (or NaN): the blocks of 8 x 8 of other's cells that hold one are marked,
+  // and a saturated free cell whose sample falls elsewhere is skipped
+  // without reading other.
+  constexpr int kBlockShift = 3;
+  const int block_min_x = min_x >> kBlockShift, block_min_y = min_y >> kBlockShift;
+  const int blocks_x = (max_x >> kBlockShift) - block_min_x + 1;
+  std::vector<std::uint8_t> raising_block(static_cast<size_t>(blocks_x) * ((max_y >> kBlockShift) - block_min_y + 1));
+  other.log_odds_.ForEachWrittenTile([&](const CellBox& tile, const float* values) {
+    for (int row = 0; row < TileLayout::kTileSide; ++row) {
+      const int y = tile.min.y + row;
+      if (y < min_y || y > max_y) continue;
+      for (int column = 0; column < TileLayout::kTileSide; ++column) {
+        const int x = tile.min.x + column;
+        if (!(values[row * TileLayout::kTileSide + column] <= 0.0f) && x >= min_x && x <= max_x) {
+          raising_block[static_cast<size_t>((y >> kBlockShift) - block_min_y) * blocks_x + (x >> kBlockShift) -
+                        block_min_x] = 1;
+        }
+      }
+    }
+  });
+  const auto may_raise = [&](int source_x, int source_y) {
+    return source_x >= min_x && source_x <= max_x && source_y >= min_y && source_y <= max_y &&
+           raising_block[static_cast<size_t>((source_y >> kBlockShift) - block_min_y) * blocks_x +
+                         (source_x >> kBlockShift) - block_min_x];
+  };
+
   // The same samples again (same arithmetic, so the same cells), now written:
   // a row's source cells first, in a loop of arithmetic alone, then their
   // reads and the updates (a tenth faster than one loop doing both; see
   // docs/benchmarks.md).
   std::vector<CellClassChange> changes;
   std::vector<int> source_x(bound.width), source_y(bound.width);
+  const std::uint8_t* const cells = cells_.data();  // Updates write cells, never move them.
   for (int row = 0; row < bound.height; ++row) {
     const Point2 row_start = this_to_other * CenterOf({bound.min.x, bound.min.y + row});
     const int first = known_run[row].first, count = known_run[row].second - first + 1;
@@ -292,11 +322,12 @@ std::vector<CellClassChange> OccupancyMap::MergeFrom(const OccupancyMap& other,
       source_x[k] = source_index(sample.x() / source_resolution);
       source_y[k] = source_index(sample.y() / source_resolution);
     }
+    const int row_part = layout().RowPart(bound.min.y + row);
     for (int k = 0; k < count; ++k) {
+      const int x = bound.min.x + first + k;
+      if (cells[row_part + layout().ColumnPart(x)] == kSaturatedFree && !may_raise(source_x[k], source_y[k])) continue;
       const int source_flat = known_source_flat(source_x[k], source_y[k]);
-      if (source_flat >= 0) {
-        Update({bound.min.x + first + k, bound.min.y + row}, other.log_odds_[source_flat], &changes);
-      }
+      if (source_flat >= 0) Update({x, bound.min.y + row}, other.log_odds_[source_flat], &changes);
     }
   }
   return changes;

@@ -92,6 +92,34 @@ TEST_CASE("growable grid: a row's runs follow the tiles, in order, and cover the
   CHECK(wrong == 0);
 }
 
+
+TEST_CASE("growable grid: the written tiles are visited, each once with its box and values, the others not") {
+  GrowableGrid<float> grid;
+  grid.Grow({{-200, -150}, 400, 300});
+  grid.at({-130, -100}) = 1.5f;  // Tile (-3, -2).
+  grid.at({70, 20}) = -2.0f;     // Tile (1, 0).
+  grid.at({71, 21}) = 3.0f;      // The same tile.
+  const float read = grid.Get({0, 0});  // A read writes nothing.
+  CHECK(read == 0.0f);
+  std::map<std::pair<int, int>, float> sums;
+  int visits = 0;
+  grid.ForEachWrittenTile([&](const CellBox& tile, const float* values) {
+    ++visits;
+    CHECK(tile.width == TileLayout::kTileSide);
+    CHECK(tile.height == TileLayout::kTileSide);
+    float sum = 0.0f;
+    for (int row = 0; row < tile.height; ++row) {
+      for (int column = 0; column < tile.width; ++column) {
+        const float value = values[row * tile.width + column];
+        CHECK(value == grid.Get({tile.min.x + column, tile.min.y + row}));
+        sum += value;
+      }
+    }
+    sums[{tile.min.x, tile.min.y}] = sum;
+  });
+  CHECK(visits == 2);
+  CHECK(sums == std::map<std::pair<int, int>, float>{{{-192, -128}, 1.5f}, {{64, 0}, 1.0f}});
+}
 TEST_CASE("growable grid: copies hold the same values, and a copy over a smaller box holds only that box's") {
   GrowableGrid<std::uint8_t> grid;
   const CellBox box{{-200, -200}, 400, 400};

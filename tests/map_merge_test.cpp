@@ -324,6 +324,44 @@ TEST_CASE("map merge: merging the same evidence twice counts it twice but keeps 
   CHECK(strengthened > 0);
 }
 
+TEST_CASE("map merge: cells saturated free take every raising sample, the lone one and the inconsistent one too") {
+  // MergeFrom skips saturated free cells whose samples fall in blocks of
+  // other without a log-odds above 0: whatever lies in other, one raising
+  // cell in a block of free ones, exactly-0 evidence, a cell whose class
+  // says free but whose log-odds is above 0 (a teammate's map off the wire
+  // may hold one), must come out as the clamped sum.
+  const OccupancyMapOptions options;
+  const CellBox box{{-30, -20}, 60, 50};
+  const OccupancyMap a = OccupancyMap::FromCells(
+      options, box, std::vector<float>(box.CellCount(), options.log_odds_min),
+      std::vector<CellClass>(box.CellCount(), CellClass::kFree));
+  std::vector<float> log_odds(box.CellCount(), -0.5f);
+  std::vector<CellClass> classes(box.CellCount(), CellClass::kFree);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pick(0, box.CellCount() - 1);
+  for (int i = 0; i < 12; ++i) {
+    const int flat = pick(rng);
+    log_odds[flat] = 0.9f;
+    classes[flat] = CellClass::kOccupied;
+  }
+  for (int i = 0; i < 12; ++i) log_odds[pick(rng)] = 0.0f;
+  for (int i = 0; i < 12; ++i) {
+    const int flat = pick(rng);
+    log_odds[flat] = 2.5f;  // Class free: inconsistent.
+    classes[flat] = CellClass::kFree;
+  }
+  for (int i = 0; i < 200; ++i) classes[pick(rng)] = CellClass::kUnknown;
+  const OccupancyMap b = OccupancyMap::FromCells(options, box, log_odds, classes);
+  for (const Pose2& b_in_a : {Pose2{}, Pose2{0.0249, 0.0502, 0.3}, Pose2{-0.3, 0.2, -2.1}}) {
+    CAPTURE(b_in_a.theta);
+    OccupancyMap merged = a;
+    merged.MergeFrom(b, b_in_a);
+    int summed = 0;
+    CHECK(MergeMismatches(a, b, b_in_a, merged, &summed) == 0);
+    CHECK(summed > 1000);
+  }
+}
+
 TEST_CASE("relative pose: the map frame transform is recovered exactly from true poses") {
   // Truth in a world frame: both map frames (start poses) and both bodies.
   const Pose2 a_map{1.0, 2.0, 0.3}, b_map{-4.0, 7.5, 2.9};
